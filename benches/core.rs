@@ -1,0 +1,72 @@
+//! Speed goals of the core (issue 2): AFTC sample ≤ 0.3 µs, plant 1 ms step (10 RK4 steps)
+//! ≤ 2.5 µs, the 60 s AFTC paper scenario ≤ 0.15 s on one core. Medians go into the README.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use crf::control::{Algorithm, ControlUnit, ControllerParams};
+use crf::robot::{Dynamics, Plant, PlantParams, RobotParams};
+use crf::sim::{self, Scenario};
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector2;
+
+fn controller_sample(c: &mut Criterion) {
+    let mut group = c.benchmark_group("controller sample+advance");
+    for algorithm in Algorithm::ALL {
+        let params = ControllerParams {
+            algorithm,
+            ..ControllerParams::default()
+        };
+        let mut unit = ControlUnit::new(&params).unwrap();
+        let mut t = 0.0;
+        group.bench_function(algorithm.name(), |b| {
+            b.iter(|| {
+                // A state near the reference so the barrier stays in its normal range.
+                let q = Vector2::new(1.0 - (t * 0.0897_f64).cos() + 1e-3, 0.5);
+                let u = unit.sample(black_box(t), &q, &Vector2::new(0.01, 0.1));
+                unit.advance(1e-3).unwrap();
+                t = (t + 1e-3) % 60.0;
+                black_box(u)
+            })
+        });
+    }
+    group.finish();
+}
+
+fn plant_step(c: &mut Criterion) {
+    let mut plant = Plant::new(PlantParams::default()).unwrap();
+    plant.step(0.0, 1e-3, Vector2::zeros());
+    let mut t = 0.0;
+    c.bench_function("plant 1 ms step (10 RK4 steps)", |b| {
+        b.iter(|| {
+            if t > 50.0 {
+                plant.reset();
+                t = 0.0;
+            }
+            plant.step(black_box(t), 1e-3, black_box(Vector2::new(3.0, 1.0)));
+            t += 1e-3;
+        })
+    });
+    let dynamics = Dynamics::new(&RobotParams::default(), 1.2);
+    c.bench_function("dynamics terms (M, M', G)", |b| {
+        b.iter(|| black_box(dynamics.terms(black_box(1.3), black_box(0.4))))
+    });
+}
+
+fn scenario(c: &mut Criterion) {
+    let mut group = c.benchmark_group("paper scenario 60 s");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10));
+    for algorithm in Algorithm::ALL {
+        let mut s = Scenario::default();
+        s.controller.algorithm = algorithm;
+        group.bench_function(algorithm.name(), |b| {
+            b.iter(|| black_box(sim::run(&s, |_| {}).unwrap()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, controller_sample, plant_step, scenario);
+criterion_main!(benches);

@@ -1,0 +1,266 @@
+//! The paper's AFTC: asymmetric time-varying BLF (15)-(24), FAT (25)-(26), control law (28) and
+//! the nonlinear disturbance observer (30)-(33) in the sign-corrected reading R2 (spec §8), as the
+//! discrete-time algorithm of spec §13.
+
+use nalgebra::{SMatrix, Vector2};
+use serde::{Deserialize, Serialize};
+
+use super::fourier::{self, Basis, N_BASIS};
+use super::funnel::{FunnelParams, FunnelPoint};
+use super::reference::RefPoint;
+use super::{Controller, Counters, NotSampled, Signals, count, report_funnel};
+use crate::params::{self, ParamResult};
+use crate::robot::{Dynamics, RobotParams};
+use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
+
+/// Reading of the printed "Ψ(e₂) = 3e₂² + 2e₂" (spec §8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PsiForm {
+    /// Ψ = a e₂² + b e₂, literal; Ψ′ > 0 only for e₂ > −b/(2a).
+    P1 = 1,
+    /// Ψ = a e₂|e₂| + b e₂, odd and monotone; Ψ′ ≥ b everywhere.
+    P3 = 3,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AftcParams {
+    /// K₁ of the virtual control (21), 1/s.
+    pub k1: [f64; 2],
+    /// K₂ of the control law (28), N·s/rad.
+    pub k2: [f64; 2],
+    /// χ_s of Λ₁ (22), 1/s².
+    pub chi_s: f64,
+    /// γᵢ, leakage of the adaptation law (26).
+    pub gamma: [f64; 2],
+    /// Γᵢ, adaptation gain of (26).
+    pub adaptation: [f64; 2],
+    /// ω_f, base frequency of the Fourier basis (printed γ₁ = π/6), rad/s.
+    pub omega_f: f64,
+    pub psi: PsiForm,
+    /// a and b of Ψ (printed 3 and 2), N·s²/rad² and N·s/rad.
+    pub psi_quadratic: f64,
+    pub psi_linear: f64,
+}
+
+impl Default for AftcParams {
+    fn default() -> Self {
+        Self {
+            k1: [5.0, 5.0],
+            k2: [10.0, 10.0],
+            chi_s: 0.5,
+            gamma: [0.1, 0.1],
+            adaptation: [2.0, 2.0],
+            omega_f: std::f64::consts::PI / 6.0,
+            psi: PsiForm::P1,
+            psi_quadratic: 3.0,
+            psi_linear: 2.0,
+        }
+    }
+}
+
+impl AftcParams {
+    pub fn validate(&self, prefix: &str) -> ParamResult {
+        params::each(prefix, "k1", &self.k1, params::positive)?;
+        params::each(prefix, "k2", &self.k2, params::positive)?;
+        params::positive(prefix, "chi_s", self.chi_s)?;
+        params::each(prefix, "gamma", &self.gamma, params::non_negative)?;
+        params::each(prefix, "adaptation", &self.adaptation, params::non_negative)?;
+        params::finite(prefix, "omega_f", self.omega_f)?;
+        params::finite(prefix, "psi_quadratic", self.psi_quadratic)?;
+        params::positive(prefix, "psi_linear", self.psi_linear)
+    }
+
+    /// Ψ(e₂ᵢ) and Λᵢ = Ψ′(e₂ᵢ), element-wise.
+    #[inline]
+    pub fn psi(&self, e2: &Vector2<f64>) -> (Vector2<f64>, Vector2<f64>) {
+        let (a, b) = (self.psi_quadratic, self.psi_linear);
+        let mut psi = Vector2::zeros();
+        let mut slope = Vector2::zeros();
+        for i in 0..2 {
+            let x = e2[i];
+            let sq = match self.psi {
+                PsiForm::P1 => x,
+                PsiForm::P3 => x.abs(),
+            };
+            psi[i] = a * x * sq + b * x;
+            slope[i] = 2.0 * a * sq + b;
+        }
+        (psi, slope)
+    }
+}
+
+/// η₁ = −(K₁ + Λ₁)e₁ + ẋ₁d (21) and its analytic derivative
+/// η̇₁ = −(K₁ + Λ₁)ė₁ − Λ̇₁e₁ + ẍ₁d (spec §5), for e₁ and ė₁ = q̇ − q̇_d (10).
+#[inline]
+pub fn virtual_control(
+    f: &FunnelPoint,
+    k1: &[f64; 2],
+    chi_s: f64,
+    e1: &Vector2<f64>,
+    e1_dot: &Vector2<f64>,
+    r: &RefPoint,
+) -> (Vector2<f64>, Vector2<f64>) {
+    let (lambda1, lambda1_dot) = f.lambda1(chi_s); // (22)
+    let gain = Vector2::new(k1[0], k1[1]) + lambda1;
+    let eta1 = -gain.component_mul(e1) + r.q_dot;
+    let eta1_dot = -gain.component_mul(e1_dot) - lambda1_dot.component_mul(e1) + r.q_ddot;
+    (eta1, eta1_dot)
+}
+
+/// What `advance` needs from the last sample.
+#[derive(Debug, Clone, Copy)]
+struct Sample {
+    phi: Basis,
+    e2: Vector2<f64>,
+    /// Λ M₀⁻¹ [u − C₀q̇ − G₀ − δ̂ − M₀η̇₁ − Ŵᵀφ]: ê̇₃ of the R2 observer.
+    e3_hat_rate: Vector2<f64>,
+    /// ê₃ the sample used (Ψ(e₂(0)) at the first sample).
+    e3_hat: Vector2<f64>,
+    clamped: bool,
+    observer_unstable: bool,
+}
+
+#[derive(Debug, Clone)]
+pub struct Aftc {
+    p: AftcParams,
+    bounds: FunnelParams,
+    nominal: Dynamics,
+    /// Ŵ = [ŵ₁, ŵ₂] ∈ R^(13×2), Ŵ(0) = 0.
+    w_hat: SMatrix<f64, N_BASIS, 2>,
+    e3_hat: Vector2<f64>,
+    /// ê₃ is initialised from the first sample so that δ̂(0) = 0.
+    started: bool,
+    last: Option<Sample>,
+    signals: Signals,
+    counters: Counters,
+}
+
+impl Aftc {
+    pub fn new(p: &AftcParams, bounds: &FunnelParams, nominal: &RobotParams) -> Self {
+        Self {
+            p: *p,
+            bounds: *bounds,
+            nominal: Dynamics::new(nominal, 1.0),
+            w_hat: SMatrix::zeros(),
+            e3_hat: Vector2::zeros(),
+            started: false,
+            last: None,
+            signals: Signals::default(),
+            counters: Counters::default(),
+        }
+    }
+
+    pub fn w_hat(&self) -> &SMatrix<f64, N_BASIS, 2> {
+        &self.w_hat
+    }
+}
+
+impl Controller for Aftc {
+    fn sample(
+        &mut self,
+        t: f64,
+        q: &Vector2<f64>,
+        q_dot: &Vector2<f64>,
+        r: &RefPoint,
+    ) -> Vector2<f64> {
+        let p = &self.p;
+        let f = self.bounds.at(t);
+        let e1 = q - r.q; // (8)
+        let (eta1, eta1_dot) = virtual_control(&f, &p.k1, p.chi_s, &e1, &(q_dot - r.q_dot), r);
+        let e2 = q_dot - eta1; // (9)
+        let s = &mut self.signals;
+        let bar = report_funnel(s, &f, &e1); // (16)-(18), (24)
+
+        let phi = fourier::basis(t, p.omega_f);
+        let fat = self.w_hat.transpose() * phi; // Ŵᵀφ (25)
+        let (psi, slope) = p.psi(&e2);
+        let e3_hat = if self.started { self.e3_hat } else { psi };
+        let delta_hat = e3_hat - psi; // (33), R2: δ̂ = ê₃ − Ψ(e₂)
+
+        let m = self.nominal.terms(q[0], q[1]);
+        let k2 = Vector2::new(p.k2[0], p.k2[1]);
+        let m_eta1_dot = m.mass() * eta1_dot;
+        let c_q_dot = m.coriolis_times(q_dot, q_dot);
+        // (28): u_F = Ŵᵀφ − λe₁ − K₂e₂ + C₀η₁ + G₀ + M₀η̇₁ + δ̂
+        let u = fat - bar.lambda.component_mul(&e1) - k2.component_mul(&e2)
+            + m.coriolis_times(q_dot, &eta1)
+            + m.gravity()
+            + m_eta1_dot
+            + delta_hat;
+        // (32), R2: ê̇₃ = +Λ M₀⁻¹ [u_F − C₀q̇ − G₀ − δ̂ − M₀η̇₁ − Ŵᵀφ]
+        let bracket = u - c_q_dot - m.gravity() - delta_hat - m_eta1_dot - fat;
+        let e3_hat_rate = slope.component_mul(&m.solve(&bracket));
+
+        s.t = t;
+        s.q_d = r.q;
+        s.q_d_dot = r.q_dot;
+        s.eta1 = eta1;
+        s.e2 = e2;
+        s.w_hat_phi = fat;
+        s.delta_hat = delta_hat;
+        s.u_f = u;
+        self.last = Some(Sample {
+            phi,
+            e2,
+            e3_hat_rate,
+            e3_hat,
+            clamped: bar.clamped.iter().any(|c| *c),
+            observer_unstable: slope.iter().any(|l| *l <= 0.0),
+        });
+        u
+    }
+
+    fn advance(&mut self, h: f64) -> Result<(), NotSampled> {
+        let smp = self.last.take().ok_or(NotSampled)?;
+        self.e3_hat = smp.e3_hat + smp.e3_hat_rate * h; // spec §13 step 5
+        self.started = true;
+        for i in 0..2 {
+            // (26): ŵ̇ᵢ = −Γᵢ [φ e₂ᵢ + γᵢ |e₂ᵢ| ŵᵢ]
+            let e2 = smp.e2[i];
+            let leak = self.p.gamma[i] * e2.abs();
+            let rate = (smp.phi * e2 + self.w_hat.column(i) * leak) * (-self.p.adaptation[i]);
+            let mut col = self.w_hat.column_mut(i);
+            col += rate * h;
+        }
+        count(&mut self.counters, &self.signals, smp.clamped);
+        self.counters.observer_unstable += u64::from(smp.observer_unstable);
+        Ok(())
+    }
+
+    fn signals(&self) -> &Signals {
+        &self.signals
+    }
+
+    fn counters(&self) -> &Counters {
+        &self.counters
+    }
+
+    fn reset(&mut self) {
+        self.w_hat = SMatrix::zeros();
+        self.e3_hat = Vector2::zeros();
+        self.started = false;
+        self.last = None;
+        self.signals = Signals::default();
+        self.counters = Counters::default();
+    }
+}
+
+impl Snapshot for Aftc {
+    fn save(&self, w: &mut Writer) {
+        w.f64s(self.w_hat.as_slice());
+        w.f64s(self.e3_hat.as_slice());
+        w.bool(self.started);
+        self.counters.save(w);
+    }
+
+    fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
+        r.f64s(self.w_hat.as_mut_slice())?;
+        r.f64s(self.e3_hat.as_mut_slice())?;
+        self.started = r.bool()?;
+        self.counters = Counters::load(r)?;
+        self.last = None;
+        Ok(())
+    }
+}

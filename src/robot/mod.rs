@@ -1,0 +1,15 @@
+//! The continuum robot: kinematics, Lagrange dynamics, and the true plant with friction,
+//! disturbance and actuator faults. Pure Rust; knows nothing of controllers or FMI.
+
+pub mod backbone;
+pub mod disturbance;
+pub mod dynamics;
+pub mod faults;
+pub mod friction;
+pub mod params;
+pub mod plant;
+pub mod shape;
+
+pub use dynamics::{Dynamics, Terms};
+pub use params::RobotParams;
+pub use plant::{Plant, PlantOutputs, PlantParams};

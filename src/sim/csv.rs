@@ -1,0 +1,104 @@
+//! CSV of every signal at every sample; column names are the FMUs' variable names.
+
+use std::io::{self, Write};
+
+use super::runner::Row;
+
+pub const COLUMNS: &[&str] = &[
+    "time",
+    "theta",
+    "phi",
+    "theta_dot",
+    "phi_dot",
+    "theta_d",
+    "phi_d",
+    "theta_d_dot",
+    "phi_d_dot",
+    "e1_1",
+    "e1_2",
+    "k_b1",
+    "k_b2",
+    "k_c1",
+    "k_c2",
+    "mu1",
+    "mu2",
+    "eta1_1",
+    "eta1_2",
+    "e2_1",
+    "e2_2",
+    "fat1",
+    "fat2",
+    "delta_hat1",
+    "delta_hat2",
+    "s1",
+    "s2",
+    "fuzzy1",
+    "fuzzy2",
+    "u_F1",
+    "u_F2",
+    "bound_ok",
+    "u1",
+    "u2",
+    "d1",
+    "d2",
+    "xi1",
+    "xi2",
+];
+
+pub fn write_header(w: &mut impl Write) -> io::Result<()> {
+    writeln!(w, "{}", COLUMNS.join(","))
+}
+
+/// Shortest round-trip formatting, so a reader gets the exact f64 back.
+pub fn write_row(w: &mut impl Write, r: &Row) -> io::Result<()> {
+    let c = &r.control;
+    let p = &r.plant;
+    let v = [
+        r.t,
+        r.q[0],
+        r.q[1],
+        r.q_dot[0],
+        r.q_dot[1],
+        c.q_d[0],
+        c.q_d[1],
+        c.q_d_dot[0],
+        c.q_d_dot[1],
+        c.e1[0],
+        c.e1[1],
+        c.k_b[0],
+        c.k_b[1],
+        c.k_c[0],
+        c.k_c[1],
+        c.mu[0],
+        c.mu[1],
+        c.eta1[0],
+        c.eta1[1],
+        c.e2[0],
+        c.e2[1],
+        c.w_hat_phi[0],
+        c.w_hat_phi[1],
+        c.delta_hat[0],
+        c.delta_hat[1],
+        c.s[0],
+        c.s[1],
+        c.fuzzy[0],
+        c.fuzzy[1],
+        c.u_f[0],
+        c.u_f[1],
+        f64::from(u8::from(c.bound_ok)),
+        p.u[0],
+        p.u[1],
+        p.d[0],
+        p.d[1],
+        p.xi[0],
+        p.xi[1],
+    ];
+    debug_assert_eq!(v.len(), COLUMNS.len());
+    for (i, x) in v.iter().enumerate() {
+        if i > 0 {
+            w.write_all(b",")?;
+        }
+        write!(w, "{x}")?;
+    }
+    w.write_all(b"\n")
+}
