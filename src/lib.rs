@@ -5,7 +5,9 @@
 //! Layers (dependencies point down only):
 //! - [`robot`], [`control`], [`sim`]: the pure-Rust plant, controllers and closed-loop runner,
 //!   free of FFI.
+//! - [`capi`]: the native C API (`crf_*`) over the core.
 
+pub mod capi;
 pub mod control;
 pub mod params;
 pub mod robot;

@@ -1,0 +1,1 @@
+//! Native C API (`crf_*`) over the pure core.
