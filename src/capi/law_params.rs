@@ -1,0 +1,201 @@
+//! Gains of the three control laws: `CrfAftcParams`, `CrfPidParams`, `CrfAfftcParams`. Mirror
+//! `crf::control::{AftcParams, PidParams, AfftcParams}`.
+
+use super::convert::{choice, flag, from_flag};
+use crate::control::afftc::BarrierForm;
+use crate::control::aftc::PsiForm;
+use crate::control::{AfftcParams, AftcParams, PidParams};
+use crate::params::{ParamError, path};
+
+/// Reading of the observer's printed Psi(e2) = 3 e2^2 + 2 e2 (spec §8); `CrfAftcParams::psi`.
+#[allow(non_camel_case_types)]
+#[repr(i32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CrfPsiForm {
+    /// Psi = a e2^2 + b e2, literal (the default).
+    CRF_PSI_P1 = 1,
+    /// Psi = a e2 |e2| + b e2, odd and monotone.
+    CRF_PSI_P3 = 3,
+}
+
+/// AFFTC barrier variable (spec §12); `CrfAfftcParams::barrier`.
+#[allow(non_camel_case_types)]
+#[repr(i32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CrfBarrierForm {
+    /// z = s, symmetric barrier |s| < b (the default).
+    CRF_BARRIER_SYMMETRIC = 1,
+    /// z = s -/+ b, as printed.
+    CRF_BARRIER_SHIFTED = 2,
+}
+
+/// The paper's AFTC: virtual control (21), control law (28), FAT adaptation (26), observer (32).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrfAftcParams {
+    /// K1 of the virtual control, 1/s (> 0).
+    pub k1: [f64; 2],
+    /// K2 of the control law, N·s/rad (> 0).
+    pub k2: [f64; 2],
+    /// chi_s of Lambda1 (22), 1/s^2 (> 0).
+    pub chi_s: f64,
+    /// gamma_i, leakage of the adaptation law (>= 0).
+    pub gamma: [f64; 2],
+    /// Gamma_i, adaptation gain (>= 0).
+    pub adaptation: [f64; 2],
+    /// omega_f, base frequency of the Fourier basis, rad/s.
+    pub omega_f: f64,
+    /// A `CrfPsiForm` value.
+    pub psi: i32,
+    /// a of Psi, N·s^2/rad^2.
+    pub psi_quadratic: f64,
+    /// b of Psi, N·s/rad (> 0).
+    pub psi_linear: f64,
+}
+
+/// PID baseline (spec §11): u_F = -Kp e - Kd de/dt - Ki integral(e).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrfPidParams {
+    /// N/rad (>= 0).
+    pub kp: [f64; 2],
+    /// N/(rad·s) (>= 0).
+    pub ki: [f64; 2],
+    /// N·s/rad (>= 0).
+    pub kd: [f64; 2],
+    /// 1: clamp |u_F_i| to `limit`; 0: no clamp.
+    pub saturate: i32,
+    /// N (> 0).
+    pub limit: [f64; 2],
+    /// 1: conditional integration while saturated; 0: off.
+    pub anti_windup: i32,
+}
+
+/// AFFTC baseline (spec §12).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrfAfftcParams {
+    /// Sliding-surface gain k_c, 1/s (> 0).
+    pub k_c: f64,
+    /// lambda_b of s = lambda_b e + de/dt, 1/s (> 0).
+    pub lambda_b: f64,
+    /// Barrier gain c_a, rad/s^2 (>= 0).
+    pub c_a: f64,
+    /// Barrier widths b_i, rad/s (> 0).
+    pub b: [f64; 2],
+    /// Admissible |s(0)|, rad/s (> 0).
+    pub varpi: [f64; 2],
+    /// Fuzzy adaptation gain Gamma_f (>= 0).
+    pub gamma_f: f64,
+    /// sigma-modification sigma_f (>= 0).
+    pub sigma_f: f64,
+    /// A `CrfBarrierForm` value.
+    pub barrier: i32,
+}
+
+const PSI: [(PsiForm, i32, &str); 2] = [
+    (PsiForm::P1, CrfPsiForm::CRF_PSI_P1 as i32, "CRF_PSI_P1"),
+    (PsiForm::P3, CrfPsiForm::CRF_PSI_P3 as i32, "CRF_PSI_P3"),
+];
+
+const BARRIER: [(BarrierForm, i32, &str); 2] = [
+    (
+        BarrierForm::Symmetric,
+        CrfBarrierForm::CRF_BARRIER_SYMMETRIC as i32,
+        "CRF_BARRIER_SYMMETRIC",
+    ),
+    (
+        BarrierForm::Shifted,
+        CrfBarrierForm::CRF_BARRIER_SHIFTED as i32,
+        "CRF_BARRIER_SHIFTED",
+    ),
+];
+
+impl From<&AftcParams> for CrfAftcParams {
+    fn from(p: &AftcParams) -> Self {
+        Self {
+            k1: p.k1,
+            k2: p.k2,
+            chi_s: p.chi_s,
+            gamma: p.gamma,
+            adaptation: p.adaptation,
+            omega_f: p.omega_f,
+            psi: p.psi as i32,
+            psi_quadratic: p.psi_quadratic,
+            psi_linear: p.psi_linear,
+        }
+    }
+}
+
+impl CrfAftcParams {
+    pub(crate) fn to_core(self, prefix: &str) -> Result<AftcParams, ParamError> {
+        Ok(AftcParams {
+            k1: self.k1,
+            k2: self.k2,
+            chi_s: self.chi_s,
+            gamma: self.gamma,
+            adaptation: self.adaptation,
+            omega_f: self.omega_f,
+            psi: choice(&path(prefix, "aftc"), "psi", self.psi, &PSI)?,
+            psi_quadratic: self.psi_quadratic,
+            psi_linear: self.psi_linear,
+        })
+    }
+}
+
+impl From<&PidParams> for CrfPidParams {
+    fn from(p: &PidParams) -> Self {
+        Self {
+            kp: p.kp,
+            ki: p.ki,
+            kd: p.kd,
+            saturate: from_flag(p.saturate),
+            limit: p.limit,
+            anti_windup: from_flag(p.anti_windup),
+        }
+    }
+}
+
+impl CrfPidParams {
+    pub(crate) fn to_core(self, prefix: &str) -> Result<PidParams, ParamError> {
+        let prefix = path(prefix, "pid");
+        Ok(PidParams {
+            kp: self.kp,
+            ki: self.ki,
+            kd: self.kd,
+            saturate: flag(&prefix, "saturate", self.saturate)?,
+            limit: self.limit,
+            anti_windup: flag(&prefix, "anti_windup", self.anti_windup)?,
+        })
+    }
+}
+
+impl From<&AfftcParams> for CrfAfftcParams {
+    fn from(p: &AfftcParams) -> Self {
+        Self {
+            k_c: p.k_c,
+            lambda_b: p.lambda_b,
+            c_a: p.c_a,
+            b: p.b,
+            varpi: p.varpi,
+            gamma_f: p.gamma_f,
+            sigma_f: p.sigma_f,
+            barrier: p.barrier as i32,
+        }
+    }
+}
+
+impl CrfAfftcParams {
+    pub(crate) fn to_core(self, prefix: &str) -> Result<AfftcParams, ParamError> {
+        Ok(AfftcParams {
+            k_c: self.k_c,
+            lambda_b: self.lambda_b,
+            c_a: self.c_a,
+            b: self.b,
+            varpi: self.varpi,
+            gamma_f: self.gamma_f,
+            sigma_f: self.sigma_f,
+            barrier: choice(&path(prefix, "afftc"), "barrier", self.barrier, &BARRIER)?,
+        })
+    }
+}
