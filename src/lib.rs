@@ -5,10 +5,14 @@
 //! Layers (dependencies point down only):
 //! - [`robot`], [`control`], [`sim`]: the pure-Rust plant, controllers and closed-loop runner,
 //!   free of FFI.
+//! - [`fmi2`]: the FMI 2.0 co-simulation adapter (34 exports), written once; [`fmus`]: the two
+//!   models' variable tables, bound to the core.
 //! - [`capi`]: the native C API (`crf_*`) over the core.
 
 pub mod capi;
 pub mod control;
+pub mod fmi2;
+pub mod fmus;
 pub mod params;
 pub mod robot;
 pub mod sim;

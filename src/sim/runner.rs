@@ -26,8 +26,7 @@ pub fn run(scenario: &Scenario, mut sink: impl FnMut(&Row)) -> Result<Summary, P
     let mut plant = Plant::new(scenario.plant)?;
     let mut control = ControlUnit::new(&scenario.controller)?;
     let mut summary = SummaryBuilder::new(scenario);
-    let mut times = scenario.sample_times().peekable();
-    while let Some(t) = times.next() {
+    for (t, h) in scenario.steps() {
         let (q, q_dot) = (plant.q(), plant.q_dot());
         let u = control.sample(t, &q, &q_dot);
         let row = Row {
@@ -41,8 +40,7 @@ pub fn run(scenario: &Scenario, mut sink: impl FnMut(&Row)) -> Result<Summary, P
         if !summary.add(&row, plant.saturate(u) != u) {
             break; // non-finite: stop, the summary says where
         }
-        if let Some(&next) = times.peek() {
-            let h = next - t;
+        if let Some(h) = h {
             plant.step(t, h, u);
             control.advance(h).expect("sampled just above");
         }

@@ -108,14 +108,40 @@ impl Scenario {
         Ok(())
     }
 
-    /// Communication points 0 = t₀ < t₁ < … ending exactly at t_end (a last partial step if T
-    /// does not divide t_end).
+    /// Communication points 0 = t₀ < t₁ < … with the step that follows each: exactly T, a last
+    /// partial step if T does not divide t_end (a remainder below 10⁻⁶ T is rounding), none after
+    /// the last point. Time accumulates as
+    /// t + h, the way an FMU advances its clock, so the native run and an FMU run see the same
+    /// times.
+    pub fn steps(&self) -> impl Iterator<Item = (f64, Option<f64>)> + '_ {
+        let period = self.sample_period;
+        let full = ((self.t_end / period) * (1.0 + 1e-12)).floor() as u64;
+        let end = self.t_end;
+        let mut t = 0.0;
+        let mut k = 0u64;
+        let mut done = false;
+        std::iter::from_fn(move || {
+            if done {
+                return None;
+            }
+            let h = if k < full {
+                Some(period)
+            } else if end - t > 1e-6 * period {
+                Some(end - t)
+            } else {
+                None
+            };
+            let point = (t, h);
+            match h {
+                Some(h) => t += h,
+                None => done = true,
+            }
+            k += 1;
+            Some(point)
+        })
+    }
+
     pub fn sample_times(&self) -> impl Iterator<Item = f64> + '_ {
-        let t = self.sample_period;
-        let full = ((self.t_end / t) * (1.0 + 1e-12)).floor() as u64;
-        let partial = self.t_end - full as f64 * t > 1e-9 * t;
-        (0..=full)
-            .map(move |k| k as f64 * t)
-            .chain(partial.then_some(self.t_end))
+        self.steps().map(|(t, _)| t)
     }
 }

@@ -1,0 +1,162 @@
+//! `documentation/index.html` of each FMU: what it is, the paper, a plot from a native run of the
+//! paper scenario, and the variables with units (from the variable table).
+
+use std::fmt::Write;
+
+use crf::fmi2::model::ModelDescription;
+use crf::fmi2::variables::{Causality, VarType};
+use crf::sim::{self, Scenario};
+
+use super::plot::{Series, svg};
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// Time series of the paper scenario under AFTC, for the plots.
+struct Run {
+    t: Vec<f64>,
+    q: [Vec<f64>; 2],
+    q_d: [Vec<f64>; 2],
+    e1: [Vec<f64>; 2],
+    k_b: [Vec<f64>; 2],
+    k_c: [Vec<f64>; 2],
+}
+
+fn paper_run() -> Run {
+    let mut r = Run {
+        t: vec![],
+        q: [vec![], vec![]],
+        q_d: [vec![], vec![]],
+        e1: [vec![], vec![]],
+        k_b: [vec![], vec![]],
+        k_c: [vec![], vec![]],
+    };
+    sim::run(&Scenario::default(), |row| {
+        r.t.push(row.t);
+        for i in 0..2 {
+            r.q[i].push(row.q[i]);
+            r.q_d[i].push(row.control.q_d[i]);
+            r.e1[i].push(row.control.e1[i]);
+            r.k_b[i].push(row.control.k_b[i]);
+            r.k_c[i].push(row.control.k_c[i]);
+        }
+    })
+    .expect("the paper scenario is valid");
+    r
+}
+
+fn plots(desc: &ModelDescription, run: &Run) -> String {
+    let joints = ["θ", "φ"];
+    let mut out = String::new();
+    if desc.model_identifier == "ContinuumRobot" {
+        for (i, joint) in joints.iter().enumerate() {
+            out += &svg(
+                &format!("{joint} tracking under AFTC, paper scenario"),
+                "rad",
+                &run.t,
+                &[
+                    Series {
+                        name: "desired",
+                        color: "#888",
+                        y: &run.q_d[i],
+                        dashed: true,
+                    },
+                    Series {
+                        name: "robot",
+                        color: "#1f5fbf",
+                        y: &run.q[i],
+                        dashed: false,
+                    },
+                ],
+            );
+        }
+    } else {
+        for (i, joint) in joints.iter().enumerate() {
+            out += &svg(
+                &format!("AFTC tracking error e1 of {joint} inside its bounds (paper Fig. 2)"),
+                "rad",
+                &run.t,
+                &[
+                    Series {
+                        name: "k_b(t)",
+                        color: "#c03030",
+                        y: &run.k_b[i],
+                        dashed: true,
+                    },
+                    Series {
+                        name: "k_c(t)",
+                        color: "#c03030",
+                        y: &run.k_c[i],
+                        dashed: true,
+                    },
+                    Series {
+                        name: "e1",
+                        color: "#1f5fbf",
+                        y: &run.e1[i],
+                        dashed: false,
+                    },
+                ],
+            );
+        }
+    }
+    out
+}
+
+pub fn index_html(desc: &ModelDescription, intro: &str) -> String {
+    let run = paper_run();
+    let mut h = String::new();
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{id}</title>\
+         <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}}\
+         table{{border-collapse:collapse;font-size:90%}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:left}}\
+         svg{{display:block;margin:1em 0}}</style></head><body>\n<h1>{id}</h1>\n<p>{desc}</p>\n{intro}\n",
+        id = desc.model_identifier,
+        desc = escape(desc.description),
+    );
+    h.push_str(
+        "<p>Source: S. Xu, \"Disturbance Observer-Based Adaptive Fault Tolerant Control with \
+         Prescribed Performance of a Continuum Robot\", <i>Actuators</i> 2024, 13(7), 267, \
+         <a href=\"https://doi.org/10.3390/act13070267\">doi:10.3390/act13070267</a>. The paper \
+         does not print its robot model; this FMU uses the model derived in the project's \
+         model.md, so numbers differ from the paper's Table 2.</p>\n",
+    );
+    let _ = write!(
+        h,
+        "<h2>Paper scenario (60 s, 1 ms), computed when this FMU was built</h2>\n{}\n",
+        plots(desc, &run)
+    );
+    let _ = write!(h, "<p>GUID {}</p>\n<h2>Variables</h2>\n", desc.guid());
+    h.push_str(
+        "<table><tr><th>name</th><th>vr</th><th>causality</th><th>type</th><th>unit</th>\
+         <th>start</th><th>description</th></tr>\n",
+    );
+    for v in desc.variables {
+        let start = match (v.start, v.ty) {
+            (None, _) => String::new(),
+            (Some(x), VarType::Boolean) => (x != 0.0).to_string(),
+            (Some(x), VarType::Enumeration(e)) => e.item(x as i32).unwrap_or("?").to_string(),
+            (Some(x), _) => format!("{x}"),
+        };
+        let causality = match v.causality {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        };
+        let _ = writeln!(
+            h,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{causality}</td><td>{}</td><td>{}</td>\
+             <td>{start}</td><td>{}</td></tr>",
+            v.name,
+            v.vr,
+            v.ty.xml_name(),
+            v.unit.unwrap_or(""),
+            escape(v.description)
+        );
+    }
+    h.push_str("</table>\n</body></html>\n");
+    h
+}

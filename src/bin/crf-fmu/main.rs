@@ -1,0 +1,98 @@
+//! FMU packer and model-description generator:
+//!   crf-fmu package [--lib target/release/libcrf.so] [--out fmu]
+//!       zips fmu/ContinuumRobot.fmu and fmu/AftcController.fmu (modelDescription.xml,
+//!       binaries/linux64/<modelIdentifier>.so, documentation/index.html)
+//!   crf-fmu model-description <ContinuumRobot|AftcController>
+//!       prints the model description generated from the variable table
+
+mod doc;
+mod plot;
+
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use crf::fmi2::model::ModelDescription;
+use crf::fmi2::xml::model_description;
+use crf::fmus::MODELS;
+use zip::write::SimpleFileOptions;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("package") => package(&args[1..]),
+        Some("model-description") => match args.get(1).and_then(|id| find(id)) {
+            Some(m) => {
+                print!("{}", model_description(m));
+                Ok(())
+            }
+            None => Err("model-description needs ContinuumRobot or AftcController".into()),
+        },
+        _ => Err(
+            "usage: crf-fmu package [--lib PATH] [--out DIR] | crf-fmu model-description ID".into(),
+        ),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("crf-fmu: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn find(id: &str) -> Option<&'static ModelDescription> {
+    MODELS.iter().copied().find(|m| m.model_identifier == id)
+}
+
+fn package(args: &[String]) -> Result<(), String> {
+    let mut lib = PathBuf::from("target/release/libcrf.so");
+    let mut out = PathBuf::from("fmu");
+    let mut it = args.iter();
+    while let Some(flag) = it.next() {
+        let value = it.next().ok_or_else(|| format!("{flag} needs a value"))?;
+        match flag.as_str() {
+            "--lib" => lib = value.into(),
+            "--out" => out = value.into(),
+            other => return Err(format!("unknown option {other}")),
+        }
+    }
+    let binary = std::fs::read(&lib).map_err(|e| {
+        format!(
+            "{}: {e} (build it with `cargo build --release`)",
+            lib.display()
+        )
+    })?;
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/docs");
+    for m in MODELS {
+        let intro_path = docs.join(format!("{}.html", m.model_identifier));
+        let intro = std::fs::read_to_string(&intro_path)
+            .map_err(|e| format!("{}: {e}", intro_path.display()))?;
+        let path = out.join(format!("{}.fmu", m.model_identifier));
+        write_fmu(&path, m, &binary, &doc::index_html(m, &intro))
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        println!("wrote {} ({})", path.display(), m.guid());
+    }
+    Ok(())
+}
+
+fn write_fmu(
+    path: &Path,
+    m: &ModelDescription,
+    binary: &[u8],
+    html: &str,
+) -> zip::result::ZipResult<()> {
+    let mut z = zip::ZipWriter::new(File::create(path)?);
+    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    z.start_file("modelDescription.xml", opts)?;
+    z.write_all(model_description(m).as_bytes())?;
+    let exe = opts.unix_permissions(0o755);
+    z.start_file(format!("binaries/linux64/{}.so", m.model_identifier), exe)?;
+    z.write_all(binary)?;
+    z.start_file("documentation/index.html", opts)?;
+    z.write_all(html.as_bytes())?;
+    z.finish()?;
+    Ok(())
+}

@@ -1,0 +1,403 @@
+//! One FMU instance: the value store, the state machine, stepping and FMU states. Safe Rust;
+//! `exports` turns the C arguments into slices and statuses.
+
+use super::logger::Logger;
+use super::model::{ModelDescription, Slave};
+use super::state::State;
+use super::types::*;
+use super::variables::{Access, Causality, SetPhase, VarType, Variable};
+use crate::snapshot::{Reader, SnapshotError, Writer};
+
+/// How a call failed; the message is logged with the function's name in front.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Fail {
+    Error(String),
+    Discard(String),
+}
+
+pub type Outcome = Result<fmi2Status, Fail>;
+
+pub fn error<T>(message: impl Into<String>) -> Result<T, Fail> {
+    Err(Fail::Error(message.into()))
+}
+
+pub struct Instance {
+    /// Guards against a pointer that is not (or no longer) an instance of ours.
+    pub magic: u64,
+    pub desc: &'static ModelDescription,
+    pub logger: Logger,
+    pub state: State,
+    values: Vec<f64>,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    slave: Option<Box<dyn Slave>>,
+    /// Outputs must be recomputed before they are read (inputs, time or state changed).
+    outputs_stale: bool,
+}
+
+pub const MAGIC: u64 = 0x4352_4631_494E_5354; // "CRF1INST"
+
+/// Communication points are compared with a tolerance far above the rounding of one t + h (the
+/// FMU re-synchronises on every step, so rounding never accumulates), while a skipped or shifted
+/// step is caught.
+pub fn time_tolerance(t: f64, h: f64) -> f64 {
+    (1024.0 * f64::EPSILON * t.abs().max(h.abs())).min(0.5 * h.abs())
+}
+
+impl Instance {
+    pub fn new(desc: &'static ModelDescription, logger: Logger) -> Self {
+        Self {
+            magic: MAGIC,
+            desc,
+            logger,
+            state: State::Instantiated,
+            values: desc.start_values(),
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            slave: None,
+            outputs_stale: true,
+        }
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn phase(&self) -> SetPhase {
+        match self.state {
+            State::Instantiated | State::InitializationMode => SetPhase::BeforeInit,
+            _ => SetPhase::Running,
+        }
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Outcome {
+        if let Some(tol) = tolerance
+            && !(tol.is_finite() && tol > 0.0)
+        {
+            return error(format!("tolerance = {tol} must be finite and > 0"));
+        }
+        if !start.is_finite() {
+            return error(format!("startTime = {start} is not finite"));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return error(format!(
+                "stopTime = {stop} must be finite and >= startTime = {start}"
+            ));
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        Ok(fmi2OK)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.time = self.start_time;
+        self.state = State::InitializationMode;
+        self.outputs_stale = true;
+        Ok(fmi2OK)
+    }
+
+    fn build(&self) -> Result<Box<dyn Slave>, Fail> {
+        (self.desc.build)(&self.values, self.start_time).map_err(|e| {
+            Fail::Error(match e.vr.and_then(|vr| self.desc.variable(vr)) {
+                Some(v) => format!("vr {} ({}): {}", v.vr, v.name, e.message),
+                None => e.message,
+            })
+        })
+    }
+
+    /// Builds the model from the parameters; a bad parameter leaves the instance in
+    /// initialisation mode so the master can correct it.
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
+        self.slave = Some(self.build()?);
+        self.state = State::StepComplete;
+        self.outputs_stale = true;
+        Ok(fmi2OK)
+    }
+
+    pub fn terminate(&mut self) -> Outcome {
+        self.state = State::Terminated;
+        Ok(fmi2OK)
+    }
+
+    pub fn reset(&mut self) -> Outcome {
+        self.values = self.desc.start_values();
+        self.slave = None;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.outputs_stale = true;
+        self.state = State::Instantiated;
+        Ok(fmi2OK)
+    }
+
+    fn variable(&self, vr: fmi2ValueReference, access: Access) -> Result<&'static Variable, Fail> {
+        let Some(v) = self.desc.variable(vr) else {
+            return error(format!(
+                "vr {vr} is not a variable of {} (value references 0..{})",
+                self.desc.model_name,
+                self.desc.variables.len()
+            ));
+        };
+        if v.ty.access() != access {
+            return error(format!(
+                "vr {vr} ({}) is of type {}, not {}",
+                v.name,
+                v.ty.xml_name(),
+                access.name()
+            ));
+        }
+        Ok(v)
+    }
+
+    fn refresh_outputs(&mut self) -> Result<(), Fail> {
+        if !self.outputs_stale {
+            return Ok(());
+        }
+        match &mut self.slave {
+            Some(slave) => slave.update_outputs(self.time, &mut self.values),
+            // Initialisation mode: the initial outputs of the parameters set so far.
+            None => {
+                let mut provisional = self.build()?;
+                provisional.update_outputs(self.time, &mut self.values);
+            }
+        }
+        self.outputs_stale = false;
+        Ok(())
+    }
+
+    /// Reads values through one getter family; outputs are brought up to date first.
+    pub fn get(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        access: Access,
+        out: &mut dyn FnMut(usize, f64),
+    ) -> Outcome {
+        let mut any_output = false;
+        for vr in vrs {
+            any_output |= self.variable(*vr, access)?.causality == Causality::Output;
+        }
+        if any_output {
+            self.refresh_outputs()?;
+        }
+        for (i, vr) in vrs.iter().enumerate() {
+            out(i, self.values[*vr as usize]);
+        }
+        Ok(fmi2OK)
+    }
+
+    /// Writes values through one setter family. Every value is checked before any is applied,
+    /// so a rejected call changes nothing.
+    pub fn set(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        access: Access,
+        value: &dyn Fn(usize) -> f64,
+    ) -> Outcome {
+        let phase = self.phase();
+        for (i, vr) in vrs.iter().enumerate() {
+            let v = self.variable(*vr, access)?;
+            check_settable(v, phase, value(i))?;
+        }
+        for (i, vr) in vrs.iter().enumerate() {
+            self.values[*vr as usize] = value(i);
+        }
+        if !vrs.is_empty() {
+            self.outputs_stale = true;
+        }
+        Ok(fmi2OK)
+    }
+
+    pub fn do_step(&mut self, cp: f64, h: f64) -> Outcome {
+        if !(h.is_finite() && h > 0.0) {
+            return error(format!(
+                "communicationStepSize = {h} must be finite and > 0"
+            ));
+        }
+        let tol = time_tolerance(self.time, h);
+        if !cp.is_finite() || (cp - self.time).abs() > tol {
+            return error(format!(
+                "currentCommunicationPoint = {cp:.17} but the FMU is at t = {:.17} (tolerance {tol:.3e})",
+                self.time
+            ));
+        }
+        if let Some(stop) = self.stop_time
+            && cp + h > stop + time_tolerance(stop, h)
+        {
+            return error(format!(
+                "a step from {cp} over {h} ends after stopTime = {stop}"
+            ));
+        }
+        // The master's clock is authoritative: stepping from cp (not from our own t + h) keeps
+        // the FMU from drifting against a master that computes t_k = k·h instead of adding h.
+        let t = cp;
+        let slave = self.slave.as_mut().expect("StepComplete has a slave");
+        if let Err(e) = slave.do_step(t, h, &self.values) {
+            self.state = State::Error;
+            return error(format!("step from t = {t} over {h} failed: {e}"));
+        }
+        self.time = t + h;
+        self.outputs_stale = true;
+        Ok(fmi2OK)
+    }
+
+    /// The complete instance state as a sealed blob (see `crate::snapshot`).
+    pub fn save_state(&self) -> Vec<u8> {
+        let mut w = Writer::new(self.desc.state_kind);
+        w.u64(guid_hash(self.desc));
+        w.u64(self.state as u64);
+        w.f64(self.time);
+        w.f64(self.start_time);
+        w.bool(self.stop_time.is_some());
+        w.f64(self.stop_time.unwrap_or(0.0));
+        w.u64(self.values.len() as u64);
+        w.f64s(&self.values);
+        w.bool(self.slave.is_some());
+        if let Some(slave) = &self.slave {
+            slave.save(&mut w);
+        }
+        w.finish()
+    }
+
+    /// Checks a blob from `save_state` completely (frame, GUID, every value, the model's own
+    /// state) without touching the instance.
+    pub fn parse_state(&self, blob: &[u8]) -> Result<ParsedState, Fail> {
+        let bad = |e: SnapshotError| Fail::Error(format!("rejected FMU state: {e}"));
+        let mut r = Reader::open(blob, self.desc.state_kind).map_err(bad)?;
+        if r.u64().map_err(bad)? != guid_hash(self.desc) {
+            return error("rejected FMU state: saved by an FMU with a different GUID");
+        }
+        let state = State::from_u8(r.u64().map_err(bad)? as u8)
+            .filter(|s| !matches!(s, State::StepInProgress | State::Fatal))
+            .ok_or_else(|| bad(SnapshotError::Invalid("instance state")))?;
+        let time = r.f64().map_err(bad)?;
+        let start_time = r.f64().map_err(bad)?;
+        let has_stop = r.bool().map_err(bad)?;
+        let stop = r.f64().map_err(bad)?;
+        if r.u64().map_err(bad)? != self.values.len() as u64 {
+            return error("rejected FMU state: different number of variables");
+        }
+        let mut values = vec![0.0; self.values.len()];
+        r.f64s(&mut values).map_err(bad)?;
+        if let Some(i) = values.iter().position(|x| !x.is_finite()) {
+            return error(format!("rejected FMU state: value of vr {i} is not finite"));
+        }
+        if ![time, start_time, stop].iter().all(|x| x.is_finite()) {
+            return error("rejected FMU state: non-finite time");
+        }
+        let slave = if r.bool().map_err(bad)? {
+            let mut slave = (self.desc.build)(&values, start_time)
+                .map_err(|e| Fail::Error(format!("rejected FMU state: {}", e.message)))?;
+            slave.load(&mut r).map_err(bad)?;
+            Some(slave)
+        } else {
+            None
+        };
+        r.finish().map_err(bad)?;
+        let running = matches!(
+            state,
+            State::StepComplete | State::StepFailed | State::StepCanceled
+        );
+        if running && slave.is_none() {
+            return error("rejected FMU state: a running state without its model");
+        }
+        Ok(ParsedState {
+            state,
+            time,
+            start_time,
+            stop_time: has_stop.then_some(stop),
+            values,
+            slave,
+        })
+    }
+
+    /// Restores a blob from `save_state`, in this or another process; all or nothing.
+    pub fn restore_state(&mut self, blob: &[u8]) -> Outcome {
+        let p = self.parse_state(blob)?;
+        self.state = p.state;
+        self.time = p.time;
+        self.start_time = p.start_time;
+        self.stop_time = p.stop_time;
+        self.values = p.values;
+        self.slave = p.slave;
+        self.outputs_stale = true;
+        Ok(fmi2OK)
+    }
+}
+
+/// A checked FMU state, ready to be committed.
+pub struct ParsedState {
+    state: State,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    values: Vec<f64>,
+    slave: Option<Box<dyn Slave>>,
+}
+
+fn check_settable(v: &Variable, phase: SetPhase, x: f64) -> Result<(), Fail> {
+    if !v.settable(phase) {
+        return error(match v.causality {
+            Causality::Output => format!("vr {} ({}) is an output and cannot be set", v.vr, v.name),
+            _ => format!(
+                "vr {} ({}) is a fixed parameter and cannot be set after initialisation",
+                v.vr, v.name
+            ),
+        });
+    }
+    if !x.is_finite() {
+        return error(format!(
+            "vr {} ({}) = {x}: not a finite number",
+            v.vr, v.name
+        ));
+    }
+    if let VarType::Enumeration(e) = v.ty
+        && e.item(x as i32).is_none()
+    {
+        let items: Vec<String> = e
+            .items
+            .iter()
+            .map(|(n, i, _)| format!("{n} = {i}"))
+            .collect();
+        return error(format!(
+            "vr {} ({}) = {x}: not an item of {} ({})",
+            v.vr,
+            v.name,
+            e.name,
+            items.join(", ")
+        ));
+    }
+    if let Some(min) = v.min
+        && x < min
+    {
+        return error(format!(
+            "vr {} ({}) = {x} is below its min = {min}",
+            v.vr, v.name
+        ));
+    }
+    if let Some(max) = v.max
+        && x > max
+    {
+        return error(format!(
+            "vr {} ({}) = {x} is above its max = {max}",
+            v.vr, v.name
+        ));
+    }
+    Ok(())
+}
+
+/// 64 bits of the GUID, stored in FMU states so a state of another interface is rejected.
+fn guid_hash(desc: &ModelDescription) -> u64 {
+    desc.guid().bytes().fold(0xCBF2_9CE4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01B3)
+    })
+}

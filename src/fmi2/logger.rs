@@ -1,0 +1,126 @@
+//! The master's logger, always called as `logger(env, instanceName, status, category, "%s", msg)`
+//! so that no message text is ever taken as a format string.
+
+use std::ffi::CString;
+
+use super::model::LOG_CATEGORIES;
+use super::types::*;
+
+/// Index of a category in [`LOG_CATEGORIES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Category {
+    Error = 0,
+    Warning = 1,
+    Events = 2,
+    Calls = 3,
+}
+
+impl Category {
+    fn name(self) -> &'static str {
+        LOG_CATEGORIES[self as usize].0
+    }
+}
+
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    instance: CString,
+    /// Enabled categories, one bit per entry of [`LOG_CATEGORIES`].
+    enabled: u32,
+    categories: [CString; 4],
+}
+
+// SAFETY: the callback and environment pointer belong to the master, which by FMI rules calls
+// an instance from one thread at a time; the logger is only used inside such calls.
+unsafe impl Send for Logger {}
+
+const ALL: u32 = (1 << LOG_CATEGORIES.len()) - 1;
+
+impl Logger {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        instance: &str,
+        logging_on: bool,
+    ) -> Self {
+        Self {
+            callback,
+            env,
+            instance: c_string(instance),
+            enabled: if logging_on { ALL } else { 0 },
+            categories: [
+                c_string(Category::Error.name()),
+                c_string(Category::Warning.name()),
+                c_string(Category::Events.name()),
+                c_string(Category::Calls.name()),
+            ],
+        }
+    }
+
+    pub fn instance_name(&self) -> &str {
+        self.instance.to_str().unwrap_or("")
+    }
+
+    /// fmi2SetDebugLogging: `names` empty means every category.
+    pub fn set(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
+        let mut bits = 0;
+        for name in names {
+            match LOG_CATEGORIES.iter().position(|(n, _)| n == name) {
+                Some(i) => bits |= 1 << i,
+                None => {
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                    return Err(format!(
+                        "unknown log category \"{name}\" (declared: {})",
+                        known.join(", ")
+                    ));
+                }
+            }
+        }
+        if names.is_empty() {
+            bits = ALL;
+        }
+        if on {
+            self.enabled |= bits;
+        } else {
+            self.enabled &= !bits;
+        }
+        Ok(())
+    }
+
+    pub fn enabled(&self, category: Category) -> bool {
+        self.enabled & (1 << category as u32) != 0
+    }
+
+    /// Errors reach the master whatever the debug-logging setting; other categories only when
+    /// enabled.
+    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+        if category != Category::Error && !self.enabled(category) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let text = c_string(message);
+        // SAFETY: all strings are NUL-terminated and outlive the call; the format "%s" consumes
+        // exactly the one `const char*` passed.
+        unsafe {
+            callback(
+                self.env,
+                self.instance.as_ptr(),
+                status,
+                self.categories[category as usize].as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+
+    pub fn error(&self, message: &str) {
+        self.log(fmi2Error, Category::Error, message);
+    }
+}
+
+/// A C string from any text; interior NULs become '?' rather than truncating silently.
+pub fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "?")).expect("no interior NUL after replacement")
+}

@@ -1,0 +1,147 @@
+//! What a model gives the FMI layer: a static description (variable table, enumerations,
+//! default experiment) and a factory for the running slave. The layer itself knows nothing of
+//! robots or controllers.
+
+use super::variables::{EnumType, VarType, Variable};
+use crate::snapshot::{Reader, SnapshotError, Writer};
+
+/// A running model, built from the parameter values when initialisation ends.
+pub trait Slave: Send {
+    /// Writes the outputs for time `t` and the current inputs into `values` (indexed by vr).
+    fn update_outputs(&mut self, t: f64, values: &mut [f64]);
+    /// Advances from `t` over `h` with the inputs in `values`.
+    fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String>;
+    /// Dynamic state (not the parameters, which the FMU state stores with all values).
+    fn save(&self, w: &mut Writer);
+    fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError>;
+    fn clone_box(&self) -> Box<dyn Slave>;
+}
+
+/// Why a slave could not be built: the variable (by vr) and the reason.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuildError {
+    pub vr: Option<u32>,
+    pub message: String,
+}
+
+pub type Factory = fn(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError>;
+
+pub struct ModelDescription {
+    pub model_name: &'static str,
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub variables: &'static [Variable],
+    pub enumerations: &'static [&'static EnumType],
+    /// startTime, stopTime, stepSize.
+    pub default_experiment: (f64, f64, f64),
+    /// Distinguishes this model's saved states from another's.
+    pub state_kind: u16,
+    pub build: Factory,
+}
+
+/// Log categories every model declares (`LogCategories`).
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusError",
+        "Errors: bad arguments, illegal call sequences, failed steps",
+    ),
+    ("logStatusWarning", "Warnings"),
+    ("logEvents", "Fault onset and prescribed-bound violations"),
+    ("logCalls", "Every FMI call (debug trace)"),
+];
+
+impl ModelDescription {
+    pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
+        self.variables.get(vr as usize).filter(|v| v.vr == vr)
+    }
+
+    pub fn by_name(&self, name: &str) -> Option<&'static Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    pub fn start_values(&self) -> Vec<f64> {
+        self.variables
+            .iter()
+            .map(|v| v.start.unwrap_or(0.0))
+            .collect()
+    }
+
+    /// The GUID: a 128-bit hash of everything the interface declares, so it changes whenever
+    /// a variable, type, unit, range or description changes.
+    pub fn guid(&self) -> String {
+        let mut h = Hasher::new();
+        h.str(self.model_name);
+        h.str(self.model_identifier);
+        h.str(self.description);
+        for e in self.enumerations {
+            h.str(e.name);
+            for (name, value, desc) in e.items {
+                h.str(name);
+                h.u64(*value as u64);
+                h.str(desc);
+            }
+        }
+        for v in self.variables {
+            h.str(v.name);
+            h.u64(v.vr as u64);
+            h.str(v.ty.xml_name());
+            if let VarType::Enumeration(e) = v.ty {
+                h.str(e.name);
+            }
+            h.str(v.causality.xml_name());
+            h.str(v.variability.xml_name());
+            for x in [v.start, v.min, v.max] {
+                h.u64(x.map_or(u64::MAX, f64::to_bits));
+            }
+            h.str(v.unit.unwrap_or("-"));
+            h.str(v.description);
+            h.str(v.path);
+            for d in v.depends_on {
+                h.u64(*d as u64);
+            }
+            h.u64(u64::MAX - 1);
+        }
+        let (a, b) = h.finish();
+        format!(
+            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+            a >> 32,
+            (a >> 16) & 0xFFFF,
+            a & 0xFFFF,
+            b >> 48,
+            b & 0xFFFF_FFFF_FFFF
+        )
+    }
+}
+
+/// Two independent 64-bit FNV-1a streams (different offset bases) make a 128-bit digest.
+struct Hasher(u64, u64);
+
+impl Hasher {
+    const PRIME: u64 = 0x0000_0100_0000_01B3;
+
+    fn new() -> Self {
+        Self(0xCBF2_9CE4_8422_2325, 0x6C62_272E_07BB_0142)
+    }
+
+    fn byte(&mut self, b: u8) {
+        self.0 = (self.0 ^ b as u64).wrapping_mul(Self::PRIME);
+        self.1 = (self.1 ^ (b ^ 0x5A) as u64).wrapping_mul(Self::PRIME);
+    }
+
+    fn str(&mut self, s: &str) {
+        for b in s.bytes() {
+            self.byte(b);
+        }
+        self.byte(0xFF); // separator, so "ab","c" differs from "a","bc"
+    }
+
+    fn u64(&mut self, x: u64) {
+        for b in x.to_le_bytes() {
+            self.byte(b);
+        }
+    }
+
+    fn finish(self) -> (u64, u64) {
+        (self.0, self.1)
+    }
+}

@@ -1,0 +1,210 @@
+//! The FMI 2.0 co-simulation state machine (FMI 2.0 §4.2.4): which function may be called in
+//! which state. A call outside its states is an illegal call sequence.
+
+/// Instance states. This FMU steps synchronously, so `StepInProgress` is never entered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum State {
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepComplete = 3,
+    StepInProgress = 4,
+    StepFailed = 5,
+    StepCanceled = 6,
+    Terminated = 7,
+    Error = 8,
+    Fatal = 9,
+}
+
+impl State {
+    const fn bit(self) -> u16 {
+        1 << (self as u8)
+    }
+
+    pub fn from_u8(x: u8) -> Option<Self> {
+        use State::*;
+        [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepInProgress,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+            Fatal,
+        ]
+        .into_iter()
+        .find(|s| *s as u8 == x)
+    }
+}
+
+const fn mask(states: &[State]) -> u16 {
+    let mut m = 0;
+    let mut i = 0;
+    while i < states.len() {
+        m |= states[i].bit();
+        i += 1;
+    }
+    m
+}
+
+use State::*;
+
+const ANY_BUT_FATAL: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+/// FreeInstance, Reset and the FMU-state functions.
+const LIFECYCLE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+const GETTERS: u16 = mask(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+const SETTERS: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
+const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
+
+/// Every instance function of the FMI 2.0 co-simulation API, with its allowed states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Function {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+impl Function {
+    pub fn name(self) -> &'static str {
+        use Function::*;
+        match self {
+            SetDebugLogging => "fmi2SetDebugLogging",
+            FreeInstance => "fmi2FreeInstance",
+            SetupExperiment => "fmi2SetupExperiment",
+            EnterInitializationMode => "fmi2EnterInitializationMode",
+            ExitInitializationMode => "fmi2ExitInitializationMode",
+            Terminate => "fmi2Terminate",
+            Reset => "fmi2Reset",
+            GetReal => "fmi2GetReal",
+            GetInteger => "fmi2GetInteger",
+            GetBoolean => "fmi2GetBoolean",
+            GetString => "fmi2GetString",
+            SetReal => "fmi2SetReal",
+            SetInteger => "fmi2SetInteger",
+            SetBoolean => "fmi2SetBoolean",
+            SetString => "fmi2SetString",
+            GetFMUstate => "fmi2GetFMUstate",
+            SetFMUstate => "fmi2SetFMUstate",
+            FreeFMUstate => "fmi2FreeFMUstate",
+            SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
+            SerializeFMUstate => "fmi2SerializeFMUstate",
+            DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
+            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            DoStep => "fmi2DoStep",
+            CancelStep => "fmi2CancelStep",
+            GetStatus => "fmi2GetStatus",
+            GetRealStatus => "fmi2GetRealStatus",
+            GetIntegerStatus => "fmi2GetIntegerStatus",
+            GetBooleanStatus => "fmi2GetBooleanStatus",
+            GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+
+    fn allowed_mask(self) -> u16 {
+        use Function::*;
+        match self {
+            SetDebugLogging => ANY_BUT_FATAL,
+            FreeInstance
+            | Reset
+            | GetFMUstate
+            | SetFMUstate
+            | FreeFMUstate
+            | SerializedFMUstateSize
+            | SerializeFMUstate
+            | DeSerializeFMUstate => LIFECYCLE,
+            SetupExperiment | EnterInitializationMode => mask(&[Instantiated]),
+            ExitInitializationMode => mask(&[InitializationMode]),
+            Terminate => mask(&[StepComplete, StepFailed]),
+            GetReal | GetInteger | GetBoolean | GetString | GetDirectionalDerivative => GETTERS,
+            SetReal | SetInteger | SetBoolean | SetString | SetRealInputDerivatives => SETTERS,
+            GetRealOutputDerivatives => {
+                mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error])
+            }
+            DoStep => mask(&[StepComplete]),
+            CancelStep => mask(&[StepInProgress]),
+            GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => {
+                STATUS
+            }
+        }
+    }
+
+    pub fn allowed_in(self, state: State) -> bool {
+        self.allowed_mask() & state.bit() != 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_few_rows_of_the_standard_table() {
+        assert!(Function::DoStep.allowed_in(StepComplete));
+        assert!(!Function::DoStep.allowed_in(InitializationMode));
+        assert!(!Function::GetReal.allowed_in(Instantiated));
+        assert!(Function::SetReal.allowed_in(Instantiated));
+        assert!(!Function::SetReal.allowed_in(Terminated));
+        assert!(!Function::CancelStep.allowed_in(StepComplete));
+        assert!(Function::Reset.allowed_in(Error));
+        assert!(!Function::Reset.allowed_in(Fatal));
+        assert!(!Function::SetDebugLogging.allowed_in(Fatal));
+        assert!(Function::Terminate.allowed_in(StepFailed));
+        assert!(!Function::Terminate.allowed_in(Instantiated));
+    }
+}

@@ -1,0 +1,278 @@
+//! The variable table: each model declares its variables once, and `fmi2Get*/fmi2Set*`, the
+//! start values, `modelDescription.xml` and the GUID are all derived from it.
+
+/// Variable type. Values of every type are stored as `f64` (exact for fmi2Integer and booleans).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    Enumeration(&'static EnumType),
+}
+
+impl VarType {
+    pub fn xml_name(&self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::Enumeration(_) => "Enumeration",
+        }
+    }
+
+    /// The C getter/setter family that serves this type.
+    pub fn access(&self) -> Access {
+        match self {
+            VarType::Real => Access::Real,
+            VarType::Integer | VarType::Enumeration(_) => Access::Integer,
+            VarType::Boolean => Access::Boolean,
+        }
+    }
+}
+
+/// Which `fmi2Get*/fmi2Set*` family a call came through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Access {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl Access {
+    pub fn name(self) -> &'static str {
+        match self {
+            Access::Real => "Real",
+            Access::Integer => "Integer",
+            Access::Boolean => "Boolean",
+            Access::String => "String",
+        }
+    }
+}
+
+/// An FMI enumeration type (`TypeDefinitions/SimpleType/Enumeration`).
+#[derive(Debug, PartialEq)]
+pub struct EnumType {
+    pub name: &'static str,
+    pub description: &'static str,
+    /// (item name, value, description); the lower-cased item name is the core's serde name.
+    pub items: &'static [(&'static str, i32, &'static str)],
+}
+
+impl EnumType {
+    pub fn item(&self, value: i32) -> Option<&'static str> {
+        self.items.iter().find(|i| i.1 == value).map(|i| i.0)
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+impl Causality {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Discrete,
+    Continuous,
+}
+
+impl Variability {
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// One scalar variable. The value reference is the variable's index in its table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// Start value (booleans 0/1, enumerations their item value); outputs have none (calculated).
+    pub start: Option<f64>,
+    pub unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: &'static str,
+    /// Outputs: value references of the inputs this output depends on at the same
+    /// communication point (`ModelStructure/Outputs` dependencies).
+    pub depends_on: &'static [u32],
+    /// Parameters: where the value goes in the core's parameter struct, as a path such as
+    /// `faults.rho_mean[0]` (the same spelling as scenario files and `ParamError`).
+    pub path: &'static str,
+}
+
+impl Variable {
+    /// `initial` attribute per FMI 2.0 Table 2 for the combinations we use.
+    pub fn initial(&self) -> Option<&'static str> {
+        match self.causality {
+            Causality::Parameter => Some("exact"),
+            Causality::Input => None,
+            Causality::Output => Some("calculated"),
+        }
+    }
+
+    /// Whether fmi2Set* may change it in the given phase.
+    pub fn settable(&self, phase: SetPhase) -> bool {
+        match (self.causality, phase) {
+            (Causality::Output, _) => false,
+            (Causality::Input, _) => true,
+            (Causality::Parameter, SetPhase::BeforeInit) => true,
+            (Causality::Parameter, SetPhase::Running) => false,
+        }
+    }
+}
+
+/// Instantiated and initialisation mode, or after initialisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SetPhase {
+    BeforeInit,
+    Running,
+}
+
+// Constructors that keep the tables short and uniform. Value references are assigned by
+// [`numbered`]: a variable's vr is its position in the table.
+
+/// Gives each variable its position as value reference.
+pub const fn numbered<const N: usize>(mut vars: [Variable; N]) -> [Variable; N] {
+    let mut i = 0;
+    while i < N {
+        vars[i].vr = i as u32;
+        i += 1;
+    }
+    vars
+}
+
+/// A Real fixed parameter bound to `path` in the core's parameter struct.
+pub const fn param(
+    name: &'static str,
+    path: &'static str,
+    start: f64,
+    unit: &'static str,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        name,
+        vr: 0,
+        ty: VarType::Real,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        start: Some(start),
+        unit: if unit.is_empty() { None } else { Some(unit) },
+        min: None,
+        max: None,
+        description,
+        depends_on: &[],
+        path,
+    }
+}
+
+pub const fn flag(
+    name: &'static str,
+    path: &'static str,
+    start: bool,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        ty: VarType::Boolean,
+        start: Some(if start { 1.0 } else { 0.0 }),
+        ..param(name, path, 0.0, "", description)
+    }
+}
+
+pub const fn integer(
+    name: &'static str,
+    path: &'static str,
+    start: i32,
+    min: i32,
+    max: i32,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        ty: VarType::Integer,
+        min: Some(min as f64),
+        max: Some(max as f64),
+        ..param(name, path, start as f64, "", description)
+    }
+}
+
+pub const fn choice(
+    name: &'static str,
+    path: &'static str,
+    ty: &'static EnumType,
+    start: i32,
+    description: &'static str,
+) -> Variable {
+    Variable {
+        ty: VarType::Enumeration(ty),
+        ..param(name, path, start as f64, "", description)
+    }
+}
+
+pub const fn input(name: &'static str, unit: &'static str, description: &'static str) -> Variable {
+    Variable {
+        causality: Causality::Input,
+        variability: Variability::Continuous,
+        ..param(name, "", 0.0, unit, description)
+    }
+}
+
+pub const fn output(
+    name: &'static str,
+    unit: &'static str,
+    depends_on: &'static [u32],
+    description: &'static str,
+) -> Variable {
+    Variable {
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        start: None,
+        depends_on,
+        ..param(name, "", 0.0, unit, description)
+    }
+}
+
+impl Variable {
+    pub const fn min(self, min: f64) -> Self {
+        Self {
+            min: Some(min),
+            ..self
+        }
+    }
+
+    pub const fn max(self, max: f64) -> Self {
+        Self {
+            max: Some(max),
+            ..self
+        }
+    }
+
+    /// A Boolean or Integer output (variability discrete, no unit).
+    pub const fn discrete(self, ty: VarType) -> Self {
+        Self {
+            ty,
+            variability: Variability::Discrete,
+            unit: None,
+            ..self
+        }
+    }
+}

@@ -1,0 +1,542 @@
+//! `ContinuumRobot.fmu`: the true plant (model.md, spec §1, §10) as a co-simulation slave.
+//! Input: the commanded force u_F. Outputs: the joint state and diagnostics, all evaluated at
+//! the communication point with the force held over the step that ended there, so that no
+//! output depends on the input set for the next step (`dependencies=""`).
+
+use nalgebra::Vector2;
+
+use super::bind;
+use crate::fmi2::model::{BuildError, ModelDescription, Slave};
+use crate::fmi2::variables::{Variable, flag, input, integer, numbered, output, param};
+use crate::robot::{Plant, PlantParams};
+use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
+
+pub const U_F1: u32 = 0;
+pub const U_F2: u32 = 1;
+pub const THETA: u32 = 2;
+pub const PHI: u32 = 3;
+pub const THETA_DOT: u32 = 4;
+pub const PHI_DOT: u32 = 5;
+pub const U1: u32 = 6;
+pub const U2: u32 = 7;
+pub const D1: u32 = 8;
+pub const D2: u32 = 9;
+pub const XI1: u32 = 10;
+pub const XI2: u32 = 11;
+pub const F_B1: u32 = 12;
+pub const F_B2: u32 = 13;
+
+const NONE: &[u32] = &[];
+
+pub static VARIABLES: &[Variable] = &numbered([
+    input(
+        "u_F1",
+        "N",
+        "Commanded driving force of the theta actuator (force-equivalent, model.md §3)",
+    ),
+    input(
+        "u_F2",
+        "N",
+        "Commanded driving force of the phi actuator (force-equivalent, model.md §3)",
+    ),
+    output("theta", "rad", NONE, "Bending angle theta"),
+    output("phi", "rad", NONE, "Bending-plane angle phi"),
+    output("theta_dot", "rad/s", NONE, "Bending angle rate"),
+    output("phi_dot", "rad/s", NONE, "Bending-plane angle rate"),
+    output(
+        "u1",
+        "N",
+        NONE,
+        "Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6), held over the last step",
+    ),
+    output(
+        "u2",
+        "N",
+        NONE,
+        "Force applied by actuator 2 after saturation and fault (6), held over the last step",
+    ),
+    output("d1", "N", NONE, "External disturbance on theta"),
+    output("d2", "N", NONE, "External disturbance on phi"),
+    output(
+        "xi1",
+        "N",
+        NONE,
+        "True lumped unknown term Delta xi of (7) on theta, for the force of the last step",
+    ),
+    output(
+        "xi2",
+        "N",
+        NONE,
+        "True lumped unknown term Delta xi of (7) on phi, for the force of the last step",
+    ),
+    output("F_b1", "N", NONE, "Friction on theta"),
+    output("F_b2", "N", NONE, "Friction on phi"),
+    // Robot geometry and materials (model.md §5).
+    param(
+        "length",
+        "robot.length",
+        0.210,
+        "m",
+        "Backbone length L (paper)",
+    )
+    .min(1e-6),
+    param(
+        "pitch_radius",
+        "robot.pitch_radius",
+        0.005,
+        "m",
+        "Pitch radius r of the secondary backbones (paper)",
+    )
+    .min(0.0),
+    param(
+        "r_norm",
+        "robot.r_norm",
+        0.005,
+        "m",
+        "Lever arm of the force-equivalent units (model.md §3); 1 gives N.m",
+    )
+    .min(1e-9),
+    integer(
+        "disks",
+        "robot.disks",
+        10,
+        1,
+        32,
+        "Moving disks (spacers plus end disk), equally spaced",
+    ),
+    param(
+        "disk_diameter",
+        "robot.disk_diameter",
+        0.016,
+        "m",
+        "Disk diameter",
+    )
+    .min(0.0),
+    param(
+        "spacer_thickness",
+        "robot.spacer_thickness",
+        0.003,
+        "m",
+        "Spacer disk thickness",
+    )
+    .min(0.0),
+    param(
+        "end_disk_thickness",
+        "robot.end_disk_thickness",
+        0.005,
+        "m",
+        "End disk thickness",
+    )
+    .min(0.0),
+    param(
+        "disk_density",
+        "robot.disk_density",
+        2700.0,
+        "kg/m3",
+        "Disk density (Al 6061)",
+    )
+    .min(0.0),
+    param(
+        "tip_mass",
+        "robot.tip_mass",
+        0.020,
+        "kg",
+        "Tool point mass at the end disk",
+    )
+    .min(0.0),
+    param(
+        "youngs_modulus",
+        "robot.youngs_modulus",
+        60e9,
+        "Pa",
+        "Young's modulus of the NiTi backbones",
+    )
+    .min(0.0),
+    param(
+        "primary_diameter",
+        "robot.primary_diameter",
+        1.0e-3,
+        "m",
+        "Primary backbone diameter",
+    )
+    .min(0.0),
+    param(
+        "secondary_diameter",
+        "robot.secondary_diameter",
+        0.8e-3,
+        "m",
+        "Secondary backbone diameter",
+    )
+    .min(0.0),
+    param(
+        "backbone_density",
+        "robot.backbone_density",
+        6450.0,
+        "kg/m3",
+        "Backbone density (NiTi)",
+    )
+    .min(0.0),
+    param(
+        "gravity_x",
+        "robot.gravity[0]",
+        0.0,
+        "m/s2",
+        "Gravity, base-frame x component",
+    ),
+    param(
+        "gravity_y",
+        "robot.gravity[1]",
+        0.0,
+        "m/s2",
+        "Gravity, base-frame y component",
+    ),
+    param(
+        "gravity_z",
+        "robot.gravity[2]",
+        -9.81,
+        "m/s2",
+        "Gravity, base-frame z component (robot upright)",
+    ),
+    param(
+        "epsilon_gen",
+        "robot.epsilon_gen",
+        1e-4,
+        "kg.m2",
+        "Regularising inertia added to M (model.md §4)",
+    )
+    .min(1e-12),
+    // Uncertainty of the true plant against the nominal model.
+    param(
+        "mass_factor",
+        "mass_factor",
+        1.2,
+        "",
+        "True masses and inertias = nominal x mass_factor (model.md §5)",
+    )
+    .min(1e-6),
+    // Friction F_b (spec §10).
+    flag(
+        "friction_enabled",
+        "friction.enabled",
+        true,
+        "Apply the friction F_b",
+    ),
+    param(
+        "friction_viscous1",
+        "friction.viscous[0]",
+        0.2,
+        "N.s/rad",
+        "Viscous friction on theta",
+    ),
+    param(
+        "friction_viscous2",
+        "friction.viscous[1]",
+        1.3,
+        "N.s/rad",
+        "Viscous friction on phi",
+    ),
+    param(
+        "friction_theta_sin_amplitude",
+        "friction.theta_sin_amplitude",
+        -0.7,
+        "N",
+        "a1 of a1 sin(w1 theta) on theta",
+    ),
+    param(
+        "friction_theta_sin_frequency",
+        "friction.theta_sin_frequency",
+        5.0,
+        "1/rad",
+        "w1 of a1 sin(w1 theta)",
+    ),
+    param(
+        "friction_phi_cos_amplitude",
+        "friction.phi_cos_amplitude",
+        1.6,
+        "N",
+        "a2 of a2 cos(w2 theta_dot) on phi",
+    ),
+    param(
+        "friction_phi_cos_frequency",
+        "friction.phi_cos_frequency",
+        3.0,
+        "s/rad",
+        "w2 of a2 cos(w2 theta_dot)",
+    ),
+    // Disturbance d: two harmonics a sin(w t) + b cos(w t) per joint (spec §10, reading (a)).
+    flag(
+        "disturbance_enabled",
+        "disturbance.enabled",
+        true,
+        "Apply the disturbance d",
+    ),
+    param(
+        "d1_omega1",
+        "disturbance.theta[0].omega",
+        1.0,
+        "rad/s",
+        "d1, first harmonic: angular frequency",
+    ),
+    param(
+        "d1_sin1",
+        "disturbance.theta[0].sin",
+        2.0,
+        "N",
+        "d1, first harmonic: sine amplitude",
+    ),
+    param(
+        "d1_cos1",
+        "disturbance.theta[0].cos",
+        -1.0,
+        "N",
+        "d1, first harmonic: cosine amplitude",
+    ),
+    param(
+        "d1_omega2",
+        "disturbance.theta[1].omega",
+        0.0,
+        "rad/s",
+        "d1, second harmonic: angular frequency",
+    ),
+    param(
+        "d1_sin2",
+        "disturbance.theta[1].sin",
+        0.0,
+        "N",
+        "d1, second harmonic: sine amplitude",
+    ),
+    param(
+        "d1_cos2",
+        "disturbance.theta[1].cos",
+        0.0,
+        "N",
+        "d1, second harmonic: cosine amplitude",
+    ),
+    param(
+        "d2_omega1",
+        "disturbance.phi[0].omega",
+        1.0,
+        "rad/s",
+        "d2, first harmonic: angular frequency",
+    ),
+    param(
+        "d2_sin1",
+        "disturbance.phi[0].sin",
+        5.0,
+        "N",
+        "d2, first harmonic: sine amplitude",
+    ),
+    param(
+        "d2_cos1",
+        "disturbance.phi[0].cos",
+        0.0,
+        "N",
+        "d2, first harmonic: cosine amplitude",
+    ),
+    param(
+        "d2_omega2",
+        "disturbance.phi[1].omega",
+        2.0,
+        "rad/s",
+        "d2, second harmonic: angular frequency",
+    ),
+    param(
+        "d2_sin2",
+        "disturbance.phi[1].sin",
+        1.0,
+        "N",
+        "d2, second harmonic: sine amplitude",
+    ),
+    param(
+        "d2_cos2",
+        "disturbance.phi[1].cos",
+        0.0,
+        "N",
+        "d2, second harmonic: cosine amplitude",
+    ),
+    // Actuator faults (5)-(6), healthy before the onset (spec §10).
+    flag(
+        "fault_enabled",
+        "faults.enabled",
+        true,
+        "Apply the actuator faults",
+    ),
+    param(
+        "fault_onset",
+        "faults.onset",
+        10.0,
+        "s",
+        "Fault onset time; the integrator lands on it",
+    ),
+    param(
+        "rho_mean1",
+        "faults.rho_mean[0]",
+        0.7,
+        "",
+        "rho1 = rho_mean1 + rho_sin1 sin(w t) + rho_cos1 cos(w t) after the onset",
+    ),
+    param(
+        "rho_mean2",
+        "faults.rho_mean[1]",
+        0.5,
+        "",
+        "rho2 = rho_mean2 + rho_sin2 sin(w t) + rho_cos2 cos(w t) after the onset",
+    ),
+    param(
+        "rho_sin1",
+        "faults.rho_sin_amplitude[0]",
+        0.1,
+        "",
+        "Sine amplitude of rho1",
+    ),
+    param(
+        "rho_sin2",
+        "faults.rho_sin_amplitude[1]",
+        0.0,
+        "",
+        "Sine amplitude of rho2",
+    ),
+    param(
+        "rho_cos1",
+        "faults.rho_cos_amplitude[0]",
+        0.0,
+        "",
+        "Cosine amplitude of rho1",
+    ),
+    param(
+        "rho_cos2",
+        "faults.rho_cos_amplitude[1]",
+        0.2,
+        "",
+        "Cosine amplitude of rho2",
+    ),
+    param(
+        "rho_omega",
+        "faults.rho_omega",
+        1.0,
+        "rad/s",
+        "Angular frequency w of the gain faults",
+    ),
+    param(
+        "bias1",
+        "faults.bias[0]",
+        0.6,
+        "N",
+        "Bias force varsigma1 after the onset",
+    ),
+    param(
+        "bias2",
+        "faults.bias[1]",
+        0.8,
+        "N",
+        "Bias force varsigma2 after the onset",
+    ),
+    // Actuator range (an assumption of ours; the paper prints none).
+    flag(
+        "actuator_limit_enabled",
+        "actuator_limit_enabled",
+        true,
+        "Saturate the commanded force at the actuator limit",
+    ),
+    param(
+        "actuator_limit1",
+        "actuator_limit[0]",
+        50.0,
+        "N",
+        "Force range of actuator 1, |u_F1| <= limit",
+    )
+    .min(1e-9),
+    param(
+        "actuator_limit2",
+        "actuator_limit[1]",
+        50.0,
+        "N",
+        "Force range of actuator 2, |u_F2| <= limit",
+    )
+    .min(1e-9),
+    // Initial state and integration.
+    param("theta0", "q0[0]", 0.0, "rad", "Initial theta"),
+    param("phi0", "q0[1]", 0.0, "rad", "Initial phi"),
+    param(
+        "theta_dot0",
+        "q_dot0[0]",
+        0.0,
+        "rad/s",
+        "Initial theta rate",
+    ),
+    param("phi_dot0", "q_dot0[1]", 0.0, "rad/s", "Initial phi rate"),
+    param(
+        "internal_step",
+        "internal_step",
+        1e-4,
+        "s",
+        "Largest RK4 step inside a communication step",
+    )
+    .min(1e-9),
+]);
+
+pub static DESCRIPTION: ModelDescription = ModelDescription {
+    model_name: "ContinuumRobot",
+    model_identifier: "ContinuumRobot",
+    description: "2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with \
+                  mass uncertainty, friction, disturbance and actuator faults, after Xu, \
+                  Actuators 2024, 13(7), 267",
+    variables: VARIABLES,
+    enumerations: &[],
+    default_experiment: (0.0, 60.0, 0.001),
+    state_kind: 1,
+    build,
+};
+
+#[derive(Clone)]
+struct Robot {
+    plant: Plant,
+}
+
+fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
+    let params: PlantParams = bind::params(VARIABLES, values)?;
+    let mut plant = Plant::new(params).map_err(|e| bind::param_error(VARIABLES, "plant", e))?;
+    plant.set_state(start_time, plant.q(), plant.q_dot(), Vector2::zeros());
+    Ok(Box::new(Robot { plant }))
+}
+
+impl Slave for Robot {
+    fn update_outputs(&mut self, _t: f64, values: &mut [f64]) {
+        let p = &self.plant;
+        let o = p.outputs();
+        let set = |values: &mut [f64], vr: u32, x: f64| values[vr as usize] = x;
+        set(values, THETA, p.q()[0]);
+        set(values, PHI, p.q()[1]);
+        set(values, THETA_DOT, p.q_dot()[0]);
+        set(values, PHI_DOT, p.q_dot()[1]);
+        for (vr, v) in [(U1, o.u), (D1, o.d), (XI1, o.xi), (F_B1, o.friction)] {
+            set(values, vr, v[0]);
+            set(values, vr + 1, v[1]);
+        }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String> {
+        let u_f = Vector2::new(values[U_F1 as usize], values[U_F2 as usize]);
+        self.plant.step(t, h, u_f);
+        let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
+        if q.iter().chain(q_dot.iter()).all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(format!(
+                "the robot state became non-finite (q = {q:?}, q_dot = {q_dot:?})"
+            ))
+        }
+    }
+
+    fn save(&self, w: &mut Writer) {
+        self.plant.save(w);
+    }
+
+    fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
+        self.plant.load(r)
+    }
+
+    fn clone_box(&self) -> Box<dyn Slave> {
+        Box::new(self.clone())
+    }
+}

@@ -1,0 +1,221 @@
+//! The variable tables against the core and the checked-in model descriptions.
+//! `CRF_REGENERATE=1 cargo test --test model_description` rewrites modelDescription/*.xml.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use crf::control::ControllerParams;
+use crf::fmi2::model::ModelDescription;
+use crf::fmi2::units;
+use crf::fmi2::variables::{Causality, VarType};
+use crf::fmi2::xml::model_description;
+use crf::fmus::{MODELS, bind, controller, robot};
+use crf::robot::PlantParams;
+
+#[test]
+fn checked_in_model_descriptions_match_the_tables() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
+    for m in MODELS {
+        let path = dir.join(format!("{}.xml", m.model_identifier));
+        let generated = model_description(m);
+        if std::env::var_os("CRF_REGENERATE").is_some() {
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(&path, &generated).unwrap();
+        }
+        let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            checked_in == generated,
+            "{} is out of date with the variable table; regenerate with `make generate`",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn value_references_are_positions_and_names_are_unique() {
+    for m in MODELS {
+        let mut names = BTreeSet::new();
+        for (i, v) in m.variables.iter().enumerate() {
+            assert_eq!(v.vr as usize, i, "{}", v.name);
+            assert!(names.insert(v.name), "duplicate name {}", v.name);
+            assert!(!v.description.is_empty(), "{} has no description", v.name);
+            if let Some(u) = v.unit {
+                assert!(
+                    units::lookup(u).is_some(),
+                    "unit {u} of {} undefined",
+                    v.name
+                );
+            }
+            for d in v.depends_on {
+                assert_eq!(
+                    m.variables[*d as usize].causality,
+                    Causality::Input,
+                    "{}",
+                    v.name
+                );
+            }
+            assert_eq!(
+                v.causality == Causality::Parameter,
+                !v.path.is_empty(),
+                "{}",
+                v.name
+            );
+        }
+    }
+    let check = |m: &ModelDescription, pairs: &[(u32, &str)]| {
+        for (vr, name) in pairs {
+            assert_eq!(m.variables[*vr as usize].name, *name);
+        }
+    };
+    use controller as c;
+    use robot as r;
+    check(
+        &r::DESCRIPTION,
+        &[
+            (r::U_F1, "u_F1"),
+            (r::U_F2, "u_F2"),
+            (r::THETA, "theta"),
+            (r::PHI, "phi"),
+            (r::THETA_DOT, "theta_dot"),
+            (r::PHI_DOT, "phi_dot"),
+            (r::U1, "u1"),
+            (r::U2, "u2"),
+            (r::D1, "d1"),
+            (r::D2, "d2"),
+            (r::XI1, "xi1"),
+            (r::XI2, "xi2"),
+            (r::F_B1, "F_b1"),
+            (r::F_B2, "F_b2"),
+        ],
+    );
+    check(
+        &c::DESCRIPTION,
+        &[
+            (c::THETA, "theta"),
+            (c::PHI, "phi"),
+            (c::THETA_DOT, "theta_dot"),
+            (c::PHI_DOT, "phi_dot"),
+            (c::U_F1, "u_F1"),
+            (c::U_F2, "u_F2"),
+            (c::THETA_D, "theta_d"),
+            (c::PHI_D, "phi_d"),
+            (c::E1_1, "e1_1"),
+            (c::E1_1 + 1, "e1_2"),
+            (c::K_B1, "k_b1"),
+            (c::K_B1 + 1, "k_b2"),
+            (c::K_C1, "k_c1"),
+            (c::K_C1 + 1, "k_c2"),
+            (c::MU1, "mu1"),
+            (c::MU1 + 1, "mu2"),
+            (c::DELTA_HAT1, "delta_hat1"),
+            (c::DELTA_HAT1 + 1, "delta_hat2"),
+            (c::FAT1, "fat1"),
+            (c::FAT1 + 1, "fat2"),
+            (c::BOUND_OK, "bound_ok"),
+            (c::ETA1_1, "eta1_1"),
+            (c::ETA1_1 + 1, "eta1_2"),
+            (c::E2_1, "e2_1"),
+            (c::E2_1 + 1, "e2_2"),
+            (c::S1, "s1"),
+            (c::S1 + 1, "s2"),
+            (c::FUZZY1, "fuzzy1"),
+            (c::FUZZY1 + 1, "fuzzy2"),
+            (c::SAMPLES_OUTSIDE, "samples_outside"),
+            (c::BARRIER_CLAMPS, "barrier_clamps"),
+        ],
+    );
+}
+
+/// Every leaf of a serialised parameter struct, as `a.b[0].c` paths.
+fn leaves(prefix: &str, v: &toml::Value, out: &mut BTreeSet<String>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, x) in t {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                leaves(&p, x, out);
+            }
+        }
+        toml::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                leaves(&format!("{prefix}[{i}]"), x, out);
+            }
+        }
+        _ => {
+            out.insert(prefix.to_string());
+        }
+    }
+}
+
+fn covers_every_core_parameter_with_its_default_as_start(
+    m: &ModelDescription,
+    defaults: toml::Value,
+) {
+    let mut all = BTreeSet::new();
+    leaves("", &defaults, &mut all);
+    let mut root = defaults.clone();
+    let mut bound = BTreeSet::new();
+    for v in m
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+    {
+        assert!(bound.insert(v.path.to_string()), "{} bound twice", v.path);
+        let value = bind::slot(&mut root, v.path).unwrap_or_else(|| panic!("no {}", v.path));
+        let expected = bind::number_of(v, value).unwrap_or_else(|| panic!("type of {}", v.name));
+        assert_eq!(
+            v.start,
+            Some(expected),
+            "start of {} vs the core default",
+            v.name
+        );
+        if let VarType::Enumeration(e) = v.ty {
+            assert!(e.item(expected as i32).is_some());
+        }
+    }
+    let missing: Vec<_> = all.difference(&bound).collect();
+    assert!(
+        missing.is_empty(),
+        "{}: core parameters without a variable: {missing:?}",
+        m.model_name
+    );
+}
+
+#[test]
+fn every_core_parameter_is_an_fmu_parameter_starting_at_its_default() {
+    covers_every_core_parameter_with_its_default_as_start(
+        &robot::DESCRIPTION,
+        toml::Value::try_from(PlantParams::default()).unwrap(),
+    );
+    covers_every_core_parameter_with_its_default_as_start(
+        &controller::DESCRIPTION,
+        toml::Value::try_from(ControllerParams::default()).unwrap(),
+    );
+}
+
+#[test]
+fn parameters_reach_the_core() {
+    let mut values = robot::DESCRIPTION.start_values();
+    let v = robot::DESCRIPTION.by_name("rho_mean2").unwrap();
+    values[v.vr as usize] = 0.25;
+    let p: PlantParams = bind::params(robot::VARIABLES, &values).unwrap();
+    assert_eq!(p.faults.rho_mean[1], 0.25);
+    assert_eq!(
+        p,
+        PlantParams {
+            faults: crf::robot::faults::FaultParams {
+                rho_mean: [0.7, 0.25],
+                ..p.faults
+            },
+            ..PlantParams::default()
+        }
+    );
+    let mut values = controller::DESCRIPTION.start_values();
+    let alg = controller::DESCRIPTION.by_name("algorithm").unwrap();
+    values[alg.vr as usize] = 3.0;
+    let c: ControllerParams = bind::params(controller::VARIABLES, &values).unwrap();
+    assert_eq!(c.algorithm, crf::control::Algorithm::Afftc);
+}

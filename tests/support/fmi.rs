@@ -1,0 +1,228 @@
+//! A minimal FMI 2.0 master over the exported functions, for the Rust-side tests.
+#![allow(dead_code)]
+
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::sync::Mutex;
+
+use crf::fmi2::exports::*;
+use crf::fmi2::model::ModelDescription;
+use crf::fmi2::types::*;
+
+/// Messages the logger received: (status, category, text).
+pub type Log = Mutex<Vec<(fmi2Status, String, String)>>;
+
+/// The logger as the FMU calls it: logger(env, name, status, category, "%s", text). On x86-64
+/// System V a variadic call passes these six integer-class arguments in registers exactly like a
+/// non-variadic one, so this non-variadic function can stand in for a C-variadic logger (Rust
+/// cannot define C-variadic functions on stable). The fmpy tests use a real variadic one.
+unsafe extern "C" fn logger(
+    env: fmi2ComponentEnvironment,
+    _name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    format: fmi2String,
+    text: *const c_char,
+) {
+    // SAFETY: env is the &Log we passed; the strings are NUL-terminated.
+    unsafe {
+        let log = &*(env as *const Log);
+        let format = CStr::from_ptr(format).to_string_lossy().into_owned();
+        assert_eq!(format, "%s", "the message must never be the format string");
+        log.lock().unwrap().push((
+            status,
+            CStr::from_ptr(category).to_string_lossy().into_owned(),
+            CStr::from_ptr(text).to_string_lossy().into_owned(),
+        ));
+    }
+}
+
+pub fn callbacks(log: &'static Log) -> Box<fmi2CallbackFunctions> {
+    type Fixed = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        *const c_char,
+    );
+    type Variadic = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        ...
+    );
+    // SAFETY: see `logger` (x86-64 System V register convention).
+    let variadic: fmi2CallbackLogger =
+        Some(unsafe { std::mem::transmute::<Fixed, Variadic>(logger) });
+    Box::new(fmi2CallbackFunctions {
+        logger: variadic,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    })
+}
+
+pub struct Fmu {
+    pub c: fmi2Component,
+    pub log: &'static Log,
+    _callbacks: Box<fmi2CallbackFunctions>,
+    pub desc: &'static ModelDescription,
+}
+
+impl Fmu {
+    pub fn new(desc: &'static ModelDescription) -> Self {
+        let log: &'static Log = Box::leak(Box::new(Mutex::new(Vec::new())));
+        let cb = callbacks(log);
+        let name = CString::new("test").unwrap();
+        let guid = CString::new(desc.guid()).unwrap();
+        // SAFETY: valid strings and callbacks that outlive the instance.
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &*cb,
+                0,
+                0,
+            )
+        };
+        assert!(
+            !c.is_null(),
+            "instantiate failed: {:?}",
+            log.lock().unwrap()
+        );
+        Self {
+            c,
+            log,
+            _callbacks: cb,
+            desc,
+        }
+    }
+
+    pub fn vr(&self, name: &str) -> u32 {
+        self.desc
+            .by_name(name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+            .vr
+    }
+
+    pub fn init(&self, stop: Option<f64>) {
+        assert_eq!(
+            fmi2SetupExperiment(
+                self.c,
+                0,
+                0.0,
+                0.0,
+                i32::from(stop.is_some()),
+                stop.unwrap_or(0.0)
+            ),
+            fmi2OK
+        );
+        assert_eq!(fmi2EnterInitializationMode(self.c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(self.c), fmi2OK);
+    }
+
+    pub fn set(&self, name: &str, x: f64) -> fmi2Status {
+        let vr = self.vr(name);
+        // SAFETY: one element each.
+        unsafe { fmi2SetReal(self.c, &vr, 1, &x) }
+    }
+
+    pub fn get(&self, name: &str) -> f64 {
+        let vr = self.vr(name);
+        let mut x = f64::NAN;
+        // SAFETY: one element each.
+        assert_eq!(
+            unsafe { fmi2GetReal(self.c, &vr, 1, &mut x) },
+            fmi2OK,
+            "{:?}",
+            self.messages()
+        );
+        x
+    }
+
+    pub fn get_many(&self, vrs: &[u32], out: &mut [f64]) {
+        // SAFETY: slices of equal length.
+        assert_eq!(
+            unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) },
+            fmi2OK
+        );
+    }
+
+    pub fn set_many(&self, vrs: &[u32], values: &[f64]) {
+        // SAFETY: slices of equal length.
+        assert_eq!(
+            unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) },
+            fmi2OK
+        );
+    }
+
+    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        fmi2DoStep(self.c, t, h, 1)
+    }
+
+    pub fn messages(&self) -> Vec<(fmi2Status, String, String)> {
+        self.log.lock().unwrap().clone()
+    }
+
+    pub fn last_message(&self) -> String {
+        self.messages()
+            .last()
+            .map(|m| m.2.clone())
+            .unwrap_or_default()
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: our instance, freed once.
+        unsafe { fmi2FreeInstance(self.c) };
+    }
+}
+
+/// The paper scenario's closed loop through the two FMUs, in the native runner's order and with
+/// its clock (t += h); returns e1 of every sample.
+pub fn closed_loop(algorithm: i32, t_end: f64) -> Vec<[f64; 2]> {
+    use crf::fmus::{controller, robot};
+    let plant = Fmu::new(&robot::DESCRIPTION);
+    let ctrl = Fmu::new(&controller::DESCRIPTION);
+    let alg = ctrl.vr("algorithm");
+    // SAFETY: one element each.
+    assert_eq!(
+        unsafe { fmi2SetInteger(ctrl.c, &alg, 1, &algorithm) },
+        fmi2OK
+    );
+    plant.init(None);
+    ctrl.init(None);
+    let plant_out = [robot::THETA, robot::PHI, robot::THETA_DOT, robot::PHI_DOT];
+    let ctrl_in = [
+        controller::THETA,
+        controller::PHI,
+        controller::THETA_DOT,
+        controller::PHI_DOT,
+    ];
+    let (h, n) = (1e-3, (t_end / 1e-3).round() as usize);
+    let mut e1 = Vec::with_capacity(n + 1);
+    let mut x = [0.0; 4];
+    let mut u = [0.0; 2];
+    let mut e = [0.0; 2];
+    let mut t = 0.0;
+    for k in 0..=n {
+        plant.get_many(&plant_out, &mut x);
+        ctrl.set_many(&ctrl_in, &x);
+        ctrl.get_many(&[controller::U_F1, controller::U_F2], &mut u);
+        ctrl.get_many(&[controller::E1_1, controller::E1_1 + 1], &mut e);
+        e1.push(e);
+        if k < n {
+            plant.set_many(&[robot::U_F1, robot::U_F2], &u);
+            assert_eq!(plant.step(t, h), fmi2OK, "{:?}", plant.messages());
+            assert_eq!(ctrl.step(t, h), fmi2OK, "{:?}", ctrl.messages());
+            t += h;
+        }
+    }
+    e1
+}
