@@ -47,7 +47,7 @@ bench:
 
 # Regenerate the checked-in generated files (model descriptions, C headers).
 generate:
-	CRF_REGENERATE=1 $(CARGO) test --test model_description --test header
+	CRF_REGENERATE=1 $(CARGO) test --test model_description --test header --test fmi2_header
 
 clean:
 	$(CARGO) clean

@@ -32,7 +32,11 @@ fn simulate_writes_csv_and_summary() {
         .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 2001);
-    assert!((rows[1000][0] - 1.0).abs() < 1e-12, "t_1000 = {}", rows[1000][0]);
+    assert!(
+        (rows[1000][0] - 1.0).abs() < 1e-12,
+        "t_1000 = {}",
+        rows[1000][0]
+    );
     // The printed summary's RMSE is the RMSE of the CSV's e1 columns.
     let e1 = header.iter().position(|c| *c == "e1_1").unwrap();
     let rmse = (rows.iter().map(|r| r[e1] * r[e1]).sum::<f64>() / rows.len() as f64).sqrt();

@@ -154,11 +154,13 @@ unsafe fn saved<'a>(s: fmi2FMUstate, model: &str) -> Result<&'a mut SavedState, 
 // Common functions
 // ---------------------------------------------------------------------------------------------
 
+/// `"default"`: the standard platform types of `fmi2TypesPlatform.h`. Safe to call at any time.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
 
+/// `"2.0"`. Safe to call at any time.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
@@ -271,6 +273,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     })
 }
 
+/// Start time, optional stop time (a step beyond it is an error) and tolerance (unused: the
+/// plant integrates with a fixed RK4 step). Safety: `c` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2SetupExperiment(
     c: fmi2Component,
@@ -289,6 +293,7 @@ pub extern "C" fn fmi2SetupExperiment(
     })
 }
 
+/// Safety: `c` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     call(c, Function::EnterInitializationMode, |i| {
@@ -296,6 +301,8 @@ pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     })
 }
 
+/// Builds the model from the parameters; a rejected parameter is logged by name and leaves the
+/// instance in initialisation mode. Safety: `c` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     call(c, Function::ExitInitializationMode, |i| {
@@ -303,11 +310,14 @@ pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     })
 }
 
+/// Safety: `c` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     call(c, Function::Terminate, |i| i.terminate())
 }
 
+/// Back to the start values in Instantiated; a second run is bit-identical to the first.
+/// Safety: `c` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     call(c, Function::Reset, |i| i.reset())
@@ -707,6 +717,8 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     })
 }
 
+/// Advances from `currentCommunicationPoint` (checked against the FMU's time) over
+/// `communicationStepSize` with the inputs held. Safety: `c` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2DoStep(
     c: fmi2Component,
@@ -721,7 +733,7 @@ pub extern "C" fn fmi2DoStep(
 }
 
 /// Steps are synchronous, so there is never a step to cancel: only legal in StepInProgress,
-/// which this FMU never enters.
+/// which this FMU never enters. Safety: `c` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     call(c, Function::CancelStep, |_| Ok(fmi2OK))
