@@ -495,3 +495,64 @@ fn fmu_closed_loop_equals_the_native_runner() {
         );
     }
 }
+
+#[test]
+fn events_are_logged_once_in_their_category() {
+    let events = CString::new("logEvents").unwrap();
+    let list = [events.as_ptr()];
+    let plant = Fmu::new(&robot::DESCRIPTION);
+    assert_eq!(plant.set("internal_step", 0.01), fmi2OK);
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(plant.c, 1, 1, list.as_ptr()) },
+        fmi2OK
+    );
+    plant.init(None);
+    let mut t = 0.0;
+    for _ in 0..1100 {
+        assert_eq!(plant.step(t, 0.01), fmi2OK);
+        t += 0.01;
+    }
+    let logged: Vec<_> = plant
+        .messages()
+        .into_iter()
+        .filter(|m| m.1 == "logEvents")
+        .collect();
+    assert_eq!(logged.len(), 1, "{logged:?}");
+    assert!(
+        logged[0]
+            .2
+            .starts_with("actuator faults active from t = 10 s"),
+        "{}",
+        logged[0].2
+    );
+
+    let ctrl = Fmu::new(&controller::DESCRIPTION);
+    assert_eq!(
+        unsafe { fmi2SetDebugLogging(ctrl.c, 1, 1, list.as_ptr()) },
+        fmi2OK
+    );
+    ctrl.init(None);
+    let mut t = 0.0;
+    for _ in 0..3000 {
+        assert_eq!(ctrl.step(t, 1e-3), fmi2OK); // inputs stay 0: e1 = −q_d leaves the bounds
+        t += 1e-3;
+    }
+    let logged: Vec<_> = ctrl
+        .messages()
+        .into_iter()
+        .filter(|m| m.1 == "logEvents")
+        .collect();
+    assert_eq!(logged.len(), 1, "{logged:?}");
+    assert!(
+        logged[0]
+            .2
+            .contains("left the prescribed bounds for the first time")
+    );
+    // Without the category enabled, nothing of it reaches the logger.
+    let quiet = Fmu::new(&robot::DESCRIPTION);
+    quiet.init(None);
+    for k in 0..20 {
+        quiet.step(k as f64 * 1e-3, 1e-3);
+    }
+    assert!(quiet.messages().is_empty());
+}

@@ -26,16 +26,16 @@
         }                                                                                     \
     } while (0)
 
-/* Sample times as crf::sim::Scenario::sample_times: 0, T, ..., ending exactly at t_end. */
-static double sample_time(long k, long full, double T, double t_end) {
-    return k <= full ? (double)k * T : t_end;
+/* The clock of crf::sim::Scenario::steps (and of an FMU): steps of exactly T, time advancing as
+ * t + h, a last partial step if T does not divide t_end (a remainder below 1e-6 T is rounding). */
+static double next_step(long k, long full, double T, double t, double t_end) {
+    return k < full ? T : t_end - t;
 }
 
 int main(int argc, char **argv) {
     const double T = 1e-3;
     const double t_end = argc > 1 ? atof(argv[1]) : 60.0;
     const long full = (long)floor((t_end / T) * (1.0 + 1e-12));
-    const long last = full + (t_end - (double)full * T > 1e-9 * T ? 1 : 0);
 
     if (crf_api_version() != CRF_API_VERSION) {
         fprintf(stderr, "crf.h is API %d, the library %u\n", CRF_API_VERSION, crf_api_version());
@@ -58,8 +58,8 @@ int main(int argc, char **argv) {
     CrfPlantState x;
     CrfDiagnostics d;
     double u[2];
-    for (long k = 0; k <= last; ++k) {
-        const double t = sample_time(k, full, T, t_end);
+    double t = 0.0;
+    for (long k = 0;; ++k) {
         CHECK(crf_plant_state(plant, &x));
         CHECK(crf_controller_sample(controller, t, x.q, x.q_dot, u, &d));
         ++samples;
@@ -69,11 +69,13 @@ int main(int argc, char **argv) {
             max_mu[i] = d.mu[i] > max_mu[i] ? d.mu[i] : max_mu[i];
             peak_u[i] = fabs(u[i]) > peak_u[i] ? fabs(u[i]) : peak_u[i];
         }
-        if (k < last) {
-            const double h = sample_time(k + 1, full, T, t_end) - t;
-            CHECK(crf_plant_step(plant, t, h, u, NULL));
-            CHECK(crf_controller_advance(controller, h));
+        const double h = next_step(k, full, T, t, t_end);
+        if (k >= full && h <= 1e-6 * T) {
+            break;
         }
+        CHECK(crf_plant_step(plant, t, h, u, NULL));
+        CHECK(crf_controller_advance(controller, h));
+        t += h;
     }
 
     printf("library = %s\n", crf_version());

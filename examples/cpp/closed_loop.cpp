@@ -47,14 +47,18 @@ Controller make_controller(const CrfControllerParams &params) {
     return Controller(raw);
 }
 
-// Sample times as crf::sim::Scenario::sample_times: 0, T, ..., ending exactly at t_end.
+// The clock of crf::sim::Scenario::steps (and of an FMU): steps of exactly T, time advancing
+// as t + h, a last partial step if T does not divide t_end (a remainder below 1e-6 T is rounding).
 struct Schedule {
     double period, t_end;
-    long full, last;
+    long full;
     Schedule(double T, double end)
-        : period(T), t_end(end), full(static_cast<long>(std::floor((end / T) * (1.0 + 1e-12)))),
-          last(full + (end - static_cast<double>(full) * T > 1e-9 * T ? 1 : 0)) {}
-    double at(long k) const { return k <= full ? static_cast<double>(k) * period : t_end; }
+        : period(T), t_end(end), full(static_cast<long>(std::floor((end / T) * (1.0 + 1e-12)))) {}
+    // The step after sample k at time t, or 0 after the last sample.
+    double step(long k, double t) const {
+        const double h = k < full ? period : t_end - t;
+        return k < full || h > 1e-6 * period ? h : 0.0;
+    }
 };
 
 }  // namespace
@@ -78,8 +82,8 @@ int main(int argc, char **argv) try {
     CrfPlantState x{};
     CrfDiagnostics d{};
     std::array<double, 2> u{};
-    for (long k = 0; k <= schedule.last; ++k) {
-        const double t = schedule.at(k);
+    double t = 0.0;
+    for (long k = 0;; ++k) {
         check(crf_plant_state(plant.get(), &x), "crf_plant_state");
         check(crf_controller_sample(controller.get(), t, x.q, x.q_dot, u.data(), &d),
               "crf_controller_sample");
@@ -90,11 +94,13 @@ int main(int argc, char **argv) try {
             max_mu[i] = std::max(max_mu[i], d.mu[i]);
             peak_u[i] = std::max(peak_u[i], std::fabs(u[i]));
         }
-        if (k < schedule.last) {
-            const double h = schedule.at(k + 1) - t;
-            check(crf_plant_step(plant.get(), t, h, u.data(), nullptr), "crf_plant_step");
-            check(crf_controller_advance(controller.get(), h), "crf_controller_advance");
+        const double h = schedule.step(k, t);
+        if (h == 0.0) {
+            break;
         }
+        check(crf_plant_step(plant.get(), t, h, u.data(), nullptr), "crf_plant_step");
+        check(crf_controller_advance(controller.get(), h), "crf_controller_advance");
+        t += h;
     }
 
     const double n = static_cast<double>(samples);

@@ -1,7 +1,7 @@
 //! One FMU instance: the value store, the state machine, stepping and FMU states. Safe Rust;
 //! `exports` turns the C arguments into slices and statuses.
 
-use super::logger::Logger;
+use super::logger::{Category, Logger};
 use super::model::{ModelDescription, Slave};
 use super::state::State;
 use super::types::*;
@@ -244,6 +244,9 @@ impl Instance {
         if let Err(e) = slave.do_step(t, h, &self.values) {
             self.state = State::Error;
             return error(format!("step from t = {t} over {h} failed: {e}"));
+        }
+        while let Some(event) = slave.take_event() {
+            self.logger.log(fmi2OK, Category::Events, &event);
         }
         self.time = t + h;
         self.outputs_stale = true;

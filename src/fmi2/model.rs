@@ -12,6 +12,10 @@ pub trait Slave: Send {
     /// Advances from `t` over `h` with the inputs in `values`.
     fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String>;
     /// Dynamic state (not the parameters, which the FMU state stores with all values).
+    /// A notable event of the last step for the `logEvents` category (rare: allocation is fine).
+    fn take_event(&mut self) -> Option<String> {
+        None
+    }
     fn save(&self, w: &mut Writer);
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError>;
     fn clone_box(&self) -> Box<dyn Slave>;

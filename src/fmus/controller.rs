@@ -750,13 +750,14 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
 #[derive(Clone)]
 struct Controller {
     unit: ControlUnit,
+    event: Option<String>,
 }
 
 fn build(values: &[f64], _start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
     let params: ControllerParams = bind::params(VARIABLES, values)?;
     let unit =
         ControlUnit::new(&params).map_err(|e| bind::param_error(VARIABLES, "controller", e))?;
-    Ok(Box::new(Controller { unit }))
+    Ok(Box::new(Controller { unit, event: None }))
 }
 
 fn measurement(values: &[f64]) -> (Vector2<f64>, Vector2<f64>) {
@@ -798,7 +799,17 @@ impl Slave for Controller {
 
     fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String> {
         let (q, q_dot) = measurement(values);
+        let before = self.unit.counters().outside_bounds;
         let u = self.unit.sample(t, &q, &q_dot);
+        let s = *self.unit.signals();
+        let first_outside = !s.bound_ok && before == 0;
+        if first_outside {
+            self.event = Some(format!(
+                "e1 = [{:.4}, {:.4}] left the prescribed bounds for the first time at t = {t} s \
+                 (k_b = [{:.4}, {:.4}], k_c = [{:.4}, {:.4}])",
+                s.e1[0], s.e1[1], s.k_b[0], s.k_b[1], s.k_c[0], s.k_c[1]
+            ));
+        }
         self.unit
             .advance(h)
             .map_err(|_| "no sample to commit".to_string())?;
@@ -807,6 +818,10 @@ impl Slave for Controller {
         } else {
             Err(format!("the control became non-finite (u_F = {u:?})"))
         }
+    }
+
+    fn take_event(&mut self) -> Option<String> {
+        self.event.take()
     }
 
     fn save(&self, w: &mut Writer) {

@@ -491,13 +491,14 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
 #[derive(Clone)]
 struct Robot {
     plant: Plant,
+    event: Option<String>,
 }
 
 fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
     let params: PlantParams = bind::params(VARIABLES, values)?;
     let mut plant = Plant::new(params).map_err(|e| bind::param_error(VARIABLES, "plant", e))?;
     plant.set_state(start_time, plant.q(), plant.q_dot(), Vector2::zeros());
-    Ok(Box::new(Robot { plant }))
+    Ok(Box::new(Robot { plant, event: None }))
 }
 
 impl Slave for Robot {
@@ -518,6 +519,14 @@ impl Slave for Robot {
     fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String> {
         let u_f = Vector2::new(values[U_F1 as usize], values[U_F2 as usize]);
         self.plant.step(t, h, u_f);
+        let faults = &self.plant.params().faults;
+        if faults.enabled && !faults.active_at(t) && faults.active_at(t + h) {
+            let f = self.plant.fault_state();
+            self.event = Some(format!(
+                "actuator faults active from t = {} s: rho = [{:.3}, {:.3}], varsigma = [{}, {}] N",
+                faults.onset, f.rho[0], f.rho[1], f.bias[0], f.bias[1]
+            ));
+        }
         let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
         if q.iter().chain(q_dot.iter()).all(|x| x.is_finite()) {
             Ok(())
@@ -526,6 +535,10 @@ impl Slave for Robot {
                 "the robot state became non-finite (q = {q:?}, q_dot = {q_dot:?})"
             ))
         }
+    }
+
+    fn take_event(&mut self) -> Option<String> {
+        self.event.take()
     }
 
     fn save(&self, w: &mut Writer) {
