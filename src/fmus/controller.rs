@@ -82,23 +82,14 @@ pub static BARRIER_FORM: EnumType = EnumType {
     ],
 };
 
+#[rustfmt::skip]
 pub static VARIABLES: &[Variable] = &numbered([
     input("theta", "rad", "Measured bending angle theta"),
     input("phi", "rad", "Measured bending-plane angle phi"),
     input("theta_dot", "rad/s", "Measured bending angle rate"),
     input("phi_dot", "rad/s", "Measured bending-plane angle rate"),
-    output(
-        "u_F1",
-        "N",
-        ALL,
-        "Commanded force on theta: control law (28) for AFTC",
-    ),
-    output(
-        "u_F2",
-        "N",
-        ALL,
-        "Commanded force on phi: control law (28) for AFTC",
-    ),
+    output("u_F1", "N", ALL, "Commanded force on theta: control law (28) for AFTC"),
+    output("u_F2", "N", ALL, "Commanded force on phi: control law (28) for AFTC"),
     output("theta_d", "rad", NONE, "Desired theta_d"),
     output("phi_d", "rad", NONE, "Desired phi_d"),
     output("e1_1", "rad", Q1, "Tracking error e1 = theta - theta_d (8)"),
@@ -107,630 +98,98 @@ pub static VARIABLES: &[Variable] = &numbered([
     output("k_b2", "rad", NONE, "Lower bound k_b(t) < 0 on e1_2 (13)"),
     output("k_c1", "rad", NONE, "Upper bound k_c(t) > 0 on e1_1 (14)"),
     output("k_c2", "rad", NONE, "Upper bound k_c(t) > 0 on e1_2 (14)"),
-    output(
-        "mu1",
-        "",
-        Q1,
-        "Normalised error mu (18) of theta; >= 1 means the bound is violated",
-    ),
-    output(
-        "mu2",
-        "",
-        Q2,
-        "Normalised error mu (18) of phi; >= 1 means the bound is violated",
-    ),
-    output(
-        "delta_hat1",
-        "N",
-        X1,
-        "AFTC: disturbance estimate delta_hat (33) on theta",
-    ),
-    output(
-        "delta_hat2",
-        "N",
-        X2,
-        "AFTC: disturbance estimate delta_hat (33) on phi",
-    ),
-    output(
-        "fat1",
-        "N",
-        NONE,
-        "AFTC: FAT output W_hat^T phi (25) on theta",
-    ),
-    output(
-        "fat2",
-        "N",
-        NONE,
-        "AFTC: FAT output W_hat^T phi (25) on phi",
-    ),
-    output(
-        "bound_ok",
-        "",
-        &[THETA, PHI],
-        "e1 strictly inside (k_b, k_c) on both joints at this sample",
-    )
-    .discrete(VarType::Boolean),
-    output(
-        "eta1_1",
-        "rad/s",
-        Q1,
-        "AFTC: virtual control eta1 (21) on theta; PID/AFFTC: theta_d_dot",
-    ),
-    output(
-        "eta1_2",
-        "rad/s",
-        Q2,
-        "AFTC: virtual control eta1 (21) on phi; PID/AFFTC: phi_d_dot",
-    ),
-    output(
-        "e2_1",
-        "rad/s",
-        X1,
-        "AFTC: e2 = theta_dot - eta1 (9); PID/AFFTC: velocity error",
-    ),
-    output(
-        "e2_2",
-        "rad/s",
-        X2,
-        "AFTC: e2 = phi_dot - eta1 (9); PID/AFFTC: velocity error",
-    ),
-    output(
-        "s1",
-        "rad/s",
-        X1,
-        "AFFTC: sliding variable s = lambda_b e + e_dot on theta",
-    ),
-    output(
-        "s2",
-        "rad/s",
-        X2,
-        "AFFTC: sliding variable s = lambda_b e + e_dot on phi",
-    ),
-    output(
-        "fuzzy1",
-        "rad/s2",
-        X1,
-        "AFFTC: fuzzy-system output on theta",
-    ),
+    output("mu1", "", Q1, "Normalised error mu (18) of theta; >= 1 means the bound is violated"),
+    output("mu2", "", Q2, "Normalised error mu (18) of phi; >= 1 means the bound is violated"),
+    output("delta_hat1", "N", X1, "AFTC: disturbance estimate delta_hat (33) on theta"),
+    output("delta_hat2", "N", X2, "AFTC: disturbance estimate delta_hat (33) on phi"),
+    output("fat1", "N", NONE, "AFTC: FAT output W_hat^T phi (25) on theta"),
+    output("fat2", "N", NONE, "AFTC: FAT output W_hat^T phi (25) on phi"),
+    output("bound_ok", "", &[THETA, PHI], "e1 strictly inside (k_b, k_c) on both joints at this sample").discrete(VarType::Boolean),
+    output("eta1_1", "rad/s", Q1, "AFTC: virtual control eta1 (21) on theta; PID/AFFTC: theta_d_dot"),
+    output("eta1_2", "rad/s", Q2, "AFTC: virtual control eta1 (21) on phi; PID/AFFTC: phi_d_dot"),
+    output("e2_1", "rad/s", X1, "AFTC: e2 = theta_dot - eta1 (9); PID/AFFTC: velocity error"),
+    output("e2_2", "rad/s", X2, "AFTC: e2 = phi_dot - eta1 (9); PID/AFFTC: velocity error"),
+    output("s1", "rad/s", X1, "AFFTC: sliding variable s = lambda_b e + e_dot on theta"),
+    output("s2", "rad/s", X2, "AFFTC: sliding variable s = lambda_b e + e_dot on phi"),
+    output("fuzzy1", "rad/s2", X1, "AFFTC: fuzzy-system output on theta"),
     output("fuzzy2", "rad/s2", X2, "AFFTC: fuzzy-system output on phi"),
-    output(
-        "samples_outside",
-        "",
-        NONE,
-        "Committed samples with e1 on or outside the bounds",
-    )
-    .discrete(VarType::Integer),
-    output(
-        "barrier_clamps",
-        "",
-        NONE,
-        "Committed samples whose barrier had to be clamped (spec §13)",
-    )
-    .discrete(VarType::Integer),
-    choice(
-        "algorithm",
-        "algorithm",
-        &ALGORITHM,
-        1,
-        "Control law: AFTC = 1, PID = 2, AFFTC = 3",
-    ),
+    output("samples_outside", "", NONE, "Committed samples with e1 on or outside the bounds").discrete(VarType::Integer),
+    output("barrier_clamps", "", NONE, "Committed samples whose barrier had to be clamped (spec §13)").discrete(VarType::Integer),
+    choice("algorithm", "algorithm", &ALGORITHM, 1, "Control law: AFTC = 1, PID = 2, AFFTC = 3"),
     // Reference trajectory q_d = offset + a cos(w t) + b sin(w t) (spec §10).
-    param(
-        "theta_d_offset",
-        "reference.theta.offset",
-        1.0,
-        "rad",
-        "theta_d offset",
-    ),
-    param(
-        "theta_d_cos_amplitude",
-        "reference.theta.cos_amplitude",
-        -1.0,
-        "rad",
-        "theta_d cosine amplitude",
-    ),
-    param(
-        "theta_d_sin_amplitude",
-        "reference.theta.sin_amplitude",
-        0.0,
-        "rad",
-        "theta_d sine amplitude",
-    ),
-    param(
-        "theta_d_omega",
-        "reference.theta.omega",
-        std::f64::consts::PI / 35.0,
-        "rad/s",
-        "theta_d angular frequency (pi/35)",
-    ),
-    param(
-        "phi_d_offset",
-        "reference.phi.offset",
-        0.0,
-        "rad",
-        "phi_d offset",
-    ),
-    param(
-        "phi_d_cos_amplitude",
-        "reference.phi.cos_amplitude",
-        0.0,
-        "rad",
-        "phi_d cosine amplitude",
-    ),
-    param(
-        "phi_d_sin_amplitude",
-        "reference.phi.sin_amplitude",
-        2.0 * std::f64::consts::PI / 3.0,
-        "rad",
-        "phi_d sine amplitude (2 pi/3)",
-    ),
-    param(
-        "phi_d_omega",
-        "reference.phi.omega",
-        std::f64::consts::PI / 40.0,
-        "rad/s",
-        "phi_d angular frequency (pi/40)",
-    ),
+    param("theta_d_offset", "reference.theta.offset", 1.0, "rad", "theta_d offset"),
+    param("theta_d_cos_amplitude", "reference.theta.cos_amplitude", -1.0, "rad", "theta_d cosine amplitude"),
+    param("theta_d_sin_amplitude", "reference.theta.sin_amplitude", 0.0, "rad", "theta_d sine amplitude"),
+    param("theta_d_omega", "reference.theta.omega", std::f64::consts::PI / 35.0, "rad/s", "theta_d angular frequency (pi/35)"),
+    param("phi_d_offset", "reference.phi.offset", 0.0, "rad", "phi_d offset"),
+    param("phi_d_cos_amplitude", "reference.phi.cos_amplitude", 0.0, "rad", "phi_d cosine amplitude"),
+    param("phi_d_sin_amplitude", "reference.phi.sin_amplitude", 2.0 * std::f64::consts::PI / 3.0, "rad", "phi_d sine amplitude (2 pi/3)"),
+    param("phi_d_omega", "reference.phi.omega", std::f64::consts::PI / 40.0, "rad/s", "phi_d angular frequency (pi/40)"),
     // Bounds k(t) = amplitude e^(-rate t) + offset (spec §3).
-    param(
-        "k_b_amplitude1",
-        "bounds.k_b.amplitude[0]",
-        -0.12,
-        "rad",
-        "k_b on theta: amplitude",
-    )
-    .max(0.0),
-    param(
-        "k_b_amplitude2",
-        "bounds.k_b.amplitude[1]",
-        -0.13,
-        "rad",
-        "k_b on phi: amplitude",
-    )
-    .max(0.0),
-    param(
-        "k_b_offset1",
-        "bounds.k_b.offset[0]",
-        -0.03,
-        "rad",
-        "k_b on theta: final value k_b(inf) < 0",
-    )
-    .max(0.0),
-    param(
-        "k_b_offset2",
-        "bounds.k_b.offset[1]",
-        -0.05,
-        "rad",
-        "k_b on phi: final value k_b(inf) < 0",
-    )
-    .max(0.0),
+    param("k_b_amplitude1", "bounds.k_b.amplitude[0]", -0.12, "rad", "k_b on theta: amplitude").max(0.0),
+    param("k_b_amplitude2", "bounds.k_b.amplitude[1]", -0.13, "rad", "k_b on phi: amplitude").max(0.0),
+    param("k_b_offset1", "bounds.k_b.offset[0]", -0.03, "rad", "k_b on theta: final value k_b(inf) < 0").max(0.0),
+    param("k_b_offset2", "bounds.k_b.offset[1]", -0.05, "rad", "k_b on phi: final value k_b(inf) < 0").max(0.0),
     param("k_b_rate", "bounds.k_b.rate", 1.0, "1/s", "k_b decay rate").min(0.0),
-    param(
-        "k_c_amplitude1",
-        "bounds.k_c.amplitude[0]",
-        0.45,
-        "rad",
-        "k_c on theta: amplitude",
-    )
-    .min(0.0),
-    param(
-        "k_c_amplitude2",
-        "bounds.k_c.amplitude[1]",
-        0.35,
-        "rad",
-        "k_c on phi: amplitude",
-    )
-    .min(0.0),
-    param(
-        "k_c_offset1",
-        "bounds.k_c.offset[0]",
-        0.05,
-        "rad",
-        "k_c on theta: final value k_c(inf) > 0",
-    )
-    .min(0.0),
-    param(
-        "k_c_offset2",
-        "bounds.k_c.offset[1]",
-        0.07,
-        "rad",
-        "k_c on phi: final value k_c(inf) > 0",
-    )
-    .min(0.0),
+    param("k_c_amplitude1", "bounds.k_c.amplitude[0]", 0.45, "rad", "k_c on theta: amplitude").min(0.0),
+    param("k_c_amplitude2", "bounds.k_c.amplitude[1]", 0.35, "rad", "k_c on phi: amplitude").min(0.0),
+    param("k_c_offset1", "bounds.k_c.offset[0]", 0.05, "rad", "k_c on theta: final value k_c(inf) > 0").min(0.0),
+    param("k_c_offset2", "bounds.k_c.offset[1]", 0.07, "rad", "k_c on phi: final value k_c(inf) > 0").min(0.0),
     param("k_c_rate", "bounds.k_c.rate", 1.0, "1/s", "k_c decay rate").min(0.0),
     // AFTC gains (Table 1).
-    param(
-        "K1_1",
-        "aftc.k1[0]",
-        5.0,
-        "1/s",
-        "AFTC: K1 of the virtual control (21), theta",
-    )
-    .min(0.0),
-    param(
-        "K1_2",
-        "aftc.k1[1]",
-        5.0,
-        "1/s",
-        "AFTC: K1 of the virtual control (21), phi",
-    )
-    .min(0.0),
-    param(
-        "K2_1",
-        "aftc.k2[0]",
-        10.0,
-        "N.s/rad",
-        "AFTC: K2 of the control law (28), theta",
-    )
-    .min(0.0),
-    param(
-        "K2_2",
-        "aftc.k2[1]",
-        10.0,
-        "N.s/rad",
-        "AFTC: K2 of the control law (28), phi",
-    )
-    .min(0.0),
-    param(
-        "chi_s",
-        "aftc.chi_s",
-        0.5,
-        "1/s2",
-        "AFTC: chi_s of Lambda1 (22)",
-    )
-    .min(0.0),
-    param(
-        "gamma1",
-        "aftc.gamma[0]",
-        0.1,
-        "1/N",
-        "AFTC: leakage gamma of the adaptation law (26), theta",
-    )
-    .min(0.0),
-    param(
-        "gamma2",
-        "aftc.gamma[1]",
-        0.1,
-        "1/N",
-        "AFTC: leakage gamma of (26), phi",
-    )
-    .min(0.0),
-    param(
-        "Gamma1",
-        "aftc.adaptation[0]",
-        2.0,
-        "N/rad",
-        "AFTC: adaptation gain Gamma of (26), theta",
-    )
-    .min(0.0),
-    param(
-        "Gamma2",
-        "aftc.adaptation[1]",
-        2.0,
-        "N/rad",
-        "AFTC: adaptation gain Gamma of (26), phi",
-    )
-    .min(0.0),
-    param(
-        "omega_f",
-        "aftc.omega_f",
-        std::f64::consts::PI / 6.0,
-        "rad/s",
-        "AFTC: base frequency of the Fourier basis (25), pi/6",
-    ),
-    choice(
-        "psi",
-        "aftc.psi",
-        &PSI_FORM,
-        1,
-        "AFTC: reading of Psi(e2): P1 = 1 (printed), P3 = 3",
-    ),
-    param(
-        "psi_quadratic",
-        "aftc.psi_quadratic",
-        3.0,
-        "N.s2/rad2",
-        "AFTC: a of Psi = a e2^2 + b e2",
-    ),
-    param(
-        "psi_linear",
-        "aftc.psi_linear",
-        2.0,
-        "N.s/rad",
-        "AFTC: b of Psi = a e2^2 + b e2",
-    )
-    .min(0.0),
+    param("K1_1", "aftc.k1[0]", 5.0, "1/s", "AFTC: K1 of the virtual control (21), theta").min(0.0),
+    param("K1_2", "aftc.k1[1]", 5.0, "1/s", "AFTC: K1 of the virtual control (21), phi").min(0.0),
+    param("K2_1", "aftc.k2[0]", 10.0, "N.s/rad", "AFTC: K2 of the control law (28), theta").min(0.0),
+    param("K2_2", "aftc.k2[1]", 10.0, "N.s/rad", "AFTC: K2 of the control law (28), phi").min(0.0),
+    param("chi_s", "aftc.chi_s", 0.5, "1/s2", "AFTC: chi_s of Lambda1 (22)").min(0.0),
+    param("gamma1", "aftc.gamma[0]", 0.1, "1/N", "AFTC: leakage gamma of the adaptation law (26), theta").min(0.0),
+    param("gamma2", "aftc.gamma[1]", 0.1, "1/N", "AFTC: leakage gamma of (26), phi").min(0.0),
+    param("Gamma1", "aftc.adaptation[0]", 2.0, "N/rad", "AFTC: adaptation gain Gamma of (26), theta").min(0.0),
+    param("Gamma2", "aftc.adaptation[1]", 2.0, "N/rad", "AFTC: adaptation gain Gamma of (26), phi").min(0.0),
+    param("omega_f", "aftc.omega_f", std::f64::consts::PI / 6.0, "rad/s", "AFTC: base frequency of the Fourier basis (25), pi/6"),
+    choice("psi", "aftc.psi", &PSI_FORM, 1, "AFTC: reading of Psi(e2): P1 = 1 (printed), P3 = 3"),
+    param("psi_quadratic", "aftc.psi_quadratic", 3.0, "N.s2/rad2", "AFTC: a of Psi = a e2^2 + b e2"),
+    param("psi_linear", "aftc.psi_linear", 2.0, "N.s/rad", "AFTC: b of Psi = a e2^2 + b e2").min(0.0),
     // PID gains (Table 1).
-    param(
-        "Kp1",
-        "pid.kp[0]",
-        10.0,
-        "N/rad",
-        "PID: proportional gain, theta",
-    )
-    .min(0.0),
-    param(
-        "Kp2",
-        "pid.kp[1]",
-        10.0,
-        "N/rad",
-        "PID: proportional gain, phi",
-    )
-    .min(0.0),
-    param(
-        "Ki1",
-        "pid.ki[0]",
-        8.0,
-        "N/(rad.s)",
-        "PID: integral gain, theta",
-    )
-    .min(0.0),
-    param(
-        "Ki2",
-        "pid.ki[1]",
-        8.0,
-        "N/(rad.s)",
-        "PID: integral gain, phi",
-    )
-    .min(0.0),
-    param(
-        "Kd1",
-        "pid.kd[0]",
-        20.0,
-        "N.s/rad",
-        "PID: derivative gain, theta",
-    )
-    .min(0.0),
-    param(
-        "Kd2",
-        "pid.kd[1]",
-        20.0,
-        "N.s/rad",
-        "PID: derivative gain, phi",
-    )
-    .min(0.0),
-    flag(
-        "pid_saturate",
-        "pid.saturate",
-        false,
-        "PID: clamp |u_F| at pid_limit",
-    ),
-    param(
-        "pid_limit1",
-        "pid.limit[0]",
-        50.0,
-        "N",
-        "PID: output limit, theta",
-    )
-    .min(0.0),
-    param(
-        "pid_limit2",
-        "pid.limit[1]",
-        50.0,
-        "N",
-        "PID: output limit, phi",
-    )
-    .min(0.0),
-    flag(
-        "pid_anti_windup",
-        "pid.anti_windup",
-        false,
-        "PID: freeze the integral while saturated",
-    ),
+    param("Kp1", "pid.kp[0]", 10.0, "N/rad", "PID: proportional gain, theta").min(0.0),
+    param("Kp2", "pid.kp[1]", 10.0, "N/rad", "PID: proportional gain, phi").min(0.0),
+    param("Ki1", "pid.ki[0]", 8.0, "N/(rad.s)", "PID: integral gain, theta").min(0.0),
+    param("Ki2", "pid.ki[1]", 8.0, "N/(rad.s)", "PID: integral gain, phi").min(0.0),
+    param("Kd1", "pid.kd[0]", 20.0, "N.s/rad", "PID: derivative gain, theta").min(0.0),
+    param("Kd2", "pid.kd[1]", 20.0, "N.s/rad", "PID: derivative gain, phi").min(0.0),
+    flag("pid_saturate", "pid.saturate", false, "PID: clamp |u_F| at pid_limit"),
+    param("pid_limit1", "pid.limit[0]", 50.0, "N", "PID: output limit, theta").min(0.0),
+    param("pid_limit2", "pid.limit[1]", 50.0, "N", "PID: output limit, phi").min(0.0),
+    flag("pid_anti_windup", "pid.anti_windup", false, "PID: freeze the integral while saturated"),
     // AFFTC gains (Table 1; Gamma_f and sigma_f from spec §12).
-    param(
-        "afftc_k_c",
-        "afftc.k_c",
-        8.0,
-        "1/s",
-        "AFFTC: sliding gain k_c",
-    )
-    .min(0.0),
-    param(
-        "lambda_b",
-        "afftc.lambda_b",
-        6.0,
-        "1/s",
-        "AFFTC: lambda_b of s = lambda_b e + e_dot",
-    )
-    .min(0.0),
-    param(
-        "c_a",
-        "afftc.c_a",
-        3.0,
-        "rad2/s3",
-        "AFFTC: barrier gain c_a",
-    )
-    .min(0.0),
-    param(
-        "b1",
-        "afftc.b[0]",
-        2.0,
-        "rad/s",
-        "AFFTC: barrier width b, theta",
-    )
-    .min(0.0),
-    param(
-        "b2",
-        "afftc.b[1]",
-        0.6,
-        "rad/s",
-        "AFFTC: barrier width b, phi",
-    )
-    .min(0.0),
-    param(
-        "varpi1",
-        "afftc.varpi[0]",
-        0.2,
-        "rad/s",
-        "AFFTC: admissible |s(0)|, theta",
-    )
-    .min(0.0),
-    param(
-        "varpi2",
-        "afftc.varpi[1]",
-        1.0,
-        "rad/s",
-        "AFFTC: admissible |s(0)|, phi",
-    )
-    .min(0.0),
-    param(
-        "Gamma_f",
-        "afftc.gamma_f",
-        50.0,
-        "1/s2",
-        "AFFTC: fuzzy adaptation gain",
-    )
-    .min(0.0),
-    param(
-        "sigma_f",
-        "afftc.sigma_f",
-        0.1,
-        "s",
-        "AFFTC: sigma-modification",
-    )
-    .min(0.0),
-    choice(
-        "afftc_barrier",
-        "afftc.barrier",
-        &BARRIER_FORM,
-        1,
-        "AFFTC: barrier variable: Symmetric = 1, Shifted = 2",
-    ),
+    param("afftc_k_c", "afftc.k_c", 8.0, "1/s", "AFFTC: sliding gain k_c").min(0.0),
+    param("lambda_b", "afftc.lambda_b", 6.0, "1/s", "AFFTC: lambda_b of s = lambda_b e + e_dot").min(0.0),
+    param("c_a", "afftc.c_a", 3.0, "rad2/s3", "AFFTC: barrier gain c_a").min(0.0),
+    param("b1", "afftc.b[0]", 2.0, "rad/s", "AFFTC: barrier width b, theta").min(0.0),
+    param("b2", "afftc.b[1]", 0.6, "rad/s", "AFFTC: barrier width b, phi").min(0.0),
+    param("varpi1", "afftc.varpi[0]", 0.2, "rad/s", "AFFTC: admissible |s(0)|, theta").min(0.0),
+    param("varpi2", "afftc.varpi[1]", 1.0, "rad/s", "AFFTC: admissible |s(0)|, phi").min(0.0),
+    param("Gamma_f", "afftc.gamma_f", 50.0, "1/s2", "AFFTC: fuzzy adaptation gain").min(0.0),
+    param("sigma_f", "afftc.sigma_f", 0.1, "s", "AFFTC: sigma-modification").min(0.0),
+    choice("afftc_barrier", "afftc.barrier", &BARRIER_FORM, 1, "AFFTC: barrier variable: Symmetric = 1, Shifted = 2"),
     // Nominal model M0, C0, G0 (mass factor 1; model.md §5).
-    param(
-        "nominal_length",
-        "nominal.length",
-        0.210,
-        "m",
-        "Nominal model: backbone length",
-    )
-    .min(1e-6),
-    param(
-        "nominal_pitch_radius",
-        "nominal.pitch_radius",
-        0.005,
-        "m",
-        "Nominal model: pitch radius",
-    )
-    .min(0.0),
-    param(
-        "nominal_r_norm",
-        "nominal.r_norm",
-        0.005,
-        "m",
-        "Nominal model: force-equivalent lever arm",
-    )
-    .min(1e-9),
-    integer(
-        "nominal_disks",
-        "nominal.disks",
-        10,
-        1,
-        32,
-        "Nominal model: moving disks",
-    ),
-    param(
-        "nominal_disk_diameter",
-        "nominal.disk_diameter",
-        0.016,
-        "m",
-        "Nominal model: disk diameter",
-    )
-    .min(0.0),
-    param(
-        "nominal_spacer_thickness",
-        "nominal.spacer_thickness",
-        0.003,
-        "m",
-        "Nominal model: spacer thickness",
-    )
-    .min(0.0),
-    param(
-        "nominal_end_disk_thickness",
-        "nominal.end_disk_thickness",
-        0.005,
-        "m",
-        "Nominal model: end disk thickness",
-    )
-    .min(0.0),
-    param(
-        "nominal_disk_density",
-        "nominal.disk_density",
-        2700.0,
-        "kg/m3",
-        "Nominal model: disk density",
-    )
-    .min(0.0),
-    param(
-        "nominal_tip_mass",
-        "nominal.tip_mass",
-        0.020,
-        "kg",
-        "Nominal model: tool mass",
-    )
-    .min(0.0),
-    param(
-        "nominal_youngs_modulus",
-        "nominal.youngs_modulus",
-        60e9,
-        "Pa",
-        "Nominal model: Young's modulus",
-    )
-    .min(0.0),
-    param(
-        "nominal_primary_diameter",
-        "nominal.primary_diameter",
-        1.0e-3,
-        "m",
-        "Nominal model: primary backbone diameter",
-    )
-    .min(0.0),
-    param(
-        "nominal_secondary_diameter",
-        "nominal.secondary_diameter",
-        0.8e-3,
-        "m",
-        "Nominal model: secondary backbone diameter",
-    )
-    .min(0.0),
-    param(
-        "nominal_backbone_density",
-        "nominal.backbone_density",
-        6450.0,
-        "kg/m3",
-        "Nominal model: backbone density",
-    )
-    .min(0.0),
-    param(
-        "nominal_gravity_x",
-        "nominal.gravity[0]",
-        0.0,
-        "m/s2",
-        "Nominal model: gravity x",
-    ),
-    param(
-        "nominal_gravity_y",
-        "nominal.gravity[1]",
-        0.0,
-        "m/s2",
-        "Nominal model: gravity y",
-    ),
-    param(
-        "nominal_gravity_z",
-        "nominal.gravity[2]",
-        -9.81,
-        "m/s2",
-        "Nominal model: gravity z",
-    ),
-    param(
-        "nominal_epsilon_gen",
-        "nominal.epsilon_gen",
-        1e-4,
-        "kg.m2",
-        "Nominal model: regularising inertia",
-    )
-    .min(1e-12),
+    param("nominal_length", "nominal.length", 0.210, "m", "Nominal model: backbone length").min(1e-6),
+    param("nominal_pitch_radius", "nominal.pitch_radius", 0.005, "m", "Nominal model: pitch radius").min(0.0),
+    param("nominal_r_norm", "nominal.r_norm", 0.005, "m", "Nominal model: force-equivalent lever arm").min(1e-9),
+    integer("nominal_disks", "nominal.disks", 10, 1, 32, "Nominal model: moving disks"),
+    param("nominal_disk_diameter", "nominal.disk_diameter", 0.016, "m", "Nominal model: disk diameter").min(0.0),
+    param("nominal_spacer_thickness", "nominal.spacer_thickness", 0.003, "m", "Nominal model: spacer thickness").min(0.0),
+    param("nominal_end_disk_thickness", "nominal.end_disk_thickness", 0.005, "m", "Nominal model: end disk thickness").min(0.0),
+    param("nominal_disk_density", "nominal.disk_density", 2700.0, "kg/m3", "Nominal model: disk density").min(0.0),
+    param("nominal_tip_mass", "nominal.tip_mass", 0.020, "kg", "Nominal model: tool mass").min(0.0),
+    param("nominal_youngs_modulus", "nominal.youngs_modulus", 60e9, "Pa", "Nominal model: Young's modulus").min(0.0),
+    param("nominal_primary_diameter", "nominal.primary_diameter", 1.0e-3, "m", "Nominal model: primary backbone diameter").min(0.0),
+    param("nominal_secondary_diameter", "nominal.secondary_diameter", 0.8e-3, "m", "Nominal model: secondary backbone diameter").min(0.0),
+    param("nominal_backbone_density", "nominal.backbone_density", 6450.0, "kg/m3", "Nominal model: backbone density").min(0.0),
+    param("nominal_gravity_x", "nominal.gravity[0]", 0.0, "m/s2", "Nominal model: gravity x"),
+    param("nominal_gravity_y", "nominal.gravity[1]", 0.0, "m/s2", "Nominal model: gravity y"),
+    param("nominal_gravity_z", "nominal.gravity[2]", -9.81, "m/s2", "Nominal model: gravity z"),
+    param("nominal_epsilon_gen", "nominal.epsilon_gen", 1e-4, "kg.m2", "Nominal model: regularising inertia").min(1e-12),
 ]);
 
 pub static DESCRIPTION: ModelDescription = ModelDescription {
