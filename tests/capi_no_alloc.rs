@@ -2,29 +2,14 @@
 //! paths: a counting global allocator around sample, advance, step, the getters and rejected
 //! calls (this binary has only this test, so no other thread allocates while it counts).
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::ptr::{null, null_mut};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crf::capi::CrfStatus::*;
 use crf::capi::*;
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::{Counting, allocations};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -46,7 +31,7 @@ fn loop_calls_allocate_nothing_after_create() {
         let mut u = [0.0; 2];
         let nan = [f64::NAN; 2];
 
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         // Across the fault onset at 10 s; both sample + advance and the one-call step.
         for k in 0..12_000u32 {
             let t = f64::from(k) * 1e-3;
@@ -89,7 +74,7 @@ fn loop_calls_allocate_nothing_after_create() {
                 std::hint::black_box(crf_last_error());
             }
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = allocations();
         assert_eq!(after - before, 0, "allocations in the loop calls");
         assert_eq!(n.samples, 12_000);
         assert!(x.q.iter().all(|v| v.is_finite()));
@@ -97,7 +82,7 @@ fn loop_calls_allocate_nothing_after_create() {
         // The counter works: the state functions do allocate.
         let mut size = 0usize;
         assert_eq!(crf_controller_state_size(controller, &mut size), CRF_OK);
-        assert!(ALLOCATIONS.load(Ordering::SeqCst) > after);
+        assert!(allocations() > after);
 
         crf_controller_free(controller);
         crf_plant_free(plant);

@@ -2,29 +2,13 @@
 //! controller advances and plant steps (this test binary has only this test, so no other
 //! thread allocates while it counts).
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use crf::control::{Algorithm, ControlUnit, ControllerParams};
 use crf::robot::{Plant, PlantParams};
 use nalgebra::Vector2;
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::{Counting, allocations};
 
 #[global_allocator]
 static GLOBAL: Counting = Counting;
@@ -42,7 +26,7 @@ fn controller_samples_and_plant_steps_allocate_nothing() {
             .unwrap()
         })
         .collect();
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     // Across the fault onset at 10 s, so both integration branches run.
     for k in 0..12_000 {
         let t = k as f64 * 1e-3;
@@ -58,7 +42,7 @@ fn controller_samples_and_plant_steps_allocate_nothing() {
         plant.step(t, 1e-3, u);
         std::hint::black_box(plant.outputs());
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert_eq!(after - before, 0, "allocations in the step path");
     assert!(plant.q().iter().all(|x| x.is_finite()));
 }
