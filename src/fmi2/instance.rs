@@ -279,7 +279,9 @@ impl Instance {
         if r.u64().map_err(bad)? != guid_hash(self.desc) {
             return error("rejected FMU state: saved by an FMU with a different GUID");
         }
-        let state = State::from_u8(r.u64().map_err(bad)? as u8)
+        let state = u8::try_from(r.u64().map_err(bad)?)
+            .ok()
+            .and_then(State::from_u8)
             .filter(|s| !matches!(s, State::StepInProgress | State::Fatal))
             .ok_or_else(|| bad(SnapshotError::Invalid("instance state")))?;
         let time = r.f64().map_err(bad)?;
