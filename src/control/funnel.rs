@@ -68,8 +68,13 @@ pub struct BoundPoint {
 
 impl Bound {
     #[inline]
-    fn at(&self, t: f64) -> BoundPoint {
-        let decay = (-self.rate * t).exp();
+    fn decay(&self, t: f64) -> f64 {
+        (-self.rate * t).exp()
+    }
+
+    /// The bound at the instant where e^(−rate·t) is `decay`.
+    #[inline]
+    fn at(&self, decay: f64) -> BoundPoint {
         let l = self.rate;
         let mut p = BoundPoint {
             k: Vector2::zeros(),
@@ -131,9 +136,16 @@ pub struct FunnelPoint {
 impl FunnelParams {
     #[inline]
     pub fn at(&self, t: f64) -> FunnelPoint {
+        // Both bounds decay at the same rate in the paper: one exp serves both, bit for bit.
+        let decay_b = self.k_b.decay(t);
+        let decay_c = if self.k_c.rate.to_bits() == self.k_b.rate.to_bits() {
+            decay_b
+        } else {
+            self.k_c.decay(t)
+        };
         FunnelPoint {
-            b: self.k_b.at(t),
-            c: self.k_c.at(t),
+            b: self.k_b.at(decay_b),
+            c: self.k_c.at(decay_c),
         }
     }
 

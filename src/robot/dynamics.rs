@@ -4,8 +4,13 @@
 
 use nalgebra::{Matrix2, Vector2};
 
+#[cfg(not(target_arch = "x86_64"))]
+use super::lanes::F4;
+use super::lanes::Lanes4;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::{Avx, Sse};
 use super::params::{MAX_DISKS, RobotParams};
-use super::shape::{SERIES_BELOW, closed, series, shape_at, sin_cos};
+use super::shape::{SERIES_BELOW, ShapeOf, closed_in, series_in, shape_at, sin_cos};
 
 /// One lumped disk at arc length s_j = j L / n, as the coefficients its terms need
 /// (m_j point mass: disk + backbone share + tool on the end disk; I_a, I_z disk inertias).
@@ -32,6 +37,59 @@ struct Node {
     inv_j: f64,
     /// s/L.
     frac: f64,
+}
+
+/// Nodes 2k and 2k + 1 in the node kernel's lane order (node 2k of configurations 0 and 1,
+/// then node 2k + 1 of both): each coefficient of [`Node`] as [c₂ₖ, c₂ₖ, c₂ₖ₊₁, c₂ₖ₊₁], so a
+/// lane's coefficient is one aligned load away. An odd disk count pads with a zero node.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(align(32))]
+struct NodePair {
+    w: [f64; 4],
+    dw: [f64; 4],
+    p: [f64; 4],
+    dp: [f64; 4],
+    i_a: [f64; 4],
+    i_z: [f64; 4],
+    di_a: [f64; 4],
+    di_z: [f64; 4],
+    g: [f64; 4],
+    ms: [f64; 4],
+    j: [f64; 4],
+    inv_j: [f64; 4],
+}
+
+impl NodePair {
+    fn new(a: &Node, b: &Node) -> Self {
+        let lanes = |f: fn(&Node) -> f64| [f(a), f(a), f(b), f(b)];
+        Self {
+            w: lanes(|x| x.w),
+            dw: lanes(|x| x.dw),
+            p: lanes(|x| x.p),
+            dp: lanes(|x| x.dp),
+            i_a: lanes(|x| x.i_a),
+            i_z: lanes(|x| x.i_z),
+            di_a: lanes(|x| x.di_a),
+            di_z: lanes(|x| x.di_z),
+            g: lanes(|x| x.g),
+            ms: lanes(|x| x.ms),
+            j: lanes(|x| x.j),
+            inv_j: lanes(|x| x.inv_j),
+        }
+    }
+}
+
+/// Per-lane choice between two sets of shape functions.
+#[inline(always)]
+fn blend<V: Lanes4>(mask: V, yes: ShapeOf<V>, no: ShapeOf<V>) -> ShapeOf<V> {
+    ShapeOf {
+        a: V::select(mask, yes.a, no.a),
+        b: V::select(mask, yes.b, no.b),
+        da: V::select(mask, yes.da, no.da),
+        db: V::select(mask, yes.db, no.db),
+        dda: V::select(mask, yes.dda, no.dda),
+        ddb: V::select(mask, yes.ddb, no.ddb),
+    }
 }
 
 /// M, M′ and G at one configuration; M and G depend on θ and φ only.
@@ -83,6 +141,8 @@ impl Terms {
 #[derive(Debug, Clone)]
 pub struct Dynamics {
     nodes: [Node; MAX_DISKS],
+    /// The same nodes for the kernel, ⌈n/2⌉ of them in use.
+    pairs: [NodePair; MAX_DISKS / 2],
     n: usize,
     /// θ per node step: β_j = j · θ / n.
     inv_n: f64,
@@ -137,8 +197,20 @@ impl Dynamics {
             };
         }
         let m11_const = nodes[..n].iter().map(|x| x.i_a * x.frac * x.frac).sum();
+        let mut pairs = [NodePair::default(); MAX_DISKS / 2];
+        for (k, pair) in pairs.iter_mut().enumerate() {
+            // The zero padding node after an odd last disk still gets its j, so β_j is finite.
+            let pad = |j: usize| Node {
+                j: (j + 1) as f64,
+                inv_j: 1.0 / (j + 1) as f64,
+                ..Node::default()
+            };
+            let node = |j: usize| if j < n { nodes[j] } else { pad(j) };
+            *pair = NodePair::new(&node(2 * k), &node(2 * k + 1));
+        }
         Self {
             nodes,
+            pairs,
             n,
             inv_n: 1.0 / n as f64,
             m11_const,
@@ -151,46 +223,138 @@ impl Dynamics {
     /// M, M′ and G at (θ, φ): one pass over the disks (model.md §2, §8).
     #[inline]
     pub fn terms(&self, theta: f64, phi: f64) -> Terms {
+        // The kernel always evaluates two configurations; the second is spare here.
+        self.terms_pair([theta, theta], [phi, phi])[0]
+    }
+
+    /// [`Dynamics::terms`] at two configurations in one pass. Each result is bit for bit what
+    /// the node loop of `terms` gives for its configuration alone (`reference_terms` in the
+    /// tests is that loop, written out scalar): RK4 knows two stage positions at a time.
+    #[inline]
+    pub fn terms_pair(&self, theta: [f64; 2], phi: [f64; 2]) -> [Terms; 2] {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2, checked just above; that is all the callee needs.
+                return unsafe { self.terms_pair_avx2(theta[0], theta[1], phi[0], phi[1]) };
+            }
+            self.kernel::<Sse>(theta, phi)
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.kernel::<F4>(theta, phi)
+    }
+
+    /// The kernel with its four lanes in one AVX register instead of two SSE2 ones. No FMA
+    /// (not enabled, and Rust never contracts a * b + c by itself), so the results are the
+    /// portable path's bit for bit.
+    ///
+    /// The angles come as four scalars, in registers: an array would be stored by the caller
+    /// as two f64 and loaded here as one vector, which the CPU cannot forward.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn terms_pair_avx2(&self, theta0: f64, theta1: f64, phi0: f64, phi1: f64) -> [Terms; 2] {
+        self.kernel::<Avx>([theta0, theta1], [phi0, phi1])
+    }
+
+    /// The node loop of model.md §8 for two configurations. Lanes are (node j of configuration
+    /// 0, of configuration 1, node j + 1 of 0, of 1): the per-node formulas run on all four
+    /// at once, while the half-angle recurrence and every running sum keep the scalar loop's
+    /// order, node after node, so no result changes in the last bit.
+    #[inline(always)]
+    fn kernel<V: Lanes4>(&self, theta: [f64; 2], phi: [f64; 2]) -> [Terms; 2] {
+        let beta1 = [theta[0] * self.inv_n, theta[1] * self.inv_n];
+        // |β_j| ≥ |β₁| (j ≥ 1, and rounding is monotone): if β₁ is past the series branch,
+        // so is every node, and the loop can skip the test.
+        if beta1[0].abs().min(beta1[1].abs()) >= SERIES_BELOW {
+            self.node_loop::<V, false>(theta, phi, beta1)
+        } else {
+            self.node_loop::<V, true>(theta, phi, beta1)
+        }
+    }
+
+    #[inline(always)]
+    fn node_loop<V: Lanes4, const SERIES: bool>(
+        &self,
+        theta: [f64; 2],
+        phi: [f64; 2],
+        beta1: [f64; 2],
+    ) -> [Terms; 2] {
+        let inv_beta1 = [1.0 / beta1[0], 1.0 / beta1[1]];
         // β_j = j β₁. One sin/cos of β₁/2, then rotate the half angle from node to node
         // (error grows like j·ε_mach); sin β = 2 sh ch, vers β = 2 sh² has no cancellation.
-        let beta1 = theta * self.inv_n;
-        let inv_beta1 = 1.0 / beta1;
-        let (sd, cd) = sin_cos(0.5 * beta1);
-        let (mut sh, mut ch) = (sd, cd);
+        let (sd0, cd0) = sin_cos(0.5 * beta1[0]);
+        let (sd1, cd1) = sin_cos(0.5 * beta1[1]);
+        let (sd, cd) = (V::half([sd0, sd1]), V::half([cd0, cd1]));
+        let rotate = |s: V::Half, c: V::Half| (s * cd + c * sd, c * cd - s * sd);
         let [gx, gy, gz] = self.gravity;
-        let (g_plane, g_perp) = if gx == 0.0 && gy == 0.0 {
-            (0.0, 0.0)
-        } else {
-            let (sp, cp) = phi.sin_cos();
-            (gx * cp + gy * sp, -gx * sp + gy * cp)
-        };
-
-        let (mut m11, mut m22) = (self.eps + self.m11_const, self.eps);
-        let (mut dm11, mut dm22) = (0.0, 0.0);
-        let (mut g_theta, mut g_phi) = (self.k_e * theta, 0.0);
-        for node in &self.nodes[..self.n] {
-            let beta = beta1 * node.j;
-            let sin = 2.0 * sh * ch;
-            let vers = 2.0 * sh * sh;
-            let cos = 1.0 - vers;
-            let x = if beta.abs() < SERIES_BELOW {
-                series(beta)
+        let plane = |p: f64| {
+            if gx == 0.0 && gy == 0.0 {
+                (0.0, 0.0)
             } else {
-                closed(inv_beta1 * node.inv_j, sin, cos, vers)
-            };
-            m11 += node.w * (x.da * x.da + x.db * x.db);
-            m22 += node.p * x.a * x.a + node.i_a * sin * sin + node.i_z * vers * vers;
-            dm11 += node.dw * (x.da * x.dda + x.db * x.ddb);
-            dm22 += node.dp * x.a * x.da + node.di_a * sin * cos + node.di_z * vers * sin;
-            g_theta -= node.g * (x.da * g_plane + x.db * gz);
-            g_phi -= node.ms * x.a;
-            (sh, ch) = (sh * cd + ch * sd, ch * cd - sh * sd);
+                let (sp, cp) = p.sin_cos();
+                (gx * cp + gy * sp, -gx * sp + gy * cp)
+            }
+        };
+        let plane = [plane(phi[0]), plane(phi[1])];
+        let both = |x: [f64; 2]| V::from_array([x[0], x[1], x[0], x[1]]);
+        let (b1, ib1) = (both(beta1), both(inv_beta1));
+        let g_plane = both([plane[0].0, plane[1].0]);
+        let (one, two, g_z) = (V::splat(1.0), V::splat(2.0), V::splat(gz));
+
+        // Running sums [m₁₁, m₂₂, m₁₁′, m₂₂′] per configuration, and [G_θ, Σ m s A] of both.
+        let m11 = self.eps + self.m11_const;
+        let mut acc = [V::from_array([m11, self.eps, 0.0, 0.0]); 2];
+        let mut acc_g = V::from_array([self.k_e * theta[0], 0.0, self.k_e * theta[1], 0.0]);
+        let (mut sh, mut ch) = (sd, cd);
+        for (k, x) in self.pairs[..self.n.div_ceil(2)].iter().enumerate() {
+            let (sh1, ch1) = rotate(sh, ch);
+            let (s, c) = (V::concat(sh, sh1), V::concat(ch, ch1));
+            (sh, ch) = rotate(sh1, ch1);
+
+            let sin = two * s * c;
+            let vers = two * s * s;
+            let cos = one - vers;
+            let mut f = closed_in(ib1 * V::load(&x.inv_j), sin, cos, vers);
+            if SERIES {
+                let beta = b1 * V::load(&x.j);
+                let near_zero = beta.abs_lt(SERIES_BELOW);
+                if V::any(near_zero) {
+                    f = blend(near_zero, series_in(beta), f);
+                }
+            }
+            let c_m11 = V::load(&x.w) * (f.da * f.da + f.db * f.db);
+            let c_m22 = V::load(&x.p) * f.a * f.a
+                + V::load(&x.i_a) * sin * sin
+                + V::load(&x.i_z) * vers * vers;
+            let c_dm11 = V::load(&x.dw) * (f.da * f.dda + f.db * f.ddb);
+            let c_dm22 = V::load(&x.dp) * f.a * f.da
+                + V::load(&x.di_a) * sin * cos
+                + V::load(&x.di_z) * vers * sin;
+            let c_g = V::load(&x.g) * (f.da * g_plane + f.db * g_z);
+            let c_ma = V::load(&x.ms) * f.a;
+
+            // Rows: [m₁₁, m₂₂, m₁₁′, m₂₂′] terms of (node j, config 0), (j, 1), (j + 1, 0), …
+            let rows = V::transpose(c_m11, c_m22, c_dm11, c_dm22);
+            let g_rows = V::interleave(c_g, c_ma);
+            acc[0] += rows[0];
+            acc[1] += rows[1];
+            acc_g -= g_rows[0];
+            if 2 * k + 1 < self.n {
+                acc[0] += rows[2];
+                acc[1] += rows[3];
+                acc_g -= g_rows[1];
+            }
         }
-        Terms {
-            m: [m11, m22],
-            dm: [dm11, dm22],
-            g: [g_theta, g_phi * g_perp],
-        }
+        let g = acc_g.to_array();
+        let terms = |i: usize| {
+            let a = acc[i].to_array();
+            Terms {
+                m: [a[0], a[1]],
+                dm: [a[2], a[3]],
+                g: [g[2 * i], g[2 * i + 1] * plane[i].1],
+            }
+        };
+        [terms(0), terms(1)]
     }
 
     /// Potential energy U(q) = ½ K_e θ² − Σ m_j g·p_j (force-equivalent, J per m of lever arm).
@@ -220,5 +384,126 @@ impl Dynamics {
 
     pub fn epsilon(&self) -> f64 {
         self.eps
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::shape::{closed, series};
+
+    impl Dynamics {
+        /// The node loop as first written: scalar, one node after the other.
+        fn reference_terms(&self, theta: f64, phi: f64) -> Terms {
+            let beta1 = theta * self.inv_n;
+            let inv_beta1 = 1.0 / beta1;
+            let (sd, cd) = sin_cos(0.5 * beta1);
+            let (mut sh, mut ch) = (sd, cd);
+            let [gx, gy, gz] = self.gravity;
+            let (g_plane, g_perp) = if gx == 0.0 && gy == 0.0 {
+                (0.0, 0.0)
+            } else {
+                let (sp, cp) = phi.sin_cos();
+                (gx * cp + gy * sp, -gx * sp + gy * cp)
+            };
+            let (mut m11, mut m22) = (self.eps + self.m11_const, self.eps);
+            let (mut dm11, mut dm22) = (0.0, 0.0);
+            let (mut g_theta, mut g_phi) = (self.k_e * theta, 0.0);
+            for node in &self.nodes[..self.n] {
+                let beta = beta1 * node.j;
+                let sin = 2.0 * sh * ch;
+                let vers = 2.0 * sh * sh;
+                let cos = 1.0 - vers;
+                let x = if beta.abs() < SERIES_BELOW {
+                    series(beta)
+                } else {
+                    closed(inv_beta1 * node.inv_j, sin, cos, vers)
+                };
+                m11 += node.w * (x.da * x.da + x.db * x.db);
+                m22 += node.p * x.a * x.a + node.i_a * sin * sin + node.i_z * vers * vers;
+                dm11 += node.dw * (x.da * x.dda + x.db * x.ddb);
+                dm22 += node.dp * x.a * x.da + node.di_a * sin * cos + node.di_z * vers * sin;
+                g_theta -= node.g * (x.da * g_plane + x.db * gz);
+                g_phi -= node.ms * x.a;
+                (sh, ch) = (sh * cd + ch * sd, ch * cd - sh * sd);
+            }
+            Terms {
+                m: [m11, m22],
+                dm: [dm11, dm22],
+                g: [g_theta, g_phi * g_perp],
+            }
+        }
+    }
+
+    fn bits(t: &Terms) -> [u64; 6] {
+        [t.m[0], t.m[1], t.dm[0], t.dm[1], t.g[0], t.g[1]].map(f64::to_bits)
+    }
+
+    /// θ from the straight robot (both zeros, the series branch, its edge) to large bending.
+    fn thetas() -> Vec<f64> {
+        let mut v = vec![
+            0.0, -0.0, 1e-300, 0.1, -0.1, 0.0999, 0.1001, 7.0, -12.0, 100.0,
+        ];
+        v.extend((-400..=400).map(|i| i as f64 * 7.3e-3 + 1e-9));
+        v
+    }
+
+    fn robots() -> Vec<RobotParams> {
+        let base = RobotParams::default();
+        let mut out = vec![base];
+        for disks in [1, 2, 7, 31, 32] {
+            out.push(RobotParams { disks, ..base });
+        }
+        out.push(RobotParams {
+            gravity: [3.0, -4.0, -8.0],
+            disks: 9,
+            ..base
+        });
+        out
+    }
+
+    #[test]
+    fn kernel_is_the_scalar_loop_bit_for_bit() {
+        for p in robots() {
+            let d = Dynamics::new(&p, 1.2);
+            let th = thetas();
+            for (i, &a) in th.iter().enumerate() {
+                let b = th[(i * 7 + 3) % th.len()];
+                let (pa, pb) = (0.3 * i as f64, -1.1);
+                let [ta, tb] = d.terms_pair([a, b], [pa, pb]);
+                assert_eq!(
+                    bits(&ta),
+                    bits(&d.reference_terms(a, pa)),
+                    "{} disks, θ {a}",
+                    p.disks
+                );
+                assert_eq!(
+                    bits(&tb),
+                    bits(&d.reference_terms(b, pb)),
+                    "{} disks, θ {b}",
+                    p.disks
+                );
+                assert_eq!(bits(&d.terms(a, pa)), bits(&ta));
+            }
+        }
+    }
+
+    #[test]
+    fn lane_forms_agree_bit_for_bit() {
+        // The plain-array form against whichever the CPU gets, and against SSE2 on x86-64.
+        for p in robots() {
+            let d = Dynamics::new(&p, 1.0);
+            for &a in &thetas() {
+                let (th, ph) = ([a, 0.5 * a + 0.01], [0.2, -a]);
+                let want = d.kernel::<crate::robot::lanes::F4>(th, ph);
+                let got = d.terms_pair(th, ph);
+                #[cfg(target_arch = "x86_64")]
+                {
+                    let sse = d.kernel::<Sse>(th, ph);
+                    assert_eq!(want.map(|t| bits(&t)), sse.map(|t| bits(&t)), "SSE2, θ {a}");
+                }
+                assert_eq!(want.map(|t| bits(&t)), got.map(|t| bits(&t)), "θ {a}");
+            }
+        }
     }
 }

@@ -4,8 +4,8 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::disturbance::DisturbanceParams;
-use super::dynamics::Dynamics;
+use super::disturbance::{DisturbanceParams, HARMONICS, Harmonic};
+use super::dynamics::{Dynamics, Terms};
 use super::faults::{FaultParams, FaultState};
 use super::friction::FrictionParams;
 use super::params::RobotParams;
@@ -98,12 +98,72 @@ pub struct Plant {
     u_f: Vector2<f64>,
     /// The same after the actuator limit: what the faulty actuator receives.
     u_sat: Vector2<f64>,
+    sources: Sources,
+    last: Option<LastForcing>,
+}
+
+/// The time harmonics of the forcing, in this order: ρ's (5), d's (1) for θ, then for φ.
+const FAULT: usize = 0;
+const THETA: usize = 1;
+const PHI: usize = THETA + HARMONICS;
+const SOURCES: usize = PHI + HARMONICS;
+const UNUSED: usize = usize::MAX;
+
+/// Which time harmonics a forcing evaluation needs, and which can share one sin/cos: the
+/// paper's ρ(t) and d(t) use ω = 1 three times. Same ω, same product ω t, same result, so
+/// sharing changes no bit.
+#[derive(Debug, Clone, Copy)]
+struct Sources {
+    omega: [f64; SOURCES],
+    /// Per fault side (healthy, faulty) and harmonic: [`UNUSED`], its own index (evaluate),
+    /// or the lower index of a harmonic with the same ω (copy).
+    take: [[usize; SOURCES]; 2],
+}
+
+impl Sources {
+    fn new(p: &PlantParams) -> Self {
+        let d = &p.disturbance;
+        let mut omega = [p.faults.rho_omega; SOURCES];
+        let mut used = [false; SOURCES];
+        for k in 0..HARMONICS {
+            for (first, h) in [(THETA, &d.theta[k]), (PHI, &d.phi[k])] {
+                omega[first + k] = h.omega;
+                // `Harmonic::at` skips a term without amplitude.
+                used[first + k] = d.enabled && !(h.sin == 0.0 && h.cos == 0.0);
+            }
+        }
+        let mut take = [[UNUSED; SOURCES]; 2];
+        for (active, plan) in take.iter_mut().enumerate() {
+            used[FAULT] = active == 1;
+            for k in (0..SOURCES).filter(|&k| used[k]) {
+                let same = |j: &usize| used[*j] && omega[*j].to_bits() == omega[k].to_bits();
+                plan[k] = (0..k).find(same).unwrap_or(k);
+            }
+        }
+        Self { omega, take }
+    }
 }
 
 /// Applied force and disturbance at one instant.
 struct Forcing {
     u: Vector2<f64>,
     d: Vector2<f64>,
+}
+
+/// ρ, ς and d at one instant: what the forcing depends on besides the held input.
+#[derive(Debug, Clone, Copy)]
+struct TimeForcing {
+    state: FaultState,
+    d: Vector2<f64>,
+}
+
+/// The last time forcing `integrate` evaluated, at the end of its last step, and for which
+/// time and fault side: the next step starts there and `outputs` reports there.
+#[derive(Debug, Clone, Copy)]
+struct LastForcing {
+    t: f64,
+    active: bool,
+    at: TimeForcing,
 }
 
 /// Relative slack when deciding how many RK4 steps a step needs and whether it straddles the
@@ -121,6 +181,8 @@ impl Plant {
             q_dot: params.q_dot0.into(),
             u_f: Vector2::zeros(),
             u_sat: Vector2::zeros(),
+            sources: Sources::new(&params),
+            last: None,
             params,
         })
     }
@@ -179,26 +241,94 @@ impl Plant {
     }
 
     /// The time-only part of the right-hand side: ρ, ς and d at t (`active`: fault side).
+    /// Term for term `FaultParams::state` and `DisturbanceParams::at`, with the sin/cos of
+    /// harmonics that share ω evaluated once.
     #[inline(always)]
-    fn forcing(&self, t: f64, active: bool) -> Forcing {
+    fn time_forcing(&self, t: f64, active: bool) -> TimeForcing {
         let p = &self.params;
-        let f = p.faults.state(t, active);
-        Forcing {
-            u: f.apply(&self.u_sat),
-            d: p.disturbance.at(t),
+        let take = &self.sources.take[usize::from(active)];
+        let (mut sin, mut cos) = ([0.0; SOURCES], [0.0; SOURCES]);
+        for k in 0..SOURCES {
+            match take[k] {
+                UNUSED => {}
+                j if j == k => (sin[k], cos[k]) = (self.sources.omega[k] * t).sin_cos(),
+                j => (sin[k], cos[k]) = (sin[j], cos[j]),
+            }
+        }
+        let state = if active {
+            let f = &p.faults;
+            let (s, c) = (sin[FAULT], cos[FAULT]);
+            let rho =
+                |i: usize| f.rho_mean[i] + f.rho_sin_amplitude[i] * s + f.rho_cos_amplitude[i] * c;
+            FaultState {
+                rho: Vector2::new(rho(0), rho(1)),
+                bias: Vector2::new(f.bias[0], f.bias[1]),
+            }
+        } else {
+            FaultState::HEALTHY
+        };
+        let d = if p.disturbance.enabled {
+            let sum = |h: &[Harmonic; HARMONICS], first: usize| {
+                let term = |(k, x): (usize, &Harmonic)| {
+                    if x.sin == 0.0 && x.cos == 0.0 {
+                        return 0.0;
+                    }
+                    x.sin * sin[first + k] + x.cos * cos[first + k]
+                };
+                h.iter().enumerate().map(term).sum::<f64>()
+            };
+            Vector2::new(
+                sum(&p.disturbance.theta, THETA),
+                sum(&p.disturbance.phi, PHI),
+            )
+        } else {
+            Vector2::zeros()
+        };
+        TimeForcing { state, d }
+    }
+
+    /// The same, reused from the last step's end when it is the very same instant.
+    #[inline(always)]
+    fn time_forcing_at(&self, t: f64, active: bool) -> TimeForcing {
+        match self.last {
+            Some(l) if l.t.to_bits() == t.to_bits() && l.active == active => l.at,
+            _ => self.time_forcing(t, active),
         }
     }
 
-    /// q̈ of the true plant under the held input and the forcing at that instant.
+    /// Applied force u = ρ sat(u_F) + ς (6) and d.
     #[inline(always)]
-    fn accel(&self, f: &Forcing, q: &Vector2<f64>, q_dot: &Vector2<f64>) -> Vector2<f64> {
-        let terms = self.truth.terms(q[0], q[1]);
-        let rhs = f.u
-            - terms.coriolis_times(q_dot, q_dot)
-            - terms.gravity()
-            - self.params.friction.force(q, q_dot)
-            - f.d;
+    fn forcing(&self, f: &TimeForcing) -> Forcing {
+        Forcing {
+            u: f.state.apply(&self.u_sat),
+            d: f.d,
+        }
+    }
+
+    /// q̈ of the true plant under the held input and the forcing at that instant, with M, M′
+    /// and G at q already evaluated: (1) solved for q̈.
+    #[inline(always)]
+    fn accel(
+        &self,
+        terms: &Terms,
+        f: &Forcing,
+        friction: &Vector2<f64>,
+        q_dot: &Vector2<f64>,
+    ) -> Vector2<f64> {
+        let rhs = f.u - terms.coriolis_times(q_dot, q_dot) - terms.gravity() - friction - f.d;
         terms.solve(&rhs)
+    }
+
+    /// [`Plant::accel`] at a stage (q, q̇).
+    #[inline(always)]
+    fn stage(
+        &self,
+        terms: &Terms,
+        f: &Forcing,
+        q: &Vector2<f64>,
+        q_dot: &Vector2<f64>,
+    ) -> Vector2<f64> {
+        self.accel(terms, f, &self.params.friction.force(q, q_dot), q_dot)
     }
 
     /// Advances from `t0` over `h` with u_F held, landing exactly on t0 + h and on the fault
@@ -232,22 +362,37 @@ impl Plant {
         let hs = len / n;
         let (mut q, mut v) = (self.q, self.q_dot);
         // ρ, ς, d depend on time only: two new evaluations per step, the end one reused.
-        let mut f_start = self.forcing(ta, active);
+        let mut tf_end = self.time_forcing_at(ta, active);
+        let mut t_end = ta;
+        let mut f_start = self.forcing(&tf_end);
         for i in 0..n as u64 {
             let t = ta + i as f64 * hs;
-            let f_mid = self.forcing(t + 0.5 * hs, active);
-            let f_end = self.forcing(ta + (i + 1) as f64 * hs, active);
-            let a1 = self.accel(&f_start, &q, &v);
-            let (q2, v2) = (q + v * (0.5 * hs), v + a1 * (0.5 * hs));
-            let a2 = self.accel(&f_mid, &q2, &v2);
+            let f_mid = self.forcing(&self.time_forcing(t + 0.5 * hs, active));
+            t_end = ta + (i + 1) as f64 * hs;
+            tf_end = self.time_forcing(t_end, active);
+            let f_end = self.forcing(&tf_end);
+            // M, C, G depend on q only, and RK4 knows the stage positions two at a time:
+            // q₁ = q and q₂ = q + v h/2 at once, q₃ and q₄ once a₂ is known.
+            let q2 = q + v * (0.5 * hs);
+            let [m1, m2] = self.truth.terms_pair([q[0], q2[0]], [q[1], q2[1]]);
+            let a1 = self.stage(&m1, &f_start, &q, &v);
+            let v2 = v + a1 * (0.5 * hs);
+            let a2 = self.stage(&m2, &f_mid, &q2, &v2);
             let (q3, v3) = (q + v2 * (0.5 * hs), v + a2 * (0.5 * hs));
-            let a3 = self.accel(&f_mid, &q3, &v3);
-            let (q4, v4) = (q + v3 * hs, v + a3 * hs);
-            let a4 = self.accel(&f_end, &q4, &v4);
+            let q4 = q + v3 * hs;
+            let [m3, m4] = self.truth.terms_pair([q3[0], q4[0]], [q3[1], q4[1]]);
+            let a3 = self.stage(&m3, &f_mid, &q3, &v3);
+            let v4 = v + a3 * hs;
+            let a4 = self.stage(&m4, &f_end, &q4, &v4);
             f_start = f_end;
             q += (v + (v2 + v3) * 2.0 + v4) * (hs / 6.0);
             v += (a1 + (a2 + a3) * 2.0 + a4) * (hs / 6.0);
         }
+        self.last = Some(LastForcing {
+            t: t_end,
+            active,
+            at: tf_end,
+        });
         self.q = q;
         self.q_dot = v;
     }
@@ -256,21 +401,23 @@ impl Plant {
     pub fn outputs(&self) -> PlantOutputs {
         let p = &self.params;
         let t = self.t;
+        let (q, q_dot) = (&self.q, &self.q_dot);
         let active = p.faults.active_at(t);
-        let q_ddot = self.accel(&self.forcing(t, active), &self.q, &self.q_dot);
-        let d = p.disturbance.at(t);
-        let nominal = self.nominal.terms(self.q[0], self.q[1]);
+        let f = self.forcing(&self.time_forcing_at(t, active));
+        let friction = p.friction.force(q, q_dot);
+        let q_ddot = self.accel(&self.truth.terms(q[0], q[1]), &f, &friction, q_dot);
+        let nominal = self.nominal.terms(q[0], q[1]);
         // (7): M₀q̈ = u_F − C₀q̇ − G₀ − Δξ − d, solved for Δξ with the true q̈.
         let xi = self.u_f
             - nominal.mass() * q_ddot
-            - nominal.coriolis_times(&self.q_dot, &self.q_dot)
+            - nominal.coriolis_times(q_dot, q_dot)
             - nominal.gravity()
-            - d;
+            - f.d;
         PlantOutputs {
-            u: p.faults.state(t, active).apply(&self.u_sat),
-            d,
+            u: f.u,
+            d: f.d,
             xi,
-            friction: p.friction.force(&self.q, &self.q_dot),
+            friction,
             q_ddot,
         }
     }

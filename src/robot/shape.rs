@@ -1,6 +1,8 @@
 //! Constant-curvature shape functions (model.md §1): A(β) = (1 − cos β)/β, B(β) = sin β/β and
 //! their first two derivatives, with a Taylor branch near β = 0 where the closed forms cancel.
 
+use super::lanes::Lane;
+
 /// Below this |β| the series is used. Series truncation (β⁸ terms) and closed-form cancellation
 /// (≈ ε_mach/β²) are both below 1e-11 relative here.
 pub const SERIES_BELOW: f64 = 1e-2;
@@ -30,17 +32,50 @@ pub fn shape(beta: f64, sin: f64, cos: f64, vers: f64) -> Shape {
 /// The closed forms, given 1/β; only accurate for |β| ≥ [`SERIES_BELOW`].
 #[inline(always)]
 pub fn closed(inv: f64, sin: f64, cos: f64, vers: f64) -> Shape {
+    closed_in(inv, sin, cos, vers).into()
+}
+
+/// [`closed`] for scalars or lanes; the same operations in the same order, so each lane is
+/// bit for bit the scalar result.
+#[inline(always)]
+pub(crate) fn closed_in<T: Lane>(inv: T, sin: T, cos: T, vers: T) -> ShapeOf<T> {
+    let two = T::splat(2.0);
     let a = vers * inv;
     let b = sin * inv;
     let da = (sin - a) * inv;
     let db = (cos - b) * inv;
-    Shape {
+    ShapeOf {
         a,
         b,
         da,
         db,
-        dda: (cos - 2.0 * da) * inv,
-        ddb: (-sin - 2.0 * db) * inv,
+        dda: (cos - two * da) * inv,
+        ddb: (-sin - two * db) * inv,
+    }
+}
+
+/// [`Shape`] for scalars or lanes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ShapeOf<T> {
+    pub a: T,
+    pub b: T,
+    pub da: T,
+    pub db: T,
+    pub dda: T,
+    pub ddb: T,
+}
+
+impl From<ShapeOf<f64>> for Shape {
+    #[inline(always)]
+    fn from(x: ShapeOf<f64>) -> Self {
+        Shape {
+            a: x.a,
+            b: x.b,
+            da: x.da,
+            db: x.db,
+            dda: x.dda,
+            ddb: x.ddb,
+        }
     }
 }
 
@@ -84,16 +119,23 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 /// Taylor series of the shape functions to β⁷ (odd functions) / β⁶ (even functions).
 #[inline(always)]
 pub fn series(beta: f64) -> Shape {
+    series_in(beta).into()
+}
+
+/// [`series`] for scalars or lanes, operation for operation (divisions included).
+#[inline(always)]
+pub(crate) fn series_in<T: Lane>(beta: T) -> ShapeOf<T> {
+    let c = T::splat;
     let b2 = beta * beta;
     let b4 = b2 * b2;
     let b6 = b4 * b2;
-    Shape {
-        a: beta * (0.5 - b2 / 24.0 + b4 / 720.0 - b6 / 40320.0),
-        b: 1.0 - b2 / 6.0 + b4 / 120.0 - b6 / 5040.0,
-        da: 0.5 - b2 / 8.0 + b4 / 144.0 - b6 / 5760.0,
-        db: beta * (-1.0 / 3.0 + b2 / 30.0 - b4 / 840.0 + b6 / 45360.0),
-        dda: beta * (-0.25 + b2 / 36.0 - b4 / 960.0 + b6 / 50400.0),
-        ddb: -1.0 / 3.0 + b2 / 10.0 - b4 / 168.0 + b6 / 6480.0,
+    ShapeOf {
+        a: beta * (c(0.5) - b2 / c(24.0) + b4 / c(720.0) - b6 / c(40320.0)),
+        b: c(1.0) - b2 / c(6.0) + b4 / c(120.0) - b6 / c(5040.0),
+        da: c(0.5) - b2 / c(8.0) + b4 / c(144.0) - b6 / c(5760.0),
+        db: beta * (c(-1.0 / 3.0) + b2 / c(30.0) - b4 / c(840.0) + b6 / c(45360.0)),
+        dda: beta * (c(-0.25) + b2 / c(36.0) - b4 / c(960.0) + b6 / c(50400.0)),
+        ddb: c(-1.0 / 3.0) + b2 / c(10.0) - b4 / c(168.0) + b6 / c(6480.0),
     }
 }
 
@@ -175,6 +217,37 @@ mod tests {
                 "sin {x}"
             );
             assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON, "cos {x}");
+        }
+    }
+
+    #[test]
+    fn generic_forms_are_the_scalar_formulas_bit_for_bit() {
+        for i in -2000..=2000 {
+            let beta = i as f64 * 1.7e-3 + 1e-7;
+            let b2 = beta * beta;
+            let b4 = b2 * b2;
+            let b6 = b4 * b2;
+            let s = series(beta);
+            assert_eq!(s.a, beta * (0.5 - b2 / 24.0 + b4 / 720.0 - b6 / 40320.0));
+            assert_eq!(s.b, 1.0 - b2 / 6.0 + b4 / 120.0 - b6 / 5040.0);
+            assert_eq!(s.da, 0.5 - b2 / 8.0 + b4 / 144.0 - b6 / 5760.0);
+            assert_eq!(
+                s.db,
+                beta * (-1.0 / 3.0 + b2 / 30.0 - b4 / 840.0 + b6 / 45360.0)
+            );
+            assert_eq!(
+                s.dda,
+                beta * (-0.25 + b2 / 36.0 - b4 / 960.0 + b6 / 50400.0)
+            );
+            assert_eq!(s.ddb, -1.0 / 3.0 + b2 / 10.0 - b4 / 168.0 + b6 / 6480.0);
+            let (sin, cos) = beta.sin_cos();
+            let (inv, vers) = (1.0 / beta, 1.0 - cos);
+            let c = super::closed(inv, sin, cos, vers);
+            let (a, b) = (vers * inv, sin * inv);
+            let (da, db) = ((sin - a) * inv, (cos - b) * inv);
+            assert_eq!([c.a, c.b, c.da, c.db], [a, b, da, db]);
+            assert_eq!(c.dda, (cos - 2.0 * da) * inv);
+            assert_eq!(c.ddb, (-sin - 2.0 * db) * inv);
         }
     }
 
