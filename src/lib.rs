@@ -17,3 +17,4 @@ pub mod params;
 pub mod robot;
 pub mod sim;
 pub mod snapshot;
+pub mod trig;

@@ -181,7 +181,8 @@ fn mass_matrix_is_spd_with_lambda_min_at_least_epsilon() {
 #[test]
 fn coriolis_vanishes_at_rest_and_m_dot_minus_2c_is_skew() {
     let dynamics = nominal();
-    let h = 1e-6;
+    // Central differences: truncation ~h², round-off ~ε|M|/h; 1e-5 balances the two.
+    let h = 1e-5;
     let mut worst = 0.0_f64;
     for (q, qd) in states(200) {
         let t = dynamics.terms(q[0], q[1]);

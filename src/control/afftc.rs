@@ -145,9 +145,8 @@ impl Controller for Afftc {
                 z = z.signum() * Z_CLAMP * b;
                 clamped = true;
             }
-            let arg = std::f64::consts::FRAC_PI_2 * z / b;
-            let cos = arg.cos();
-            barrier[i] = arg.tan() / (b * cos * cos); // φ_mᵢ η_bᵢ
+            let (sin, cos) = crate::trig::sin_cos(std::f64::consts::FRAC_PI_2 * z / b);
+            barrier[i] = sin / (b * cos * cos * cos); // φ_mᵢ η_bᵢ = tan/(b cos²)
             xi[i] = fuzzy::strengths(s[i], b);
             fuzzy_out[i] = self.theta_hat.column(i).dot(&xi[i]); // f̂ᵢ = θ̂ᵢᵀ ξ(sᵢ)
         }

@@ -13,7 +13,7 @@ pub type Basis = SVector<f64, N_BASIS>;
 /// φ(t) for base frequency ω_f (paper: π/6); one sin/cos, then the angle-addition recurrence.
 #[inline]
 pub fn basis(t: f64, omega_f: f64) -> Basis {
-    let (s1, c1) = (omega_f * t).sin_cos();
+    let (s1, c1) = crate::trig::sin_cos(omega_f * t);
     let mut phi = Basis::zeros();
     phi[0] = 1.0;
     let (mut s, mut c) = (s1, c1);

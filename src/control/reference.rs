@@ -41,7 +41,7 @@ impl Default for Sinusoid {
 
 impl Sinusoid {
     fn at(&self, t: f64) -> (f64, f64, f64) {
-        let (s, c) = (self.omega * t).sin_cos();
+        let (s, c) = crate::trig::sin_cos(self.omega * t);
         let w = self.omega;
         let (a, b) = (self.cos_amplitude, self.sin_amplitude);
         (

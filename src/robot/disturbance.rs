@@ -28,7 +28,7 @@ impl Harmonic {
         if self.sin == 0.0 && self.cos == 0.0 {
             return 0.0;
         }
-        let (s, c) = (self.omega * t).sin_cos();
+        let (s, c) = crate::trig::sin_cos(self.omega * t);
         self.sin * s + self.cos * c
     }
 

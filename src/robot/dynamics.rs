@@ -10,7 +10,8 @@ use super::lanes::Lanes4;
 #[cfg(target_arch = "x86_64")]
 use super::lanes::{Avx, Sse};
 use super::params::{MAX_DISKS, RobotParams};
-use super::shape::{SERIES_BELOW, ShapeOf, closed_in, series_in, shape_at, sin_cos};
+use super::shape::{SERIES_BELOW, ShapeOf, closed_in, series_in, shape_at};
+use crate::trig::sin_cos;
 
 /// One lumped disk at arc length s_j = j L / n, as the coefficients its terms need
 /// (m_j point mass: disk + backbone share + tool on the end disk; I_a, I_z disk inertias).
@@ -291,7 +292,7 @@ impl Dynamics {
             if gx == 0.0 && gy == 0.0 {
                 (0.0, 0.0)
             } else {
-                let (sp, cp) = p.sin_cos();
+                let (sp, cp) = sin_cos(p);
                 (gx * cp + gy * sp, -gx * sp + gy * cp)
             }
         };
@@ -359,7 +360,7 @@ impl Dynamics {
 
     /// Potential energy U(q) = ½ K_e θ² − Σ m_j g·p_j (force-equivalent, J per m of lever arm).
     pub fn potential(&self, theta: f64, phi: f64) -> f64 {
-        let (sp, cp) = phi.sin_cos();
+        let (sp, cp) = sin_cos(phi);
         let [gx, gy, gz] = self.gravity;
         let mut u = 0.5 * self.k_e * theta * theta;
         for node in &self.nodes[..self.n] {
@@ -403,7 +404,7 @@ mod tests {
             let (g_plane, g_perp) = if gx == 0.0 && gy == 0.0 {
                 (0.0, 0.0)
             } else {
-                let (sp, cp) = phi.sin_cos();
+                let (sp, cp) = sin_cos(phi);
                 (gx * cp + gy * sp, -gx * sp + gy * cp)
             };
             let (mut m11, mut m22) = (self.eps + self.m11_const, self.eps);

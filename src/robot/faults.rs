@@ -69,7 +69,7 @@ impl FaultParams {
         if !active {
             return FaultState::HEALTHY;
         }
-        let (s, c) = (self.rho_omega * t).sin_cos();
+        let (s, c) = crate::trig::sin_cos(self.rho_omega * t);
         let rho = |i: usize| {
             self.rho_mean[i] + self.rho_sin_amplitude[i] * s + self.rho_cos_amplitude[i] * c
         };

@@ -5,6 +5,7 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
 use crate::params::{self, ParamResult};
+use crate::trig;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -43,9 +44,9 @@ impl FrictionParams {
         }
         Vector2::new(
             self.viscous[0] * q_dot[0]
-                + self.theta_sin_amplitude * (self.theta_sin_frequency * q[0]).sin(),
+                + self.theta_sin_amplitude * trig::sin(self.theta_sin_frequency * q[0]),
             self.viscous[1] * q_dot[1]
-                + self.phi_cos_amplitude * (self.phi_cos_frequency * q_dot[0]).cos(),
+                + self.phi_cos_amplitude * trig::cos(self.phi_cos_frequency * q_dot[0]),
         )
     }
 

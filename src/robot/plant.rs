@@ -251,7 +251,7 @@ impl Plant {
         for k in 0..SOURCES {
             match take[k] {
                 UNUSED => {}
-                j if j == k => (sin[k], cos[k]) = (self.sources.omega[k] * t).sin_cos(),
+                j if j == k => (sin[k], cos[k]) = crate::trig::sin_cos(self.sources.omega[k] * t),
                 j => (sin[k], cos[k]) = (sin[j], cos[j]),
             }
         }

@@ -81,39 +81,8 @@ impl From<ShapeOf<f64>> for Shape {
 
 /// Shape functions at β, computing the trigonometry itself (for code off the hot path).
 pub fn shape_at(beta: f64) -> Shape {
-    let (sh, ch) = (0.5 * beta).sin_cos();
+    let (sh, ch) = crate::trig::sin_cos(0.5 * beta);
     shape(beta, 2.0 * sh * ch, 1.0 - 2.0 * sh * sh, 2.0 * sh * sh)
-}
-
-/// sin x and cos x; a Taylor polynomial for the small half-angles the dynamics use
-/// (|x| < 0.25: truncation below 1e-24, so the result is as good as the library's), the
-/// library's sin_cos otherwise.
-#[inline(always)]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    if x.abs() >= 0.25 {
-        return x.sin_cos();
-    }
-    let x2 = x * x;
-    // sin: x − x³/3! + … − x¹⁵/15!;  cos: 1 − x²/2! + … + x¹⁶/16!
-    let s = x
-        * (1.0
-            + x2 * (-1.0 / 6.0
-                + x2 * (1.0 / 120.0
-                    + x2 * (-1.0 / 5040.0
-                        + x2 * (1.0 / 362_880.0
-                            + x2 * (-1.0 / 39_916_800.0
-                                + x2 * (1.0 / 6_227_020_800.0
-                                    + x2 * (-1.0 / 1_307_674_368_000.0))))))));
-    let c = 1.0
-        + x2 * (-0.5
-            + x2 * (1.0 / 24.0
-                + x2 * (-1.0 / 720.0
-                    + x2 * (1.0 / 40_320.0
-                        + x2 * (-1.0 / 3_628_800.0
-                            + x2 * (1.0 / 479_001_600.0
-                                + x2 * (-1.0 / 87_178_291_200.0
-                                    + x2 * (1.0 / 20_922_789_888_000.0))))))));
-    (s, c)
 }
 
 /// Taylor series of the shape functions to β⁷ (odd functions) / β⁶ (even functions).
@@ -204,19 +173,6 @@ mod tests {
             assert!(((p.b - m.b) / (2.0 * h) - f.db).abs() < 1e-8);
             assert!(((p.da - m.da) / (2.0 * h) - f.dda).abs() < 1e-8);
             assert!(((p.db - m.db) / (2.0 * h) - f.ddb).abs() < 1e-8);
-        }
-    }
-
-    #[test]
-    fn polynomial_sin_cos_matches_the_library() {
-        for i in -300..=300 {
-            let x = i as f64 * 1e-3;
-            let (s, c) = sin_cos(x);
-            assert!(
-                (s - x.sin()).abs() <= 2.0 * f64::EPSILON * x.abs(),
-                "sin {x}"
-            );
-            assert!((c - x.cos()).abs() <= 2.0 * f64::EPSILON, "cos {x}");
         }
     }
 
