@@ -5,6 +5,16 @@
 use std::fmt;
 
 const MAGIC: [u8; 4] = *b"CRFS";
+
+/// The kinds of saved state, one per producer, all in one place so they stay distinct.
+pub mod kind {
+    /// FMU states of ContinuumRobot and AftcController (instance values + model state).
+    pub const FMU_ROBOT: u16 = 1;
+    pub const FMU_CONTROLLER: u16 = 2;
+    /// C API handle states.
+    pub const CAPI_CONTROLLER: u16 = u16::from_le_bytes(*b"C1");
+    pub const CAPI_PLANT: u16 = u16::from_le_bytes(*b"C2");
+}
 /// Bumped whenever any saved layout changes.
 pub const FORMAT_VERSION: u16 = 1;
 const HEADER: usize = 4 + 2 + 2 + 8;
@@ -220,6 +230,15 @@ pub trait Snapshot {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn kinds_are_distinct() {
+        use kind::*;
+        let all = [FMU_ROBOT, FMU_CONTROLLER, CAPI_CONTROLLER, CAPI_PLANT];
+        for (i, a) in all.iter().enumerate() {
+            assert!(all[i + 1..].iter().all(|b| a != b));
+        }
+    }
 
     #[test]
     fn crc32_check_value() {

@@ -232,3 +232,34 @@ fn afftc_barrier_and_fuzzy_terms_written_out() {
     let expected_f = 1e-3 * p.gamma_f * s[0] * xi.dot(&xi);
     assert!((c.signals().fuzzy[0] - expected_f).abs() < 1e-15);
 }
+
+#[test]
+fn a_restored_state_with_nan_is_rejected() {
+    use crf::control::{ControlUnit, ControllerParams};
+    use crf::snapshot::{Reader, Snapshot, Writer};
+    let mut unit = ControlUnit::new(&ControllerParams::default()).unwrap();
+    // A well-formed AFTC state (algorithm, Ŵ, ê₃, started, counters, reference) but one NaN.
+    let mut w = Writer::new(9);
+    w.u64(1);
+    w.f64(f64::NAN);
+    w.f64s(&[0.0; 25 + 2]);
+    w.bool(true);
+    for _ in 0..4 {
+        w.u64(0);
+    }
+    w.bool(false);
+    let blob = w.finish();
+    let err = unit.load(&mut Reader::open(&blob, 9).unwrap()).unwrap_err();
+    assert!(err.to_string().contains("non-finite"), "{err}");
+    // The same layout with finite values loads.
+    let mut w = Writer::new(9);
+    w.u64(1);
+    w.f64s(&[0.0; 26 + 2]);
+    w.bool(true);
+    for _ in 0..4 {
+        w.u64(0);
+    }
+    w.bool(false);
+    let blob = w.finish();
+    unit.load(&mut Reader::open(&blob, 9).unwrap()).unwrap();
+}

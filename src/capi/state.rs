@@ -11,8 +11,8 @@ use crate::robot::Plant;
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
 /// Frame kinds of the C API's blobs ("C1", "C2"): a plant blob cannot be loaded into a controller.
-const CONTROLLER_KIND: u16 = u16::from_le_bytes(*b"C1");
-const PLANT_KIND: u16 = u16::from_le_bytes(*b"C2");
+const CONTROLLER_KIND: u16 = crate::snapshot::kind::CAPI_CONTROLLER;
+const PLANT_KIND: u16 = crate::snapshot::kind::CAPI_PLANT;
 
 fn blob(s: &impl Snapshot, kind: u16) -> Vec<u8> {
     let mut w = Writer::new(kind);

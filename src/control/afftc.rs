@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use super::funnel::FunnelParams;
 use super::fuzzy::{self, RULES, Strengths};
 use super::reference::RefPoint;
-use super::{Controller, Counters, NotSampled, Signals, count, report_funnel};
+use super::{Controller, Counters, NotSampled, Signals, count, finite, report_funnel};
 use crate::params::{self, ParamResult};
 use crate::robot::{Dynamics, RobotParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
@@ -214,6 +214,7 @@ impl Snapshot for Afftc {
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
         r.f64s(self.theta_hat.as_mut_slice())?;
         r.f64s(self.s0.as_mut_slice())?;
+        finite(self.theta_hat.iter().chain(self.s0.iter()))?;
         self.started = r.bool()?;
         self.counters = Counters::load(r)?;
         self.last = None;

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::fourier::{self, Basis, N_BASIS};
 use super::funnel::{FunnelParams, FunnelPoint};
 use super::reference::RefPoint;
-use super::{Controller, Counters, NotSampled, Signals, count, report_funnel};
+use super::{Controller, Counters, NotSampled, Signals, count, finite, report_funnel};
 use crate::params::{self, ParamResult};
 use crate::robot::{Dynamics, RobotParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
@@ -258,6 +258,7 @@ impl Snapshot for Aftc {
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
         r.f64s(self.w_hat.as_mut_slice())?;
         r.f64s(self.e3_hat.as_mut_slice())?;
+        finite(self.w_hat.iter().chain(self.e3_hat.iter()))?;
         self.started = r.bool()?;
         self.counters = Counters::load(r)?;
         self.last = None;

@@ -325,6 +325,15 @@ fn report_funnel(s: &mut Signals, f: &funnel::FunnelPoint, e1: &Vector2<f64>) ->
     bar
 }
 
+/// A restored adaptive state must be finite, or every later sample would be NaN.
+fn finite<'a>(mut values: impl Iterator<Item = &'a f64>) -> Result<(), SnapshotError> {
+    if values.all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(SnapshotError::Invalid("non-finite controller state"))
+    }
+}
+
 /// Counts a committed sample.
 fn count(c: &mut Counters, s: &Signals, clamped: bool) {
     c.samples += 1;

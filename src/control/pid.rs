@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::funnel::FunnelParams;
 use super::reference::RefPoint;
-use super::{Controller, Counters, NotSampled, Signals, count, report_funnel};
+use super::{Controller, Counters, NotSampled, Signals, count, finite, report_funnel};
 use crate::params::{self, ParamResult};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
@@ -151,6 +151,7 @@ impl Snapshot for Pid {
 
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
         r.f64s(self.integral.as_mut_slice())?;
+        finite(self.integral.iter())?;
         self.counters = Counters::load(r)?;
         self.last = None;
         Ok(())

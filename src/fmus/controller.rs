@@ -202,7 +202,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
     variables: VARIABLES,
     enumerations: &[&ALGORITHM, &PSI_FORM, &BARRIER_FORM],
     default_experiment: (0.0, 60.0, 0.001),
-    state_kind: 2,
+    state_kind: crate::snapshot::kind::FMU_CONTROLLER,
     build,
 };
 

@@ -119,7 +119,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
     variables: VARIABLES,
     enumerations: &[],
     default_experiment: (0.0, 60.0, 0.001),
-    state_kind: 1,
+    state_kind: crate::snapshot::kind::FMU_ROBOT,
     build,
 };
 
