@@ -53,66 +53,57 @@ def plots(runs, out):
     import matplotlib.pyplot as plt
 
     t = runs["aftc"]["time"]
-    joints = [("θ", "1"), ("φ", "2")]
+    a = runs["aftc"]
 
-    # Fig. 2: tracking errors with the prescribed bounds.
-    fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
-    for ax, (joint, i) in zip(axes, joints):
+    def figure(filename, title, draw, height=7):
+        """One panel per joint (θ, then φ); draw(ax, joint, index) fills a panel."""
+        fig, axes = plt.subplots(2, 1, figsize=(9, height), sharex=True)
+        for ax, (joint, i) in zip(axes, [("θ", "1"), ("φ", "2")]):
+            draw(ax, joint, i)
+            ax.legend(loc="upper right", fontsize=8)
+        axes[0].set_title(title)
+        axes[-1].set_xlabel("time (s)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, filename), dpi=120)
+        plt.close(fig)
+
+    def errors(ax, joint, i):  # Fig. 2: tracking errors with the prescribed bounds
         for name, run in runs.items():
             ax.plot(run["time"], run["e1_" + i], color=COLORS[name], lw=1, label=LABELS[name])
-        ax.plot(t, runs["aftc"]["k_b" + i], "k--", lw=1, label="k_b(t), k_c(t)")
-        ax.plot(t, runs["aftc"]["k_c" + i], "k--", lw=1)
-        lim = 3 * max(abs(runs["aftc"]["k_b" + i][-1]), runs["aftc"]["k_c" + i][-1])
+        ax.plot(t, a["k_b" + i], "k--", lw=1, label="k_b(t), k_c(t)")
+        ax.plot(t, a["k_c" + i], "k--", lw=1)
+        lim = 3 * max(abs(a["k_b" + i][-1]), a["k_c" + i][-1])
         ax.set_ylim(-lim, lim)
         ax.axvline(10, color="grey", lw=0.5)
         ax.set_ylabel(f"e1 of {joint} (rad)")
-        ax.legend(loc="upper right", fontsize=8)
-    axes[0].set_title("Fig. 2: tracking errors (faults from t = 10 s); y range clipped to the bounds")
-    axes[-1].set_xlabel("time (s)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig2_tracking_errors.png"), dpi=120)
 
-    # Fig. 3: driving forces.
-    fig, axes = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
-    for ax, (joint, i) in zip(axes, joints):
+    def forces(ax, joint, i):  # Fig. 3: driving forces
         for name, run in runs.items():
             ax.plot(run["time"], run["u_F" + i], color=COLORS[name], lw=1, label=LABELS[name])
         ax.set_ylim(-30, 30)
         ax.set_ylabel(f"u_F{i} ({joint}) (N)")
-        ax.legend(loc="upper right", fontsize=8)
-    axes[0].set_title("Fig. 3: commanded driving forces (AFFTC saturates; y range clipped)")
-    axes[-1].set_xlabel("time (s)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig3_driving_forces.png"), dpi=120)
 
-    # Fig. 4: FAT approximation error ε_Z = Δξ − Ŵᵀφ (25) of AFTC.
-    a = runs["aftc"]
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    for ax, (joint, i) in zip(axes, joints):
-        ax.plot(t, a["xi" + i], color="grey", lw=1, label="Δξ (true, from the plant)")
-        ax.plot(t, a["fat" + i], color="tab:blue", lw=1, label="Ŵᵀφ")
-        ax.plot(t, a["xi" + i] - a["fat" + i], color="tab:red", lw=1, label="ε_Z = Δξ − Ŵᵀφ")
+    def estimate(ax, joint, truth, truth_label, est, est_label, err_label):
+        ax.plot(t, truth, color="grey", lw=1, label=truth_label)
+        ax.plot(t, est, color="tab:blue", lw=1, label=est_label)
+        ax.plot(t, est - truth, color="tab:red", lw=1, label=err_label)
         ax.set_ylabel(f"{joint} (N)")
-        ax.legend(loc="upper right", fontsize=8)
-    axes[0].set_title("Fig. 4: FAT approximation error of AFTC")
-    axes[-1].set_xlabel("time (s)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig4_fat_error.png"), dpi=120)
 
-    # Fig. 5: disturbance-observer error δ̃ = δ̂ − δ with δ = d + ε_Z (27).
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    for ax, (joint, i) in zip(axes, joints):
+    def fat(ax, joint, i):  # Fig. 4: FAT approximation error ε_Z = Δξ − Ŵᵀφ (25)
+        estimate(ax, joint, a["xi" + i], "Δξ (true, from the plant)", a["fat" + i], "Ŵᵀφ",
+                 "Ŵᵀφ − Δξ = −ε_Z")
+
+    def observer(ax, joint, i):  # Fig. 5: δ̃ = δ̂ − δ with δ = d + ε_Z (27)
         delta = a["d" + i] + a["xi" + i] - a["fat" + i]
-        ax.plot(t, delta, color="grey", lw=1, label="δ = d + ε_Z")
-        ax.plot(t, a["delta_hat" + i], color="tab:blue", lw=1, label="δ̂")
-        ax.plot(t, a["delta_hat" + i] - delta, color="tab:red", lw=1, label="δ̃ = δ̂ − δ")
-        ax.set_ylabel(f"{joint} (N)")
-        ax.legend(loc="upper right", fontsize=8)
-    axes[0].set_title("Fig. 5: disturbance-observer error of AFTC")
-    axes[-1].set_xlabel("time (s)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig5_observer_error.png"), dpi=120)
-    plt.close("all")
+        estimate(ax, joint, delta, "δ = d + ε_Z", a["delta_hat" + i], "δ̂", "δ̃ = δ̂ − δ")
+
+    figure("fig2_tracking_errors.png",
+           "Fig. 2: tracking errors (faults from t = 10 s); y range clipped to the bounds", errors)
+    figure("fig3_driving_forces.png",
+           "Fig. 3: commanded driving forces (AFFTC saturates; y range clipped)", forces)
+    figure("fig4_fat_error.png", "Fig. 4: FAT approximation error of AFTC", fat, height=6)
+    figure("fig5_observer_error.png", "Fig. 5: disturbance-observer error of AFTC", observer,
+           height=6)
 
 
 if __name__ == "__main__":
