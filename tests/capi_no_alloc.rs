@@ -1,6 +1,6 @@
 //! After create, the C API's loop calls allocate nothing, on their success and their error
-//! paths: a counting global allocator around sample, advance, step, the getters and rejected
-//! calls (this binary has only this test, so no other thread allocates while it counts).
+//! paths: a global allocator that counts this thread's allocations, around sample, advance,
+//! step, the getters and rejected calls.
 
 use std::ptr::{null, null_mut};
 

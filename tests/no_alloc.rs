@@ -1,6 +1,5 @@
-//! The step path allocates nothing: a counting global allocator around controller samples,
-//! controller advances and plant steps (this test binary has only this test, so no other
-//! thread allocates while it counts).
+//! The step path allocates nothing: a global allocator that counts this thread's allocations,
+//! around controller samples, controller advances and plant steps.
 
 use crf::control::{Algorithm, ControlUnit, ControllerParams};
 use crf::robot::{Plant, PlantParams};
@@ -44,5 +43,10 @@ fn controller_samples_and_plant_steps_allocate_nothing() {
     }
     let after = allocations();
     assert_eq!(after - before, 0, "allocations in the step path");
+    std::hint::black_box(Vec::<u8>::with_capacity(8));
+    assert!(
+        allocations() > after,
+        "the counter sees this thread's allocations"
+    );
     assert!(plant.q().iter().all(|x| x.is_finite()));
 }
