@@ -184,43 +184,76 @@ impl Drop for Fmu {
     }
 }
 
-/// The paper scenario's closed loop through the two FMUs, in the native runner's order and with
-/// its clock (t += h); returns e1 of every sample.
+/// Plant and controller FMUs connected in the native runner's order (Gauss-Seidel).
+pub struct Loop {
+    pub plant: Fmu,
+    pub ctrl: Fmu,
+    x: [f64; 4],
+    u: [f64; 2],
+}
+
+const PLANT_OUT: [u32; 4] = {
+    use crf::fmus::robot::*;
+    [THETA, PHI, THETA_DOT, PHI_DOT]
+};
+const CTRL_IN: [u32; 4] = {
+    use crf::fmus::controller::*;
+    [THETA, PHI, THETA_DOT, PHI_DOT]
+};
+
+impl Loop {
+    pub fn new(algorithm: i32) -> Self {
+        use crf::fmus::{controller, robot};
+        let plant = Fmu::new(&robot::DESCRIPTION);
+        let ctrl = Fmu::new(&controller::DESCRIPTION);
+        let alg = ctrl.vr("algorithm");
+        // SAFETY: one element each.
+        assert_eq!(
+            unsafe { fmi2SetInteger(ctrl.c, &alg, 1, &algorithm) },
+            fmi2OK
+        );
+        plant.init(None);
+        ctrl.init(None);
+        Self {
+            plant,
+            ctrl,
+            x: [0.0; 4],
+            u: [0.0; 2],
+        }
+    }
+
+    /// At a communication point: the plant's state into the controller, its force back.
+    pub fn exchange(&mut self) {
+        use crf::fmus::{controller, robot};
+        self.plant.get_many(&PLANT_OUT, &mut self.x);
+        self.ctrl.set_many(&CTRL_IN, &self.x);
+        self.ctrl
+            .get_many(&[controller::U_F1, controller::U_F2], &mut self.u);
+        self.plant.set_many(&[robot::U_F1, robot::U_F2], &self.u);
+    }
+
+    /// Both FMUs from t over h.
+    pub fn step(&self, t: f64, h: f64) {
+        assert_eq!(self.plant.step(t, h), fmi2OK, "{:?}", self.plant.messages());
+        assert_eq!(self.ctrl.step(t, h), fmi2OK, "{:?}", self.ctrl.messages());
+    }
+}
+
+/// The paper scenario's closed loop through the two FMUs with the runner's clock (t += h);
+/// returns e1 of every sample.
 pub fn closed_loop(algorithm: i32, t_end: f64) -> Vec<[f64; 2]> {
-    use crf::fmus::{controller, robot};
-    let plant = Fmu::new(&robot::DESCRIPTION);
-    let ctrl = Fmu::new(&controller::DESCRIPTION);
-    let alg = ctrl.vr("algorithm");
-    // SAFETY: one element each.
-    assert_eq!(
-        unsafe { fmi2SetInteger(ctrl.c, &alg, 1, &algorithm) },
-        fmi2OK
-    );
-    plant.init(None);
-    ctrl.init(None);
-    let plant_out = [robot::THETA, robot::PHI, robot::THETA_DOT, robot::PHI_DOT];
-    let ctrl_in = [
-        controller::THETA,
-        controller::PHI,
-        controller::THETA_DOT,
-        controller::PHI_DOT,
-    ];
+    use crf::fmus::controller::E1_1;
+    let mut l = Loop::new(algorithm);
     let (h, n) = (1e-3, (t_end / 1e-3).round() as usize);
     let mut e1 = Vec::with_capacity(n + 1);
-    let mut x = [0.0; 4];
-    let mut u = [0.0; 2];
-    let mut e = [0.0; 2];
     let mut t = 0.0;
     for k in 0..=n {
-        plant.get_many(&plant_out, &mut x);
-        ctrl.set_many(&ctrl_in, &x);
-        ctrl.get_many(&[controller::U_F1, controller::U_F2], &mut u);
-        ctrl.get_many(&[controller::E1_1, controller::E1_1 + 1], &mut e);
+        l.exchange();
+        let mut e = [0.0; 2];
+        l.ctrl.get_many(&[E1_1, E1_1 + 1], &mut e);
         e1.push(e);
         if k < n {
-            plant.set_many(&[robot::U_F1, robot::U_F2], &u);
-            assert_eq!(plant.step(t, h), fmi2OK, "{:?}", plant.messages());
-            assert_eq!(ctrl.step(t, h), fmi2OK, "{:?}", ctrl.messages());
+            l.step(t, h);
             t += h;
         }
     }
