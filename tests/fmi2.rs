@@ -131,7 +131,7 @@ fn guids_differ_and_follow_the_table() {
 }
 
 #[test]
-fn an_illegal_call_is_an_error_logged_by_name_and_terminates() {
+fn an_illegal_call_is_an_error_logged_by_name_and_enters_the_error_state() {
     let f = Fmu::new(&robot::DESCRIPTION);
     assert_eq!(f.step(0.0, 1e-3), fmi2Error);
     let (status, category, text) = f.messages().last().unwrap().clone();
@@ -141,7 +141,7 @@ fn an_illegal_call_is_an_error_logged_by_name_and_terminates() {
         text.starts_with("fmi2DoStep: illegal call sequence"),
         "{text}"
     );
-    // Now in Terminated: initialisation is illegal, getters are allowed, reset recovers.
+    // Now in Error (FMI 2.0 §4.2.4): initialisation is illegal, getters are allowed, reset recovers.
     assert_eq!(fmi2EnterInitializationMode(f.c), fmi2Error);
     let vr = f.vr("mass_factor");
     let mut x = 0.0;

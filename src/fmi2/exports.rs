@@ -46,8 +46,10 @@ fn call(c: fmi2Component, f: Function, body: impl FnOnce(&mut Instance) -> Outco
             f.name(),
             inst.state
         ));
+        // FMI 2.0 §4.2.4: a function that returns fmi2Error puts the instance into Error, where
+        // only Reset, FreeInstance, the FMU-state functions and (for debugging) the getters remain.
         if inst.state != State::Fatal {
-            inst.state = State::Terminated;
+            inst.state = State::Error;
         }
         return fmi2Error;
     }

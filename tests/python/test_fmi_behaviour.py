@@ -90,7 +90,7 @@ def test_wrong_guid_is_refused_with_a_log_message(fmus, capfd):
     assert robot_guid != ctrl_guid and robot_guid in message and ctrl_guid in message
 
 
-def test_illegal_call_sequence_logs_and_terminates(robot):
+def test_illegal_call_sequence_logs_and_enters_the_error_state(robot):
     with pytest.raises(FMICallException):
         robot.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
     status, category, message = robot.messages[-1]
@@ -98,7 +98,7 @@ def test_illegal_call_sequence_logs_and_terminates(robot):
     assert message.startswith("fmi2DoStep: illegal call sequence")
     assert "%s" not in message
     with pytest.raises(FMICallException):
-        robot.fmu.enterInitializationMode()  # Terminated now
+        robot.fmu.enterInitializationMode()  # in the Error state now
     robot.fmu.reset()
     robot.init()
     robot.fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=1e-3)
