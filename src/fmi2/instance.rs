@@ -189,6 +189,15 @@ impl Instance {
         if any_output {
             self.refresh_outputs()?;
         }
+        // After a failed step the model's state may be non-finite: say so rather than hand out
+        // a NaN with fmi2OK (set and restore only ever store finite values).
+        if let Some(vr) = vrs.iter().find(|vr| !self.values[**vr as usize].is_finite()) {
+            let v = &self.desc.variables[*vr as usize];
+            return error(format!(
+                "vr {} ({}) = {} is not finite (the model failed in the last step)",
+                v.vr, v.name, self.values[*vr as usize]
+            ));
+        }
         for (i, vr) in vrs.iter().enumerate() {
             out(i, self.values[*vr as usize]);
         }
@@ -242,7 +251,9 @@ impl Instance {
         let t = cp;
         let slave = self.slave.as_mut().expect("StepComplete has a slave");
         if let Err(e) = slave.do_step(t, h, &self.values) {
+            // The model did move: its outputs must be recomputed before anyone reads them.
             self.state = State::Error;
+            self.outputs_stale = true;
             return error(format!("step from t = {t} over {h} failed: {e}"));
         }
         while let Some(event) = slave.take_event() {
