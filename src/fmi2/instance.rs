@@ -250,6 +250,7 @@ impl Instance {
         // the FMU from drifting against a master that computes t_k = k·h instead of adding h.
         let t = cp;
         let slave = self.slave.as_mut().expect("StepComplete has a slave");
+        slave.check_step(h).map_err(Fail::Error)?;
         if let Err(e) = slave.do_step(t, h, &self.values) {
             // The model did move: its outputs must be recomputed before anyone reads them.
             self.state = State::Error;

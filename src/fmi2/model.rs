@@ -9,6 +9,12 @@ use crate::snapshot::{Reader, SnapshotError, Writer};
 pub trait Slave: Send {
     /// Writes the outputs for time `t` and the current inputs into `values` (indexed by vr).
     fn update_outputs(&mut self, t: f64, values: &mut [f64]);
+    /// Whether a step of `h` is one the model can take in bounded time; a refusal is the
+    /// master's argument error and changes nothing.
+    fn check_step(&self, h: f64) -> Result<(), String> {
+        let _ = h;
+        Ok(())
+    }
     /// Advances from `t` over `h` with the inputs in `values`.
     fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String>;
     /// Dynamic state (not the parameters, which the FMU state stores with all values).
