@@ -1,1 +1,2 @@
 pub mod fmi;
+pub mod fmi2_table;
