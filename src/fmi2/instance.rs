@@ -36,6 +36,14 @@ pub struct Instance {
     outputs_stale: bool,
 }
 
+/// Test builds with `fault-injection` can make the model panic here; nothing in the default build.
+macro_rules! fault_site {
+    ($site:ident) => {
+        #[cfg(feature = "fault-injection")]
+        super::fault::trip(super::fault::Site::$site);
+    };
+}
+
 pub const MAGIC: u64 = 0x4352_4631_494E_5354; // "CRF1INST"
 
 /// Communication points are compared with a tolerance far above the rounding of one t + h (the
@@ -107,6 +115,7 @@ impl Instance {
     }
 
     fn build(&self) -> Result<Box<dyn Slave>, Fail> {
+        fault_site!(Build);
         (self.desc.build)(&self.values, self.start_time).map_err(|e| {
             Fail::Error(match e.vr.and_then(|vr| self.desc.variable(vr)) {
                 Some(v) => format!("vr {} ({}): {}", v.vr, v.name, e.message),
@@ -163,6 +172,7 @@ impl Instance {
         if !self.outputs_stale {
             return Ok(());
         }
+        fault_site!(Outputs);
         match &mut self.slave {
             Some(slave) => slave.update_outputs(self.time, &mut self.values),
             // Initialisation mode: the initial outputs of the parameters set so far.
@@ -251,6 +261,7 @@ impl Instance {
         let t = cp;
         let slave = self.slave.as_mut().expect("StepComplete has a slave");
         slave.check_step(h).map_err(Fail::Error)?;
+        fault_site!(Step);
         if let Err(e) = slave.do_step(t, h, &self.values) {
             // The model did move: its outputs must be recomputed before anyone reads them.
             self.state = State::Error;
@@ -278,6 +289,7 @@ impl Instance {
         w.f64s(&self.values);
         w.bool(self.slave.is_some());
         if let Some(slave) = &self.slave {
+            fault_site!(Save);
             slave.save(&mut w);
         }
         w.finish()

@@ -4,6 +4,8 @@
 //! [`model::Slave`] trait; `crate::fmus` provides those.
 
 pub mod exports;
+#[cfg(feature = "fault-injection")]
+pub mod fault;
 pub mod instance;
 pub mod logger;
 pub mod model;
