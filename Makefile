@@ -33,6 +33,7 @@ lint:
 
 rust-test:
 	$(CARGO) test
+	$(CARGO) test --features fault-injection --test fmi2_panic
 
 py-test: fmu venv
 	$(PY) -m pytest -q tests/python

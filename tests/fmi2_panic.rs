@@ -56,13 +56,13 @@ fn panic_at(f: &Fmu, site: Site) -> (&'static str, fmi2Status) {
     }
 }
 
-/// A bystander's output after `n` steps, as bits.
-fn run(f: &Fmu, t0: f64, n: usize) -> Vec<u64> {
+/// A bystander's output after each of steps k0..k0 + n (at t = k·1 ms), as bits.
+fn run(f: &Fmu, k0: usize, n: usize) -> Vec<u64> {
     let out = first(f.desc, Access::Real, Causality::Output);
     let name = f.desc.variable(out).unwrap().name;
-    (0..n)
+    (k0..k0 + n)
         .map(|k| {
-            assert_eq!(f.step(t0 + k as f64 * 1e-3, 1e-3), fmi2OK);
+            assert_eq!(f.step(k as f64 * 1e-3, 1e-3), fmi2OK);
             f.get(name).to_bits()
         })
         .collect()
@@ -71,11 +71,11 @@ fn run(f: &Fmu, t0: f64, n: usize) -> Vec<u64> {
 fn panics_become_fatal(desc: &'static ModelDescription) {
     let clean = Fmu::new(desc);
     clean.init(None);
-    let expected = run(&clean, 0.0, 40);
+    let expected = run(&clean, 0, 40);
     for site in SITES {
         let bystander = Fmu::new(desc);
         bystander.init(None);
-        let first_half = run(&bystander, 0.0, 20);
+        let first_half = run(&bystander, 0, 20);
 
         let f = Fmu::new(desc);
         let (function, status) = panic_at(&f, site);
@@ -123,7 +123,7 @@ fn panics_become_fatal(desc: &'static ModelDescription) {
 
         // Another instance of the same model is untouched: its run is that of a clean one.
         let mut whole = first_half;
-        whole.extend(run(&bystander, 20e-3, 20));
+        whole.extend(run(&bystander, 20, 20));
         assert_eq!(whole, expected, "{at}: bystander");
         // The support guard frees `f` on drop: fmi2FreeInstance releases a Fatal instance.
     }
