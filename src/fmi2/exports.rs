@@ -193,12 +193,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if f.logger.is_none() {
             return std::ptr::null_mut();
         }
-        // SAFETY: NUL-terminated per FMI.
-        let name = unsafe { text(instanceName) };
+        // SAFETY: NUL-terminated per FMI; copied, so the master may free it at once.
+        let name = (!instanceName.is_null()).then(|| unsafe { CStr::from_ptr(instanceName) });
         let logger = Logger::new(
             f.logger,
             f.componentEnvironment,
-            name.as_deref().unwrap_or(""),
+            name.map(CStr::to_owned).unwrap_or_default(),
             loggingOn != fmi2False,
         );
         let fail = |m: String| {

@@ -37,16 +37,18 @@ unsafe impl Send for Logger {}
 const ALL: u32 = (1 << LOG_CATEGORIES.len()) - 1;
 
 impl Logger {
+    /// `instance` is the master's instanceName, kept byte for byte (it need not be UTF-8) so the
+    /// master gets back exactly what it passed.
     pub fn new(
         callback: fmi2CallbackLogger,
         env: fmi2ComponentEnvironment,
-        instance: &str,
+        instance: CString,
         logging_on: bool,
     ) -> Self {
         Self {
             callback,
             env,
-            instance: c_string(instance),
+            instance,
             enabled: if logging_on { ALL } else { 0 },
             categories: [
                 c_string(Category::Error.name()),
