@@ -306,7 +306,13 @@ impl Instance {
         let state = u8::try_from(r.u64().map_err(bad)?)
             .ok()
             .and_then(State::from_u8)
-            .filter(|s| !matches!(s, State::StepInProgress | State::Fatal))
+            // Only the states this FMU can be in when it saves one.
+            .filter(|s| {
+                !matches!(
+                    s,
+                    State::StepInProgress | State::StepFailed | State::StepCanceled | State::Fatal
+                )
+            })
             .ok_or_else(|| bad(SnapshotError::Invalid("instance state")))?;
         let time = r.f64().map_err(bad)?;
         let start_time = r.f64().map_err(bad)?;
