@@ -138,13 +138,24 @@ def test_debug_logging_traces_calls_in_a_declared_category(fmus):
         inst.close()
 
 
+# Per FMU: the inputs driven and the outputs compared.
+DRIVEN = {
+    "AftcController": (("theta", "phi", "theta_dot", "phi_dot"), ("u_F1", "delta_hat2")),
+    "ContinuumRobot": (("u_F1", "u_F2"), ("theta", "phi_dot", "xi2")),
+}
+
+
 def drive(inst, steps, t0=0.0):
-    """Deterministic inputs; returns every u_F1, delta_hat2 pair read."""
-    inputs = [inst.vr[n] for n in ("theta", "phi", "theta_dot", "phi_dot")]
-    out = [inst.vr["u_F1"], inst.vr["delta_hat2"]]
+    """Deterministic inputs; returns every output pair read."""
+    names_in, names_out = DRIVEN[inst.md.modelName]
+    inputs = [inst.vr[n] for n in names_in]
+    out = [inst.vr[n] for n in names_out]
     t, seen = t0, []
     for k in range(steps):
-        inst.fmu.setReal(inputs, [0.01 * ((k % 7) - 3), 0.02, 0.0, -0.01])
+        values = [0.01 * ((k % 7) - 3), 0.02, 0.0, -0.01]
+        if len(inputs) == 2:
+            values = [3.0 * ((k % 5) - 2), 1.5]
+        inst.fmu.setReal(inputs, values)
         seen.extend(inst.fmu.getReal(out))
         inst.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=1e-3)
         t += 1e-3
@@ -160,7 +171,18 @@ def test_reset_reproduces_the_first_run_bit_for_bit(ctrl):
     assert first == second
 
 
-def test_state_saved_in_one_process_continues_identically_in_another(ctrl, fmus, tmp_path):
+@pytest.mark.parametrize("which", [0, 1], ids=["ContinuumRobot", "AftcController"])
+def test_state_saved_in_one_process_continues_identically_in_another(which, fmus, tmp_path):
+    """Both FMUs: the other process's continuation equals this one's bit for bit (floats compare
+    by value, and repr round-trips doubles exactly)."""
+    ctrl = Instance(fmus[which])
+    try:
+        state_in_another_process(ctrl, fmus[which], tmp_path)
+    finally:
+        ctrl.close()
+
+
+def state_in_another_process(ctrl, path, tmp_path):
     blob_path = tmp_path / "state.bin"
     expected_path = tmp_path / "expected.txt"
     here = os.path.dirname(os.path.abspath(__file__))
@@ -168,7 +190,7 @@ def test_state_saved_in_one_process_continues_identically_in_another(ctrl, fmus,
         import sys
         sys.path.insert(0, {here!r})
         from test_fmi_behaviour import Instance, drive
-        inst = Instance({fmus[1]!r})
+        inst = Instance({path!r})
         inst.init()
         _, t = drive(inst, 1500)
         state = inst.fmu.getFMUstate()
@@ -183,7 +205,8 @@ def test_state_saved_in_one_process_continues_identically_in_another(ctrl, fmus,
     state = ctrl.fmu.deSerializeFMUstate(blob)
     ctrl.fmu.setFMUstate(state)
     after, _ = drive(ctrl, 500, t)
-    assert after == expected
+    assert len(after) == 500 * len(DRIVEN[ctrl.md.modelName][1])
+    assert [x.hex() for x in after] == [x.hex() for x in expected]
     ctrl.fmu.freeFMUstate(state)
 
     # Garbage is rejected: a flipped byte, a truncated blob, the robot's state kind.

@@ -1,0 +1,563 @@
+/* A hostile FMI 2.0 host: loads ContinuumRobot.so and AftcController.so from the built FMUs with
+ * dlopen and feeds every export what careless or malicious masters pass. Each check prints
+ * "FAIL ..." when the FMU misbehaves; the exit code is the number of failures. The policy each
+ * check holds the FMU to is in README "Reliability". tests/python/test_hostile.py compiles this
+ * with -Wall -Wextra -Werror and runs it under valgrind ("all") and natively ("long").
+ *
+ *   hostile all|long ROBOT.so ROBOT_GUID CONTROLLER.so CONTROLLER_GUID name=vr...
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <dlfcn.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "fmi2Functions.h"
+
+#define FN(name) name##TYPE *name;
+typedef struct {
+    FN(fmi2GetTypesPlatform) FN(fmi2GetVersion) FN(fmi2SetDebugLogging) FN(fmi2Instantiate)
+    FN(fmi2FreeInstance) FN(fmi2SetupExperiment) FN(fmi2EnterInitializationMode)
+    FN(fmi2ExitInitializationMode) FN(fmi2Terminate) FN(fmi2Reset) FN(fmi2GetReal)
+    FN(fmi2GetInteger) FN(fmi2GetBoolean) FN(fmi2GetString) FN(fmi2SetReal) FN(fmi2SetInteger)
+    FN(fmi2SetBoolean) FN(fmi2SetString) FN(fmi2GetFMUstate) FN(fmi2SetFMUstate)
+    FN(fmi2FreeFMUstate) FN(fmi2SerializedFMUstateSize) FN(fmi2SerializeFMUstate)
+    FN(fmi2DeSerializeFMUstate) FN(fmi2GetDirectionalDerivative)
+    FN(fmi2SetRealInputDerivatives) FN(fmi2GetRealOutputDerivatives) FN(fmi2DoStep)
+    FN(fmi2CancelStep) FN(fmi2GetStatus) FN(fmi2GetRealStatus) FN(fmi2GetIntegerStatus)
+    FN(fmi2GetBooleanStatus) FN(fmi2GetStringStatus)
+    void *lib;
+    const char *guid;
+    const char *model; /* "robot" or "ctrl": the prefix of its name=vr arguments */
+} Fmu;
+
+static int failures = 0;
+#define CHECK(cond, ...)                                                      \
+    do {                                                                      \
+        if (!(cond)) {                                                        \
+            failures++;                                                       \
+            printf("FAIL %s:%d: %s: ", __func__, __LINE__, #cond);            \
+            printf(__VA_ARGS__);                                              \
+            printf("\n");                                                     \
+        }                                                                     \
+    } while (0)
+
+/* ---- the logger: formats like most C masters, with vsnprintf on the format it is given ---- */
+
+static char last_text[8192];
+static char last_instance[1024];
+static fmi2Status last_status;
+static int n_logged = 0;
+static int format_not_percent_s = 0;
+
+static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status status,
+                   fmi2String category, fmi2String message, ...) {
+    va_list args;
+    va_start(args, message);
+    /* A message used as the format would be formatted here: "%n" would write through a garbage
+     * pointer. The FMU must pass "%s" and the text as its argument. */
+    vsnprintf(last_text, sizeof last_text, message, args);
+    va_end(args);
+    if (strcmp(message, "%s") != 0) format_not_percent_s++;
+    snprintf(last_instance, sizeof last_instance, "%s", instance ? instance : "(NULL)");
+    last_status = status;
+    n_logged++;
+    (void)env;
+    (void)category;
+}
+
+static fmi2CallbackFunctions callbacks = { logger, calloc, free, NULL, NULL };
+
+/* ---- value references, passed by the test as name=vr (from modelDescription.xml) ---- */
+
+static int n_vrs = 0;
+static char **vr_args;
+
+static fmi2ValueReference vr(const Fmu *f, const char *name) {
+    char key[256];
+    snprintf(key, sizeof key, "%s.%s=", f->model, name);
+    for (int i = 0; i < n_vrs; i++)
+        if (strncmp(vr_args[i], key, strlen(key)) == 0)
+            return (fmi2ValueReference)strtoul(vr_args[i] + strlen(key), NULL, 10);
+    fprintf(stderr, "no value reference for %s\n", key);
+    exit(100);
+}
+
+/* All Real outputs of the model, from the argument "<model>.outputs=vr,vr,...". */
+static size_t outputs(const Fmu *f, fmi2ValueReference *out, size_t cap) {
+    char key[64];
+    snprintf(key, sizeof key, "%s.outputs=", f->model);
+    for (int i = 0; i < n_vrs; i++) {
+        if (strncmp(vr_args[i], key, strlen(key)) != 0) continue;
+        size_t n = 0;
+        const char *p = vr_args[i] + strlen(key);
+        while (*p && n < cap) {
+            char *end;
+            out[n++] = (fmi2ValueReference)strtoul(p, &end, 10);
+            p = *end == ',' ? end + 1 : end;
+        }
+        return n;
+    }
+    fprintf(stderr, "no %s\n", key);
+    exit(100);
+}
+
+#define LOAD(name)                                                                \
+    f->name = (name##TYPE *)(size_t)dlsym(f->lib, #name);                         \
+    if (!f->name) { fprintf(stderr, "missing %s in %s\n", #name, path); exit(101); }
+
+static void load(Fmu *f, const char *path, const char *guid, const char *model) {
+    f->lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!f->lib) { fprintf(stderr, "%s\n", dlerror()); exit(101); }
+    f->guid = guid;
+    f->model = model;
+    LOAD(fmi2GetTypesPlatform) LOAD(fmi2GetVersion) LOAD(fmi2SetDebugLogging)
+    LOAD(fmi2Instantiate) LOAD(fmi2FreeInstance) LOAD(fmi2SetupExperiment)
+    LOAD(fmi2EnterInitializationMode) LOAD(fmi2ExitInitializationMode) LOAD(fmi2Terminate)
+    LOAD(fmi2Reset) LOAD(fmi2GetReal) LOAD(fmi2GetInteger) LOAD(fmi2GetBoolean)
+    LOAD(fmi2GetString) LOAD(fmi2SetReal) LOAD(fmi2SetInteger) LOAD(fmi2SetBoolean)
+    LOAD(fmi2SetString) LOAD(fmi2GetFMUstate) LOAD(fmi2SetFMUstate) LOAD(fmi2FreeFMUstate)
+    LOAD(fmi2SerializedFMUstateSize) LOAD(fmi2SerializeFMUstate) LOAD(fmi2DeSerializeFMUstate)
+    LOAD(fmi2GetDirectionalDerivative) LOAD(fmi2SetRealInputDerivatives)
+    LOAD(fmi2GetRealOutputDerivatives) LOAD(fmi2DoStep) LOAD(fmi2CancelStep)
+    LOAD(fmi2GetStatus) LOAD(fmi2GetRealStatus) LOAD(fmi2GetIntegerStatus)
+    LOAD(fmi2GetBooleanStatus) LOAD(fmi2GetStringStatus)
+}
+
+static fmi2Component make(const Fmu *f, const char *name) {
+    fmi2Component c = f->fmi2Instantiate(name, fmi2CoSimulation, f->guid, "file:///tmp",
+                                         &callbacks, fmi2False, fmi2False);
+    if (!c) { printf("FAIL instantiate %s: %s\n", f->model, last_text); exit(102); }
+    return c;
+}
+
+static int init(const Fmu *f, fmi2Component c) {
+    return f->fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK
+        && f->fmi2EnterInitializationMode(c) == fmi2OK
+        && f->fmi2ExitInitializationMode(c) == fmi2OK;
+}
+
+static double get1(const Fmu *f, fmi2Component c, const char *name) {
+    fmi2ValueReference r = vr(f, name);
+    fmi2Real x = NAN;
+    CHECK(f->fmi2GetReal(c, &r, 1, &x) == fmi2OK, "%s: %s", name, last_text);
+    return x;
+}
+
+static fmi2Status set1(const Fmu *f, fmi2Component c, const char *name, double x) {
+    fmi2ValueReference r = vr(f, name);
+    return f->fmi2SetReal(c, &r, 1, &x);
+}
+
+/* Every Real output is finite whenever the getter says fmi2OK. */
+static void outputs_finite_or_error(const Fmu *f, fmi2Component c, const char *when) {
+    fmi2ValueReference out[256];
+    fmi2Real x[256];
+    size_t n = outputs(f, out, 256);
+    fmi2Status s = f->fmi2GetReal(c, out, n, x);
+    CHECK(s == fmi2OK || s == fmi2Error, "%s: status %d", when, s);
+    if (s == fmi2OK)
+        for (size_t i = 0; i < n; i++)
+            CHECK(isfinite(x[i]), "%s: vr %u = %g with fmi2OK", when, out[i], x[i]);
+}
+
+/* ---- the cases ---- */
+
+static void null_and_foreign_instances(const Fmu *f) {
+    fmi2ValueReference r = 0;
+    fmi2Real x = 0;
+    fmi2Integer i = 0;
+    fmi2Boolean b = 0;
+    fmi2String s = NULL;
+    fmi2FMUstate st = NULL;
+    size_t n = 0;
+    fmi2Status status;
+    /* Zeroed and patterned memory of an instance's size: not an instance of ours. */
+    void *foreign[2] = { calloc(1, 4096), malloc(4096) };
+    memset(foreign[1], 0xA5, 4096);
+    void *instances[3] = { NULL, foreign[0], foreign[1] };
+    for (int k = 0; k < 3; k++) {
+        fmi2Component c = instances[k];
+        CHECK(f->fmi2SetDebugLogging(c, fmi2True, 0, NULL) == fmi2Error, "%d", k);
+        CHECK(f->fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) == fmi2Error, "%d", k);
+        CHECK(f->fmi2EnterInitializationMode(c) == fmi2Error, "%d", k);
+        CHECK(f->fmi2ExitInitializationMode(c) == fmi2Error, "%d", k);
+        CHECK(f->fmi2Terminate(c) == fmi2Error, "%d", k);
+        CHECK(f->fmi2Reset(c) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetReal(c, &r, 1, &x) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetInteger(c, &r, 1, &i) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetBoolean(c, &r, 1, &b) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetString(c, &r, 1, &s) == fmi2Error, "%d", k);
+        CHECK(f->fmi2SetReal(c, &r, 1, &x) == fmi2Error, "%d", k);
+        CHECK(f->fmi2SetInteger(c, &r, 1, &i) == fmi2Error, "%d", k);
+        CHECK(f->fmi2SetBoolean(c, &r, 1, &b) == fmi2Error, "%d", k);
+        CHECK(f->fmi2SetString(c, &r, 1, &s) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetFMUstate(c, &st) == fmi2Error && st == NULL, "%d", k);
+        CHECK(f->fmi2SetFMUstate(c, foreign[0]) == fmi2Error, "%d", k);
+        CHECK(f->fmi2FreeFMUstate(c, &st) == fmi2Error, "%d", k);
+        CHECK(f->fmi2SerializedFMUstateSize(c, foreign[0], &n) == fmi2Error, "%d", k);
+        CHECK(f->fmi2SerializeFMUstate(c, foreign[0], (fmi2Byte *)foreign[1], 16) == fmi2Error, "%d", k);
+        CHECK(f->fmi2DeSerializeFMUstate(c, (fmi2Byte *)foreign[1], 16, &st) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetDirectionalDerivative(c, &r, 1, &r, 1, &x, &x) == fmi2Error, "%d", k);
+        CHECK(f->fmi2SetRealInputDerivatives(c, &r, 1, &i, &x) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetRealOutputDerivatives(c, &r, 1, &i, &x) == fmi2Error, "%d", k);
+        CHECK(f->fmi2DoStep(c, 0.0, 1e-3, fmi2True) == fmi2Error, "%d", k);
+        CHECK(f->fmi2CancelStep(c) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetStatus(c, fmi2DoStepStatus, &status) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &x) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetIntegerStatus(c, fmi2DoStepStatus, &i) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetBooleanStatus(c, fmi2Terminated, &b) == fmi2Error, "%d", k);
+        CHECK(f->fmi2GetStringStatus(c, fmi2PendingStatus, &s) == fmi2Error, "%d", k);
+        f->fmi2FreeInstance(c); /* ignored: not ours */
+    }
+    /* A valid instance refuses a foreign FMU state object the same way. */
+    fmi2Component c = make(f, "foreign-state");
+    CHECK(f->fmi2SetFMUstate(c, foreign[0]) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2SetFMUstate(c, foreign[1]) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2SetFMUstate(c, NULL) == fmi2Error, "%s", last_text);
+    f->fmi2FreeInstance(c);
+    free(foreign[0]);
+    free(foreign[1]);
+}
+
+static void instantiate_arguments(const Fmu *f) {
+    int before = n_logged;
+    CHECK(f->fmi2Instantiate(NULL, fmi2CoSimulation, f->guid, "", &callbacks, 0, 0) == NULL, "NULL name");
+    CHECK(n_logged == before + 1 && strstr(last_text, "instanceName is NULL"), "%s", last_text);
+    CHECK(f->fmi2Instantiate("x", fmi2CoSimulation, "", "", &callbacks, 0, 0) == NULL, "empty GUID");
+    CHECK(f->fmi2Instantiate("x", fmi2CoSimulation, NULL, "", &callbacks, 0, 0) == NULL, "NULL GUID");
+    CHECK(f->fmi2Instantiate("x", fmi2ModelExchange, f->guid, "", &callbacks, 0, 0) == NULL, "ME");
+    CHECK(f->fmi2Instantiate("x", (fmi2Type)7, f->guid, "", &callbacks, 0, 0) == NULL, "type 7");
+    CHECK(f->fmi2Instantiate("x", fmi2CoSimulation, f->guid, "", NULL, 0, 0) == NULL, "NULL callbacks");
+    fmi2CallbackFunctions no_logger = { NULL, calloc, free, NULL, NULL };
+    CHECK(f->fmi2Instantiate("x", fmi2CoSimulation, f->guid, "", &no_logger, 0, 0) == NULL, "no logger");
+    /* visible and loggingOn are fine; with logging on the calls are traced. */
+    fmi2Component c = f->fmi2Instantiate("x", fmi2CoSimulation, f->guid, "", &callbacks, fmi2True, fmi2True);
+    CHECK(c != NULL, "%s", last_text);
+    before = n_logged;
+    CHECK(init(f, c), "%s", last_text);
+    CHECK(n_logged > before && format_not_percent_s == 0, "traced calls");
+    f->fmi2FreeInstance(c);
+}
+
+static void arrays(const Fmu *f) {
+    fmi2Component c = make(f, "arrays");
+    CHECK(init(f, c), "%s", last_text);
+    fmi2ValueReference theta = vr(f, f->model[0] == 'r' ? "theta" : "u_F1");
+    fmi2ValueReference in = vr(f, f->model[0] == 'r' ? "u_F1" : "theta");
+    fmi2Real x[512];
+    fmi2Integer ix = 0;
+    fmi2Boolean bx = 0;
+    fmi2String sx = NULL;
+    /* nvr = 0: no array is touched, NULL is fine. */
+    CHECK(f->fmi2GetReal(c, NULL, 0, NULL) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2SetReal(c, NULL, 0, NULL) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2GetInteger(c, NULL, 0, NULL) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2SetInteger(c, NULL, 0, NULL) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2GetBoolean(c, NULL, 0, NULL) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2SetBoolean(c, NULL, 0, NULL) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2GetString(c, NULL, 0, NULL) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2SetString(c, NULL, 0, NULL) == fmi2OK, "%s", last_text);
+    /* nvr > 0 with a NULL array: an error naming it. */
+    CHECK(f->fmi2GetReal(c, NULL, 1, x) == fmi2Error && strstr(last_text, "vr is NULL"), "%s", last_text);
+    CHECK(f->fmi2GetReal(c, &theta, 1, NULL) == fmi2Error && strstr(last_text, "value is NULL"), "%s", last_text);
+    CHECK(f->fmi2SetReal(c, NULL, 2, x) == fmi2Error && strstr(last_text, "NULL"), "%s", last_text);
+    CHECK(f->fmi2SetReal(c, &in, 1, NULL) == fmi2Error && strstr(last_text, "NULL"), "%s", last_text);
+    CHECK(f->fmi2GetInteger(c, NULL, 3, &ix) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2SetBoolean(c, &in, 1, NULL) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2GetString(c, &in, 1, NULL) == fmi2Error, "%s", last_text);
+    (void)bx;
+    (void)sx;
+    /* An impossible length is refused before any element is read. */
+    CHECK(f->fmi2GetReal(c, &theta, SIZE_MAX, x) == fmi2Error && strstr(last_text, "impossible length"), "%s", last_text);
+    CHECK(f->fmi2SetReal(c, &in, SIZE_MAX / 4, x) == fmi2Error, "%s", last_text);
+    /* More references than the table has variables: fine when each is valid. */
+    fmi2ValueReference many[512];
+    for (int k = 0; k < 512; k++) many[k] = theta;
+    CHECK(f->fmi2GetReal(c, many, 512, x) == fmi2OK, "%s", last_text);
+    int same = 1;
+    for (int k = 1; k < 512; k++) same &= memcmp(&x[k], &x[0], sizeof x[0]) == 0;
+    CHECK(same, "512 reads of one variable agree");
+    /* Unknown references, including the largest; one bad one and nothing is applied. */
+    const fmi2ValueReference unknown[3] = { 9999, 0x7FFFFFFFu, 0xFFFFFFFFu };
+    for (int k = 0; k < 3; k++) {
+        char want[64];
+        snprintf(want, sizeof want, "vr %u is not a variable", unknown[k]);
+        CHECK(f->fmi2GetReal(c, &unknown[k], 1, x) == fmi2Error && strstr(last_text, want), "%s", last_text);
+        CHECK(f->fmi2SetReal(c, &unknown[k], 1, x) == fmi2Error && strstr(last_text, want), "%s", last_text);
+    }
+    CHECK(set1(f, c, f->model[0] == 'r' ? "u_F1" : "theta", 0.125) == fmi2OK, "%s", last_text);
+    const fmi2ValueReference mixed[2] = { in, 9999 };
+    const fmi2Real mixed_x[2] = { 7.0, 1.0 };
+    CHECK(f->fmi2SetReal(c, mixed, 2, mixed_x) == fmi2Error, "%s", last_text);
+    CHECK(get1(f, c, f->model[0] == 'r' ? "u_F1" : "theta") == 0.125, "the call changed nothing");
+    /* Duplicates: applied in order, the last one wins. */
+    const fmi2ValueReference dup[3] = { in, in, in };
+    const fmi2Real dup_x[3] = { 0.1, 0.2, 0.3 };
+    CHECK(f->fmi2SetReal(c, dup, 3, dup_x) == fmi2OK, "%s", last_text);
+    CHECK(get1(f, c, f->model[0] == 'r' ? "u_F1" : "theta") == 0.3, "last duplicate wins");
+    CHECK(f->fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2OK, "%s", last_text);
+    outputs_finite_or_error(f, c, "after the array checks");
+    f->fmi2FreeInstance(c);
+}
+
+static void wrong_types(const Fmu *f) {
+    fmi2Component c = make(f, "types");
+    CHECK(init(f, c), "%s", last_text);
+    int robot = f->model[0] == 'r';
+    fmi2ValueReference real = vr(f, robot ? "theta" : "u_F1");
+    fmi2ValueReference integer = vr(f, robot ? "disks" : "algorithm");
+    fmi2Real x = 0;
+    fmi2Integer i = 0;
+    fmi2Boolean b = 0;
+    fmi2String s = "x";
+    CHECK(f->fmi2GetInteger(c, &real, 1, &i) == fmi2Error && strstr(last_text, "is of type Real, not Integer"), "%s", last_text);
+    CHECK(f->fmi2GetBoolean(c, &real, 1, &b) == fmi2Error && strstr(last_text, "not Boolean"), "%s", last_text);
+    CHECK(f->fmi2GetString(c, &real, 1, &s) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2GetReal(c, &integer, 1, &x) == fmi2Error && strstr(last_text, "not Real"), "%s", last_text);
+    CHECK(f->fmi2SetBoolean(c, &real, 1, &b) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2SetString(c, &real, 1, &s) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2SetInteger(c, &real, 1, &i) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2GetInteger(c, &integer, 1, &i) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2OK, "%s", last_text);
+    f->fmi2FreeInstance(c);
+}
+
+static void non_finite_values(const Fmu *f) {
+    const double bad[3] = { NAN, INFINITY, -INFINITY };
+    int robot = f->model[0] == 'r';
+    const char *param = robot ? "mass_factor" : "theta_d_omega";
+    const char *input = robot ? "u_F1" : "theta";
+    fmi2Component c = make(f, "non-finite");
+    for (int k = 0; k < 3; k++) {
+        CHECK(set1(f, c, param, bad[k]) == fmi2Error && strstr(last_text, "not a finite number"), "%s", last_text);
+        CHECK(set1(f, c, input, bad[k]) == fmi2Error, "%s", last_text);
+    }
+    CHECK(init(f, c), "%s", last_text);
+    for (int k = 0; k < 3; k++) {
+        CHECK(set1(f, c, input, bad[k]) == fmi2Error && strstr(last_text, "not a finite number"), "%s", last_text);
+    }
+    CHECK(get1(f, c, input) == 0.0, "the input kept its value");
+    CHECK(f->fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2OK, "%s", last_text);
+    outputs_finite_or_error(f, c, "after rejected non-finite inputs");
+    /* Finite but absurd: 1e300 N (the 50 N actuator limit saturates it) or 1e300 rad. */
+    CHECK(set1(f, c, input, 1e300) == fmi2OK, "%s", last_text);
+    fmi2Status s = f->fmi2DoStep(c, 1e-3, 1e-3, fmi2False);
+    CHECK(s == fmi2OK || s == fmi2Error, "status %d", s);
+    outputs_finite_or_error(f, c, "after 1e300");
+    f->fmi2FreeInstance(c);
+
+    if (robot) {
+        /* Without the actuator limit the state overflows: the step must fail, not report OK. */
+        c = make(f, "unlimited");
+        fmi2ValueReference lim = vr(f, "actuator_limit_enabled");
+        fmi2Boolean off = fmi2False;
+        CHECK(f->fmi2SetBoolean(c, &lim, 1, &off) == fmi2OK, "%s", last_text);
+        CHECK(init(f, c), "%s", last_text);
+        CHECK(set1(f, c, "u_F1", 1e308) == fmi2OK, "%s", last_text);
+        double t = 0;
+        for (int k = 0; k < 5 && s != fmi2Error; k++, t += 1e-3) s = f->fmi2DoStep(c, t, 1e-3, fmi2False);
+        CHECK(s == fmi2Error && strstr(last_text, "non-finite"), "%s", last_text);
+        outputs_finite_or_error(f, c, "after an overflowing step");
+        /* In Error only Reset (or an FMU state) brings it back. */
+        CHECK(f->fmi2DoStep(c, t, 1e-3, fmi2False) == fmi2Error && strstr(last_text, "illegal call sequence"), "%s", last_text);
+        CHECK(f->fmi2Reset(c) == fmi2OK && init(f, c), "%s", last_text);
+        CHECK(f->fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2OK, "%s", last_text);
+        f->fmi2FreeInstance(c);
+    }
+}
+
+static void step_sizes_and_points(const Fmu *f) {
+    fmi2Component c = make(f, "steps");
+    CHECK(init(f, c), "%s", last_text);
+    const double bad_h[6] = { 0.0, -0.0, -1e-3, NAN, INFINITY, -INFINITY };
+    for (int k = 0; k < 6; k++)
+        CHECK(f->fmi2DoStep(c, 0.0, bad_h[k], fmi2False) == fmi2Error && strstr(last_text, "communicationStepSize"), "h = %g: %s", bad_h[k], last_text);
+    /* A step that would take unbounded time is refused, not started. */
+    const double huge_h[2] = { 1e300, 1e6 };
+    for (int k = 0; k < 2; k++) {
+        fmi2Status s = f->fmi2DoStep(c, 0.0, huge_h[k], fmi2False);
+        if (f->model[0] == 'r')
+            CHECK(s == fmi2Error && strstr(last_text, "internal steps"), "h = %g: %s", huge_h[k], last_text);
+        else
+            CHECK(s == fmi2OK || s == fmi2Error, "h = %g", huge_h[k]);
+        if (s == fmi2OK) { CHECK(f->fmi2Reset(c) == fmi2OK && init(f, c), "%s", last_text); }
+    }
+    /* 1000 steps of 1e-12 s, then the time is where they lead. */
+    double t = 0.0;
+    for (int k = 0; k < 1000; k++, t += 1e-12)
+        CHECK(f->fmi2DoStep(c, t, 1e-12, fmi2False) == fmi2OK, "k = %d: %s", k, last_text);
+    fmi2Real last = -1;
+    CHECK(f->fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &last) == fmi2OK && fabs(last - 1e-9) < 1e-20, "t = %.17g", last);
+    outputs_finite_or_error(f, c, "after tiny steps");
+    /* Out of order: back, forward, NaN, then the right point still works. */
+    CHECK(f->fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2Error && strstr(last_text, "currentCommunicationPoint"), "%s", last_text);
+    CHECK(f->fmi2DoStep(c, t + 1e-3, 1e-3, fmi2False) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2DoStep(c, NAN, 1e-3, fmi2False) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2DoStep(c, -INFINITY, 1e-3, fmi2False) == fmi2Error, "%s", last_text);
+    CHECK(f->fmi2DoStep(c, t, 1e-3, fmi2False) == fmi2OK, "%s", last_text);
+    t += 1e-3;
+    /* A step below the time's resolution (t + h == t) neither hangs nor breaks anything. */
+    CHECK(f->fmi2DoStep(c, t, 1e-300, fmi2False) == fmi2OK, "%s", last_text);
+    outputs_finite_or_error(f, c, "after a 1e-300 step");
+    f->fmi2FreeInstance(c);
+}
+
+static void names_and_resources(const Fmu *f) {
+    const char *names[7] = {
+        "robot with spaces", "percent %25 %41 100%", "Ünïcödé ロボット 機器人",
+        "tab\tnew\nline", "%s%n%s%n%x%p", "", "caf\xe9 in Latin-1, not UTF-8",
+    };
+    const char *resources[8] = {
+        "file:///tmp/with%20space/resources", "file:///tmp/with space/", "file:/tmp/short",
+        "/tmp/no/scheme", "relative/path", "", NULL, "http://example.invalid/%ZZ",
+    };
+    for (int i = 0; i < 7; i++) {
+        for (int j = 0; j < 8; j++) {
+            fmi2Component c = f->fmi2Instantiate(names[i], fmi2CoSimulation, f->guid, resources[j],
+                                                 &callbacks, fmi2False, fmi2False);
+            CHECK(c != NULL, "name %d resource %d: %s", i, j, last_text);
+            if (!c) continue;
+            const fmi2ValueReference nowhere = 9999;
+            const fmi2Real one = 1.0;
+            CHECK(f->fmi2SetReal(c, &nowhere, 1, &one) == fmi2Error, "%d %d", i, j);
+            CHECK(strcmp(last_instance, names[i]) == 0, "the name arrives intact: [%s]", last_instance);
+            CHECK(init(f, c) && f->fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2OK, "%s", last_text);
+            f->fmi2FreeInstance(c);
+        }
+    }
+}
+
+static void freed_name_buffer(const Fmu *f) {
+    char *name = strdup("transient-name");
+    fmi2Component c = f->fmi2Instantiate(name, fmi2CoSimulation, f->guid, "file:///tmp",
+                                         &callbacks, fmi2False, fmi2False);
+    /* The host reuses and frees its buffer at once; valgrind sees any later read of it. */
+    memset(name, 'X', strlen(name));
+    free(name);
+    CHECK(c != NULL, "%s", last_text);
+    const fmi2ValueReference nowhere = 9999;
+    const fmi2Real one = 1.0;
+    CHECK(f->fmi2SetReal(c, &nowhere, 1, &one) == fmi2Error, "bad vr");
+    CHECK(strcmp(last_instance, "transient-name") == 0, "name kept: [%s]", last_instance);
+    CHECK(init(f, c) && f->fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2OK, "%s", last_text);
+    f->fmi2FreeInstance(c);
+}
+
+static void format_strings_in_messages(const Fmu *f) {
+    fmi2Component c = make(f, "%s%n%s%n");
+    const fmi2ValueReference nowhere = 4242;
+    const fmi2Real one = 1.0;
+    CHECK(f->fmi2SetReal(c, &nowhere, 1, &one) == fmi2Error, "bad vr");
+    CHECK(strcmp(last_instance, "%s%n%s%n") == 0, "[%s]", last_instance);
+    /* A category name is echoed in the error message: it must arrive as text. */
+    fmi2String category = "%s%n%n%s%p%x";
+    CHECK(f->fmi2SetDebugLogging(c, fmi2True, 1, &category) == fmi2Error, "bogus category");
+    CHECK(strstr(last_text, "\"%s%n%n%s%p%x\"") != NULL, "literal: %s", last_text);
+    CHECK(format_not_percent_s == 0, "the FMU always formats with \"%%s\"");
+    f->fmi2FreeInstance(c);
+}
+
+static void state_objects(const Fmu *robot, const Fmu *ctrl) {
+    fmi2Component p = make(robot, "plant");
+    fmi2Component k = make(ctrl, "controller");
+    CHECK(init(robot, p) && init(ctrl, k), "%s", last_text);
+    fmi2FMUstate ps = NULL, ks = NULL;
+    CHECK(robot->fmi2GetFMUstate(p, &ps) == fmi2OK && ctrl->fmi2GetFMUstate(k, &ks) == fmi2OK, "%s", last_text);
+    /* Across two loaded copies of the library and two models: refused, not dereferenced. */
+    CHECK(ctrl->fmi2SetFMUstate(k, ps) == fmi2Error && strstr(last_text, "belongs to ContinuumRobot"), "%s", last_text);
+    CHECK(robot->fmi2SetFMUstate(p, ks) == fmi2Error, "%s", last_text);
+    size_t n = 0;
+    CHECK(robot->fmi2SerializedFMUstateSize(p, ps, &n) == fmi2OK && n > 0, "%s", last_text);
+    fmi2Byte *bytes = malloc(n);
+    CHECK(robot->fmi2SerializeFMUstate(p, ps, bytes, n) == fmi2OK, "%s", last_text);
+    CHECK(robot->fmi2SerializeFMUstate(p, ps, NULL, n) == fmi2Error, "%s", last_text);
+    CHECK(robot->fmi2SerializeFMUstate(p, ps, bytes, n + 1) == fmi2Error, "%s", last_text);
+    fmi2FMUstate junk = NULL;
+    CHECK(ctrl->fmi2DeSerializeFMUstate(k, bytes, n, &junk) == fmi2Error && junk == NULL, "%s", last_text);
+    CHECK(robot->fmi2DeSerializeFMUstate(p, bytes, 0, &junk) == fmi2Error && junk == NULL, "%s", last_text);
+    CHECK(robot->fmi2DeSerializeFMUstate(p, NULL, n, &junk) == fmi2Error && junk == NULL, "%s", last_text);
+    CHECK(robot->fmi2DeSerializeFMUstate(p, bytes, n, NULL) == fmi2Error, "%s", last_text);
+    CHECK(robot->fmi2DeSerializeFMUstate(p, bytes, n, &junk) == fmi2OK && junk != NULL, "%s", last_text);
+    CHECK(robot->fmi2FreeFMUstate(p, &junk) == fmi2OK && junk == NULL, "%s", last_text);
+    CHECK(robot->fmi2FreeFMUstate(p, &junk) == fmi2OK, "freeing NULL is a no-op");
+    CHECK(robot->fmi2FreeFMUstate(p, NULL) == fmi2Error, "%s", last_text);
+    free(bytes);
+    CHECK(robot->fmi2FreeFMUstate(p, &ps) == fmi2OK && ctrl->fmi2FreeFMUstate(k, &ks) == fmi2OK, "%s", last_text);
+    robot->fmi2FreeInstance(p);
+    ctrl->fmi2FreeInstance(k);
+}
+
+/* 10^6 closed-loop steps of 1 ms (1000 s of the paper scenario), plant and AFTC. */
+static void long_run(const Fmu *robot, const Fmu *ctrl) {
+    fmi2Component p = make(robot, "plant");
+    fmi2Component k = make(ctrl, "controller");
+    CHECK(init(robot, p) && init(ctrl, k), "%s", last_text);
+    const fmi2ValueReference px[4] = { vr(robot, "theta"), vr(robot, "phi"), vr(robot, "theta_dot"), vr(robot, "phi_dot") };
+    const fmi2ValueReference kx[4] = { vr(ctrl, "theta"), vr(ctrl, "phi"), vr(ctrl, "theta_dot"), vr(ctrl, "phi_dot") };
+    const fmi2ValueReference ku[3] = { vr(ctrl, "u_F1"), vr(ctrl, "u_F2"), vr(ctrl, "e1_1") };
+    const fmi2ValueReference pu[2] = { vr(robot, "u_F1"), vr(robot, "u_F2") };
+    const long steps = 1000000;
+    const double h = 1e-3;
+    double worst = 0.0;
+    long bad = 0;
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    for (long n = 0; n < steps && bad == 0; n++) {
+        const double t = (double)n * h;
+        fmi2Real x[4], u[3];
+        bad += robot->fmi2GetReal(p, px, 4, x) != fmi2OK;
+        bad += ctrl->fmi2SetReal(k, kx, 4, x) != fmi2OK;
+        bad += ctrl->fmi2GetReal(k, ku, 3, u) != fmi2OK;
+        bad += robot->fmi2SetReal(p, pu, 2, u) != fmi2OK;
+        bad += robot->fmi2DoStep(p, t, h, fmi2True) != fmi2OK;
+        bad += ctrl->fmi2DoStep(k, t, h, fmi2True) != fmi2OK;
+        if (!isfinite(u[0]) || !isfinite(u[1]) || !isfinite(u[2])) bad++;
+        if (fabs(u[2]) > worst) worst = fabs(u[2]);
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    CHECK(bad == 0, "%s", last_text);
+    fmi2Real end = 0;
+    CHECK(robot->fmi2GetRealStatus(p, fmi2LastSuccessfulTime, &end) == fmi2OK && fabs(end - 1000.0) < 1e-9, "t = %.17g", end);
+    printf("long run: %ld closed-loop steps to t = %.6f s in %.2f s, max |e1_1| = %.3g rad\n",
+           steps, end, (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec), worst);
+    robot->fmi2FreeInstance(p);
+    ctrl->fmi2FreeInstance(k);
+}
+
+int main(int argc, char **argv) {
+    if (argc < 6) {
+        fprintf(stderr, "usage: %s all|long ROBOT.so GUID CONTROLLER.so GUID name=vr...\n", argv[0]);
+        return 100;
+    }
+    n_vrs = argc - 6;
+    vr_args = argv + 6;
+    Fmu robot, ctrl;
+    load(&robot, argv[2], argv[3], "robot");
+    load(&ctrl, argv[4], argv[5], "ctrl");
+    if (strcmp(argv[1], "long") == 0) {
+        long_run(&robot, &ctrl);
+    } else {
+        const Fmu *both[2] = { &robot, &ctrl };
+        for (int m = 0; m < 2; m++) {
+            null_and_foreign_instances(both[m]);
+            instantiate_arguments(both[m]);
+            arrays(both[m]);
+            wrong_types(both[m]);
+            non_finite_values(both[m]);
+            step_sizes_and_points(both[m]);
+            names_and_resources(both[m]);
+            freed_name_buffer(both[m]);
+            format_strings_in_messages(both[m]);
+        }
+        state_objects(&robot, &ctrl);
+    }
+    printf("hostile %s: %d failures, %d messages logged\n", argv[1], failures, n_logged);
+    dlclose(robot.lib);
+    dlclose(ctrl.lib);
+    return failures;
+}
