@@ -31,7 +31,10 @@ fn panic_at(f: &Fmu, site: Site) -> (&'static str, fmi2Status) {
                 assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
                 assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
                 fault::arm(site);
-                ("fmi2ExitInitializationMode", fmi2ExitInitializationMode(f.c))
+                (
+                    "fmi2ExitInitializationMode",
+                    fmi2ExitInitializationMode(f.c),
+                )
             }
             Site::Outputs => {
                 f.init(None);
@@ -82,7 +85,11 @@ fn panics_become_fatal(desc: &'static ModelDescription) {
         let at = format!("{} {site:?}", desc.model_name);
         assert_eq!(status, fmi2Fatal, "{at}: {:?}", f.messages());
         let (st, category, text) = f.messages().last().cloned().unwrap();
-        assert_eq!((st, category.as_str()), (fmi2Fatal, "logStatusError"), "{at}");
+        assert_eq!(
+            (st, category.as_str()),
+            (fmi2Fatal, "logStatusError"),
+            "{at}"
+        );
         assert!(
             text.starts_with(&format!("{function}: internal error, instance unusable"))
                 && text.contains(MARKER),

@@ -142,7 +142,11 @@ fn check_pair(desc: &'static ModelDescription, reach: Reach, function: &str) {
     let free_created = |created: Option<fmi2FMUstate>| {
         if let Some(mut s) = created {
             // SAFETY: a state of this model; the helper is live.
-            assert_eq!(unsafe { fmi2FreeFMUstate(helper.c, &mut s) }, fmi2OK, "{at}");
+            assert_eq!(
+                unsafe { fmi2FreeFMUstate(helper.c, &mut s) },
+                fmi2OK,
+                "{at}"
+            );
         }
     };
     if function == "fmi2FreeInstance" {

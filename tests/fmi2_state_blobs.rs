@@ -203,7 +203,10 @@ fn the_other_models_blob_and_state_object_are_rejected() {
         assert_eq!(fmi2SerializedFMUstateSize(ctrl.c, ps, &mut n), fmi2Error);
         assert_eq!(fmi2GetFMUstate(ctrl.c, &mut ps), fmi2Error);
         assert_eq!(fmi2FreeFMUstate(ctrl.c, &mut ps), fmi2Error);
-        assert!(!ps.is_null(), "the foreign state is not freed by the wrong FMU");
+        assert!(
+            !ps.is_null(),
+            "the foreign state is not freed by the wrong FMU"
+        );
         assert_eq!(fmi2FreeFMUstate(plant.c, &mut ps), fmi2OK);
         assert_eq!(fmi2FreeFMUstate(ctrl.c, &mut cs), fmi2OK);
     }
@@ -248,9 +251,8 @@ fn resealed_damage_is_rejected_or_harmless(desc: &'static ModelDescription) -> (
                     assert!(status == fmi2OK || status == fmi2Error, "{pos}: {status}");
                     let mut out = vec![0.0; vrs.len()];
                     // SAFETY: sized buffers.
-                    let got = unsafe {
-                        fmi2GetReal(g.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
-                    };
+                    let got =
+                        unsafe { fmi2GetReal(g.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
                     assert!(got == fmi2OK || got == fmi2Error, "{pos}: {got}");
                     if got == fmi2OK {
                         assert!(out.iter().all(|x| x.is_finite()), "{pos}: {out:?}");

@@ -201,7 +201,10 @@ impl Instance {
         }
         // After a failed step the model's state may be non-finite: say so rather than hand out
         // a NaN with fmi2OK (set and restore only ever store finite values).
-        if let Some(vr) = vrs.iter().find(|vr| !self.values[**vr as usize].is_finite()) {
+        if let Some(vr) = vrs
+            .iter()
+            .find(|vr| !self.values[**vr as usize].is_finite())
+        {
             let v = &self.desc.variables[*vr as usize];
             return error(format!(
                 "vr {} ({}) = {} is not finite (the model failed in the last step)",
