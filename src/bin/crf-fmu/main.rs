@@ -1,12 +1,14 @@
 //! FMU packer and model-description generator:
 //!   crf-fmu package [--lib target/release/libcrf.so] [--out fmu]
 //!       zips fmu/ContinuumRobot.fmu and fmu/AftcController.fmu (modelDescription.xml,
-//!       binaries/linux64/<modelIdentifier>.so, documentation/index.html)
+//!       binaries/linux64/<modelIdentifier>.so, documentation/index.html) and fmu/ClosedLoop.ssp
+//!       (both FMUs wired into the closed loop of the paper scenario, SSP 1.0)
 //!   crf-fmu model-description <ContinuumRobot|AftcController>
 //!       prints the model description generated from the variable table
 
 mod doc;
 mod plot;
+mod ssp;
 
 use std::fs::File;
 use std::io::Write;
@@ -15,7 +17,7 @@ use std::process::ExitCode;
 
 use crf::fmi2::model::ModelDescription;
 use crf::fmi2::xml::model_description;
-use crf::fmus::MODELS;
+use crf::fmus::{MODELS, controller, robot};
 use zip::write::SimpleFileOptions;
 
 fn main() -> ExitCode {
@@ -75,6 +77,19 @@ fn package(args: &[String]) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {} ({})", path.display(), m.guid());
     }
+    let system = [
+        ssp::Component {
+            name: "robot",
+            model: &robot::DESCRIPTION,
+        },
+        ssp::Component {
+            name: "controller",
+            model: &controller::DESCRIPTION,
+        },
+    ];
+    let path = out.join("ClosedLoop.ssp");
+    ssp::write_ssp(&path, "ClosedLoop", &system, &out)?;
+    println!("wrote {}", path.display());
     Ok(())
 }
 
