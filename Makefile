@@ -8,7 +8,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 FMUS := fmu/ContinuumRobot.fmu fmu/AftcController.fmu
 
-.PHONY: all build fmu venv test lint rust-test py-test demo bench generate clean
+.PHONY: all build fmu venv test lint rust-test py-test demo bench generate clean sysdeps interop
 
 all: fmu
 
@@ -34,10 +34,37 @@ lint:
 rust-test:
 	$(CARGO) test
 
-py-test: fmu venv
+py-test: fmu venv interop
 	$(PY) -m pytest -q tests/python
 
 test: lint rust-test py-test
+
+# What the interoperability tests (tests/python/test_masters_*.py) need beyond the venv: the
+# Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), installed when
+# missing and we are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
+# and fmi-sim 0.7.0 in .tools (built once, about 7 min on 2 cores).
+SYSDEPS := libtbb12 libclang-dev
+FMI_SIM := .tools/bin/fmi-sim
+
+sysdeps: venv
+	@missing=$$(for p in $(SYSDEPS); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null \
+	    | grep -q 'ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ] && [ "$$(id -u)" = 0 ]; then \
+	    echo "sysdeps: installing" $$missing; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
+	        apt-get install -y -qq --no-install-recommends $$missing >/dev/null; \
+	elif [ -n "$$missing" ]; then \
+	    echo "sysdeps: missing $$missing and not root: the tests that need them will skip"; \
+	fi
+	chmod +x $(VENV)/lib/python3*/site-packages/ecospy/binaries/ecos \
+	    $(VENV)/lib/python3*/site-packages/ecospy/binaries/proxyfmu
+
+$(FMI_SIM):
+	@if dpkg-query -W -f='$${Status}' libclang-dev 2>/dev/null | grep -q 'ok installed'; then \
+	    nice $(CARGO) install fmi-sim --version 0.7.0 --locked --root .tools; \
+	else echo "fmi-sim: libclang-dev is missing, not building it (its test will skip)"; fi
+
+interop: sysdeps $(FMI_SIM)
 
 demo: fmu venv
 	$(PY) examples/python/paper_demo.py --out results

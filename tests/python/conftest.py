@@ -51,3 +51,15 @@ def loops(fmus):
         return cache[algorithm]
 
     return run
+
+
+@pytest.fixture(scope="session")
+def native_trajectory(fmus, tmp_path_factory):
+    """Every signal of the native runner's paper scenario under AFTC (`crf simulate --out`)."""
+    import numpy as np
+
+    csv = tmp_path_factory.mktemp("native") / "aftc.csv"
+    subprocess.run([CRF, "simulate", "--controller", "aftc", "--out", str(csv)],
+                   check=True, capture_output=True)
+    data = np.genfromtxt(csv, delimiter=",", names=True)
+    return {name: data[name] for name in data.dtype.names}
