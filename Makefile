@@ -1,6 +1,6 @@
 # Quick start: `make demo` (build both FMUs, run the paper scenario through fmpy, print the
 # result table, write the plots to results/) and `make test` (every test). `make fmu` builds
-# fmu/ContinuumRobot.fmu and fmu/AftcController.fmu from source.
+# fmu/ContinuumRobot.fmu, fmu/AftcController.fmu and fmu/ClosedLoop.ssp from source.
 
 CARGO ?= cargo
 PYTHON ?= python3

@@ -254,7 +254,8 @@ pub fn write_ssp(
         let fmu = fmus.join(format!("{}.fmu", c.model.model_identifier));
         let bytes = std::fs::read(&fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
         // Stored, not deflated again: an FMU is already a compressed archive.
-        let stored = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+        let stored =
+            SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
         z.start_file(c.source(), stored).map_err(|e| fail(&e))?;
         z.write_all(&bytes).map_err(|e| fail(&e))?;
     }
