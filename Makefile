@@ -78,4 +78,4 @@ generate:
 
 clean:
 	$(CARGO) clean
-	rm -rf $(FMUS) results $(VENV)
+	rm -rf $(FMUS) fmu/ClosedLoop.ssp results $(VENV)
