@@ -5,11 +5,11 @@ q(t_k) drives the plant over [t_k, t_k+1]).
 Tolerance. A master that calls the FMUs in Jacobi order (libcosim, Ecos, fmpy's simulate_ssp)
 couples them with a one-step lag: the force that drives the plant over [t_k, t_k+1] was computed
 from q(t_k-1), and some masters also hand the controller q(t_k-1) when they read e1 at t_k. Each
-lag shifts e1 by at most one step of the measured motion, h * max|q_dot|. We allow two such
-shifts per joint, TOL_i = 2 h max_t |q_dot_i(t)| of the native run (measured: 2.4e-4 rad on theta,
-4.7e-4 rad on phi), about 1/100 of the narrowest bound gap (k_c - k_b >= 0.08 rad): a master
-that lost a connection, a parameter or the step size lands orders of magnitude outside it (the
-PID baseline differs by 0.1 rad), while the lag itself measures 0.2-0.5 TOL. A Gauss-Seidel
+lag shifts e1 by about one step of the measured motion, h * max|q_dot|. We allow two such shifts
+per joint, TOL_i = 2 h max_t |q_dot_i(t)| of the native run (2.4e-4 rad on theta, 4.7e-4 rad on
+phi), under 1/100 of the narrowest bound gap (k_c - k_b >= 0.08 rad). The lag itself measures
+0.2-0.5 TOL; a master that lost a connection lands 15 to 10^6 TOL away (measured by dropping
+each one in the libcosim loop; test_masters_libcosim.py keeps one such check). A Gauss-Seidel
 master (our fmpy loop) has no lag and must agree to 1e-12 rad.
 """
 

@@ -3,6 +3,7 @@ fmu/ClosedLoop.ssp, once with the two FMUs connected in code. libcosim steps in 
 the trajectory is compared with the one-step-lag tolerance of interop.py."""
 
 import numpy as np
+import pytest
 from libcosimpy.CosimEnums import CosimExecutionState
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -72,25 +73,37 @@ def set_initial_values(execution, slave, values):
             assert execution.real_initial_value(slave, vr, value), name
 
 
-def test_libcosim_with_the_fmus_connected_in_code(fmus, native_trajectory):
+def connected_in_code(forces=FORCES):
+    execution = CosimExecution.from_step_size(round(H * NANOSECONDS))
+    robot = execution.add_local_slave(CosimLocalSlave(ROBOT, "robot"))
+    controller = execution.add_local_slave(CosimLocalSlave(CONTROLLER, "controller"))
+    assert (robot, controller) == (0, 1)
+    r, c = variables(execution, robot), variables(execution, controller)
+    # connect_* return the C status: 0 is success.
+    for q in MEASUREMENTS:
+        assert execution.connect_real_variables(robot, r[q][0], controller, c[q][0]) == 0, q
+    for u in forces:
+        assert execution.connect_real_variables(controller, c[u][0], robot, r[u][0]) == 0, u
     params = ssp_parameters()
+    set_initial_values(execution, robot, params["robot"])
+    set_initial_values(execution, controller, params["controller"])
+    return run_to_end(execution, controller)
+
+
+def test_libcosim_with_the_fmus_connected_in_code(fmus, native_trajectory):
     with Stopwatch() as clock:
-        execution = CosimExecution.from_step_size(round(H * NANOSECONDS))
-        robot = execution.add_local_slave(CosimLocalSlave(ROBOT, "robot"))
-        controller = execution.add_local_slave(CosimLocalSlave(CONTROLLER, "controller"))
-        assert (robot, controller) == (0, 1)
-        r, c = variables(execution, robot), variables(execution, controller)
-        # connect_* return the C status: 0 is success.
-        for q in MEASUREMENTS:
-            assert execution.connect_real_variables(robot, r[q][0], controller, c[q][0]) == 0, q
-        for u in FORCES:
-            assert execution.connect_real_variables(controller, c[u][0], robot, r[u][0]) == 0, u
-        set_initial_values(execution, robot, params["robot"])
-        set_initial_values(execution, controller, params["controller"])
-        run = run_to_end(execution, controller)
+        run = connected_in_code()
     stats = check_against_native("libcosim connected in code", run, native_trajectory,
                                  lag_tolerance(native_trajectory), first=1)
     report("libcosim connected in code", stats, clock.seconds)
+
+
+def test_the_comparison_catches_a_lost_force_connection(fmus, native_trajectory):
+    # Measured: without u_F2 the phi error is 1e5 TOL off the native run (theta 160 TOL).
+    run = connected_in_code(forces=["u_F1"])
+    with pytest.raises(AssertionError, match="e1_1|e1_2"):
+        check_against_native("libcosim without u_F2", run, native_trajectory,
+                             lag_tolerance(native_trajectory), first=1)
 
 
 def test_a_wrong_connection_is_refused(fmus):
