@@ -9,7 +9,10 @@
  * tests) proves the harness still drives the FMUs correctly.
  *
  *   cc -std=c99 -O2 -Wall -Wextra -Werror -I<fmi2 headers> fmi_overhead.c -ldl -o fmi_overhead
- *   ./fmi_overhead LIB PLANT_GUID CONTROLLER_GUID [--quick]
+ *   ./fmi_overhead LIB PLANT_GUID CONTROLLER_GUID [--quick | NAME REPS]
+ *
+ * With NAME REPS it runs only that benchmark, REPS times and untimed, for callgrind
+ * (benches/fmi_callgrind.sh): instruction counts do not depend on the machine's load.
  *
  * benches/fmi_overhead.sh builds it and takes the GUIDs from modelDescription/.
  */
@@ -242,11 +245,14 @@ static void *load(void *lib, const char *name) {
 #define LOAD(field, name) *(void **)(&fmi.field) = load(lib, name)
 
 int main(int argc, char **argv) {
-    if (argc < 4 || argc > 5 || (argc == 5 && strcmp(argv[4], "--quick") != 0)) {
-        fprintf(stderr, "usage: %s LIB PLANT_GUID CONTROLLER_GUID [--quick]\n", argv[0]);
+    int quick = argc == 5 && strcmp(argv[4], "--quick") == 0;
+    const char *only = argc == 6 ? argv[4] : NULL;
+    int reps = argc == 6 ? atoi(argv[5]) : 0;
+    if (argc < 4 || argc > 6 || (argc == 5 && !quick) || (only && reps <= 0)) {
+        fprintf(stderr, "usage: %s LIB PLANT_GUID CONTROLLER_GUID [--quick | NAME REPS]\n",
+                argv[0]);
         return 1;
     }
-    int quick = argc == 5;
     void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
     if (!lib) {
         fprintf(stderr, "%s\n", dlerror());
@@ -282,14 +288,28 @@ int main(int argc, char **argv) {
          &ctrl},
     };
     int n = (int)(sizeof calls / sizeof calls[0]);
+    Bench loop = {"closed loop per 1 ms step (plant + AFTC)", "us", 1000, loop_step,
+                  loop_prepare, &plant, &ctrl};
+    if (only) {
+        /* One benchmark, untimed, for an instruction count:
+         * valgrind --tool=callgrind --toggle-collect=fmi2SetReal ./fmi_overhead ... NAME REPS */
+        for (int i = 0; i <= n; i++) {
+            Bench *b = i < n ? &calls[i] : &loop;
+            if (strcmp(b->name, only) != 0) continue;
+            if (b->prepare) b->prepare(b);
+            b->run(b, reps);
+            printf("ran %s %d times\n", only, reps);
+            return 0;
+        }
+        fprintf(stderr, "no benchmark named \"%s\"\n", only);
+        return 1;
+    }
     for (int i = 0; i < n; i++) {
         if (quick) calls[i].batch = 10;
         measure(&calls[i], quick ? 1 : 20, quick ? 3 : 1000);
     }
     restart(&plant);
     restart(&ctrl);
-    Bench loop = {"closed loop per 1 ms step (plant + AFTC)", "us", 1000, loop_step,
-                  loop_prepare, &plant, &ctrl};
     if (quick) loop.batch = 10;
     /* 20 warm-up seconds, then 5 runs of the 60 s scenario. */
     measure(&loop, quick ? 1 : 20, quick ? 3 : 300);
