@@ -52,7 +52,10 @@ fn call(c: fmi2Component, f: Function, body: impl FnOnce(&mut Instance) -> Outco
         return fmi2Error;
     }
     if inst.logger.enabled(Category::Calls) {
-        inst.logger.log(fmi2OK, Category::Calls, f.name());
+        // Into the logger's stack buffer: a traced call allocates no more than an untraced one.
+        let name = f.name();
+        inst.logger
+            .log_args(fmi2OK, Category::Calls, format_args!("{name}"));
     }
     match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
         Ok(Ok(status)) => status,

@@ -245,9 +245,8 @@ impl Instance {
             self.state = State::Error;
             return error(format!("step from t = {t} over {h} failed: {e}"));
         }
-        while let Some(event) = slave.take_event() {
-            self.logger.log(fmi2OK, Category::Events, &event);
-        }
+        let logger = &self.logger;
+        slave.take_event(&mut |event| logger.log_args(fmi2OK, Category::Events, event));
         self.time = t + h;
         self.outputs_stale = true;
         Ok(fmi2OK)

@@ -2,6 +2,7 @@
 //! so that no message text is ever taken as a format string.
 
 use std::ffi::CString;
+use std::fmt;
 
 use super::model::LOG_CATEGORIES;
 use super::types::*;
@@ -115,8 +116,70 @@ impl Logger {
         }
     }
 
+    /// As [`Logger::log`], formatted into a stack buffer (truncated at 1 KiB) instead of a heap
+    /// string, so that messages of the step path cost no allocation; nothing is formatted when
+    /// the category is off.
+    pub fn log_args(&self, status: fmi2Status, category: Category, message: fmt::Arguments<'_>) {
+        if category != Category::Error && !self.enabled(category) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let mut text = StackText::default();
+        let _ = fmt::Write::write_fmt(&mut text, message);
+        // SAFETY: as in `log`; `text` is NUL-terminated.
+        unsafe {
+            callback(
+                self.env,
+                self.instance.as_ptr(),
+                status,
+                self.categories[category as usize].as_ptr(),
+                c"%s".as_ptr(),
+                text.as_ptr(),
+            );
+        }
+    }
+
     pub fn error(&self, message: &str) {
         self.log(fmi2Error, Category::Error, message);
+    }
+}
+
+/// A NUL-terminated message in a fixed buffer: longer text is cut at a character boundary,
+/// interior NULs become '?' (as in [`c_string`]).
+struct StackText {
+    bytes: [u8; 1024],
+    len: usize,
+}
+
+impl Default for StackText {
+    fn default() -> Self {
+        Self {
+            bytes: [0; 1024],
+            len: 0,
+        }
+    }
+}
+
+impl StackText {
+    fn as_ptr(&self) -> *const std::ffi::c_char {
+        self.bytes.as_ptr().cast()
+    }
+}
+
+impl fmt::Write for StackText {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let room = self.bytes.len() - 1 - self.len; // the last byte stays NUL
+        let mut n = s.len().min(room);
+        while !s.is_char_boundary(n) {
+            n -= 1;
+        }
+        for (dst, b) in self.bytes[self.len..self.len + n].iter_mut().zip(s.bytes()) {
+            *dst = if b == 0 { b'?' } else { b };
+        }
+        self.len += n;
+        Ok(())
     }
 }
 

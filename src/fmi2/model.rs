@@ -11,11 +11,13 @@ pub trait Slave: Send {
     fn update_outputs(&mut self, t: f64, values: &mut [f64]);
     /// Advances from `t` over `h` with the inputs in `values`.
     fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String>;
-    /// Dynamic state (not the parameters, which the FMU state stores with all values).
-    /// A notable event of the last step for the `logEvents` category (rare: allocation is fine).
-    fn take_event(&mut self) -> Option<String> {
-        None
+    /// Hands the notable event of the last step, if any, to `log` (the `logEvents` category)
+    /// and forgets it. The event is kept as data and formatted only inside `log`, into the
+    /// logger's stack buffer and only when the category is on: fmi2DoStep never allocates.
+    fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        let _ = log;
     }
+    /// Dynamic state (not the parameters, which the FMU state stores with all values).
     fn save(&self, w: &mut Writer);
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError>;
     fn clone_box(&self) -> Box<dyn Slave>;

@@ -6,7 +6,7 @@
 use nalgebra::Vector2;
 
 use super::bind;
-use crate::control::{ControlUnit, ControllerParams};
+use crate::control::{ControlUnit, ControllerParams, Signals};
 use crate::fmi2::model::{BuildError, ModelDescription, Slave};
 use crate::fmi2::variables::{
     EnumType, VarType, Variable, choice, flag, input, integer, numbered, output, param,
@@ -209,7 +209,8 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
 #[derive(Clone)]
 struct Controller {
     unit: ControlUnit,
-    event: Option<String>,
+    /// First bound exit in the last step: its time and signals (formatted only if logged).
+    event: Option<(f64, Signals)>,
 }
 
 fn build(values: &[f64], _start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
@@ -263,11 +264,7 @@ impl Slave for Controller {
         let s = *self.unit.signals();
         let first_outside = !s.bound_ok && before == 0;
         if first_outside {
-            self.event = Some(format!(
-                "e1 = [{:.4}, {:.4}] left the prescribed bounds for the first time at t = {t} s \
-                 (k_b = [{:.4}, {:.4}], k_c = [{:.4}, {:.4}])",
-                s.e1[0], s.e1[1], s.k_b[0], s.k_b[1], s.k_c[0], s.k_c[1]
-            ));
+            self.event = Some((t, s));
         }
         self.unit
             .advance(h)
@@ -279,8 +276,14 @@ impl Slave for Controller {
         }
     }
 
-    fn take_event(&mut self) -> Option<String> {
-        self.event.take()
+    fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        if let Some((t, s)) = self.event.take() {
+            log(format_args!(
+                "e1 = [{:.4}, {:.4}] left the prescribed bounds for the first time at t = {t} s \
+                 (k_b = [{:.4}, {:.4}], k_c = [{:.4}, {:.4}])",
+                s.e1[0], s.e1[1], s.k_b[0], s.k_b[1], s.k_c[0], s.k_c[1]
+            ));
+        }
     }
 
     fn save(&self, w: &mut Writer) {

@@ -8,6 +8,7 @@ use nalgebra::Vector2;
 use super::bind;
 use crate::fmi2::model::{BuildError, ModelDescription, Slave};
 use crate::fmi2::variables::{Variable, flag, input, integer, numbered, output, param};
+use crate::robot::faults::FaultState;
 use crate::robot::{Plant, PlantParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
@@ -126,7 +127,8 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
 #[derive(Clone)]
 struct Robot {
     plant: Plant,
-    event: Option<String>,
+    /// Fault onset in the last step: onset time and the fault then (formatted only if logged).
+    event: Option<(f64, FaultState)>,
 }
 
 fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
@@ -156,11 +158,7 @@ impl Slave for Robot {
         self.plant.step(t, h, u_f);
         let faults = &self.plant.params().faults;
         if faults.enabled && !faults.active_at(t) && faults.active_at(t + h) {
-            let f = self.plant.fault_state();
-            self.event = Some(format!(
-                "actuator faults active from t = {} s: rho = [{:.3}, {:.3}], varsigma = [{}, {}] N",
-                faults.onset, f.rho[0], f.rho[1], f.bias[0], f.bias[1]
-            ));
+            self.event = Some((faults.onset, self.plant.fault_state()));
         }
         let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
         if q.iter().chain(q_dot.iter()).all(|x| x.is_finite()) {
@@ -172,8 +170,13 @@ impl Slave for Robot {
         }
     }
 
-    fn take_event(&mut self) -> Option<String> {
-        self.event.take()
+    fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        if let Some((onset, f)) = self.event.take() {
+            log(format_args!(
+                "actuator faults active from t = {onset} s: rho = [{:.3}, {:.3}], varsigma = [{}, {}] N",
+                f.rho[0], f.rho[1], f.bias[0], f.bias[1]
+            ));
+        }
     }
 
     fn save(&self, w: &mut Writer) {
