@@ -75,7 +75,15 @@ pub struct Fmu {
 impl Fmu {
     pub fn new(desc: &'static ModelDescription) -> Self {
         let log: &'static Log = Box::leak(Box::new(Mutex::new(Vec::new())));
-        let cb = callbacks(log);
+        Self::with_callbacks(desc, log, callbacks(log))
+    }
+
+    /// An instance whose messages go to the master's own callbacks (`log` then stays empty).
+    pub fn with_callbacks(
+        desc: &'static ModelDescription,
+        log: &'static Log,
+        cb: Box<fmi2CallbackFunctions>,
+    ) -> Self {
         let name = CString::new("test").unwrap();
         let guid = CString::new(desc.guid()).unwrap();
         // SAFETY: valid strings and callbacks that outlive the instance.
@@ -206,6 +214,11 @@ impl Loop {
         use crf::fmus::{controller, robot};
         let plant = Fmu::new(&robot::DESCRIPTION);
         let ctrl = Fmu::new(&controller::DESCRIPTION);
+        Self::of(plant, ctrl, algorithm)
+    }
+
+    /// The loop over two instantiated FMUs: sets the algorithm, initialises both.
+    pub fn of(plant: Fmu, ctrl: Fmu, algorithm: i32) -> Self {
         let alg = ctrl.vr("algorithm");
         // SAFETY: one element each.
         assert_eq!(
