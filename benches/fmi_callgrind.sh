@@ -3,12 +3,14 @@
 # (through dlopen) and of benches/fmi2.rs (the core alone) runs under callgrind REPS and 2·REPS
 # times; the difference of the totals over REPS is the cost of one call, without the start-up.
 # Needs the C harness (benches/fmi_overhead.sh builds it) and the bench binary
-# (cargo bench --bench fmi2 --no-run); `make bench-fmi-ir` does both.
+# (built here by cargo); `make bench-fmi-ir` runs it.
 set -eu
 cd "$(dirname "$0")/.."
 OUT=${OUT:-target/bench-fmi}
 harness=$OUT/fmi_overhead
-rust=$(ls -t target/release/deps/fmi2-* | grep -v '\.d$' | head -n 1)
+# The bench binary, not the test binary of tests/fmi2.rs (same name): ask cargo which it is.
+rust=$(cargo bench --bench fmi2 --no-run --message-format=json 2>/dev/null |
+    grep '"kind":\["bench"\]' | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p')
 lib=./target/release/libcrf.so
 guid() { sed -n 's/.*guid="\([^"]*\)".*/\1/p' "modelDescription/$1.xml" | head -n 1; }
 plant=$(guid ContinuumRobot)

@@ -343,7 +343,7 @@ unsafe fn get<T>(
         // SAFETY: per the contract of the exported getter.
         let vrs = unsafe { slice(vr, nvr, "vr")? };
         let dst = unsafe { slice_mut(value, nvr, "value")? };
-        inst.get(vrs, access, &mut |i, x| dst[i] = convert(x))
+        inst.get(vrs, access, |i, x| dst[i] = convert(x))
     })
 }
 
@@ -444,7 +444,7 @@ unsafe fn set<T: Copy>(
         // SAFETY: per the contract of the exported setter.
         let vrs = unsafe { slice(vr, nvr, "vr")? };
         let src = unsafe { slice(value, nvr, "value")? };
-        inst.set(vrs, access, &|i| convert(src[i]))
+        inst.set(vrs, access, |i| convert(src[i]))
     })
 }
 

@@ -140,23 +140,32 @@ impl Instance {
         Ok(fmi2OK)
     }
 
+    /// The variable behind `vr` if it is served by this getter/setter family. Inlined into the
+    /// get/set loops; the messages are built out of line, only on failure.
+    #[inline]
     fn variable(&self, vr: fmi2ValueReference, access: Access) -> Result<&'static Variable, Fail> {
-        let Some(v) = self.desc.variable(vr) else {
-            return error(format!(
+        match self.desc.variable(vr) {
+            Some(v) if v.ty.access() == access => Ok(v),
+            found => Err(self.bad_variable(vr, access, found)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_variable(&self, vr: u32, access: Access, found: Option<&Variable>) -> Fail {
+        Fail::Error(match found {
+            None => format!(
                 "vr {vr} is not a variable of {} (value references 0..{})",
                 self.desc.model_name,
                 self.desc.variables.len()
-            ));
-        };
-        if v.ty.access() != access {
-            return error(format!(
+            ),
+            Some(v) => format!(
                 "vr {vr} ({}) is of type {}, not {}",
                 v.name,
                 v.ty.xml_name(),
                 access.name()
-            ));
-        }
-        Ok(v)
+            ),
+        })
     }
 
     fn refresh_outputs(&mut self) -> Result<(), Fail> {
@@ -175,12 +184,14 @@ impl Instance {
         Ok(())
     }
 
-    /// Reads values through one getter family; outputs are brought up to date first.
+    /// Reads values through one getter family; outputs are brought up to date first. Generic
+    /// over `out`, so each exported getter gets its own inlined copy of the loop.
+    #[inline]
     pub fn get(
         &mut self,
         vrs: &[fmi2ValueReference],
         access: Access,
-        out: &mut dyn FnMut(usize, f64),
+        mut out: impl FnMut(usize, f64),
     ) -> Outcome {
         let mut any_output = false;
         for vr in vrs {
@@ -196,12 +207,13 @@ impl Instance {
     }
 
     /// Writes values through one setter family. Every value is checked before any is applied,
-    /// so a rejected call changes nothing.
+    /// so a rejected call changes nothing. Generic over `value`, as `get`.
+    #[inline]
     pub fn set(
         &mut self,
         vrs: &[fmi2ValueReference],
         access: Access,
-        value: &dyn Fn(usize) -> f64,
+        value: impl Fn(usize) -> f64,
     ) -> Outcome {
         let phase = self.phase();
         for (i, vr) in vrs.iter().enumerate() {
@@ -348,7 +360,32 @@ pub struct ParsedState {
     slave: Option<Box<dyn Slave>>,
 }
 
+/// Whether `x` may be written to `v` now; the reason is built out of line, only on failure.
+#[inline]
 fn check_settable(v: &Variable, phase: SetPhase, x: f64) -> Result<(), Fail> {
+    let is_item = match v.ty {
+        VarType::Enumeration(e) => e.item(x as i32).is_some(),
+        _ => true,
+    };
+    let in_range = v.min.is_none_or(|min| x >= min) && v.max.is_none_or(|max| x <= max);
+    if v.settable(phase) && x.is_finite() && is_item && in_range {
+        Ok(())
+    } else {
+        Err(not_settable(v, phase, x))
+    }
+}
+
+/// The first failing check of [`check_settable`], in the order the checks are documented.
+#[cold]
+#[inline(never)]
+fn not_settable(v: &Variable, phase: SetPhase, x: f64) -> Fail {
+    match why_not_settable(v, phase, x) {
+        Err(fail) => fail,
+        Ok(()) => Fail::Error(format!("vr {} ({}) = {x}: rejected", v.vr, v.name)),
+    }
+}
+
+fn why_not_settable(v: &Variable, phase: SetPhase, x: f64) -> Result<(), Fail> {
     if !v.settable(phase) {
         return error(match v.causality {
             Causality::Output => format!("vr {} ({}) is an output and cannot be set", v.vr, v.name),
