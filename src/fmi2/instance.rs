@@ -252,8 +252,11 @@ impl Instance {
         // The master's clock is authoritative: stepping from cp (not from our own t + h) keeps
         // the FMU from drifting against a master that computes t_k = k·h instead of adding h.
         let t = cp;
+        // Outputs read at this point already did the step's first half (compared bit for bit:
+        // a master clock off by a rounding from ours recomputes, exactly as before).
+        let outputs_current = !self.outputs_stale && t.to_bits() == self.time.to_bits();
         let slave = self.slave.as_mut().expect("StepComplete has a slave");
-        if let Err(e) = slave.do_step(t, h, &self.values) {
+        if let Err(e) = slave.do_step(t, h, &self.values, outputs_current) {
             self.state = State::Error;
             return error(format!("step from t = {t} over {h} failed: {e}"));
         }

@@ -9,8 +9,16 @@ use crate::snapshot::{Reader, SnapshotError, Writer};
 pub trait Slave: Send {
     /// Writes the outputs for time `t` and the current inputs into `values` (indexed by vr).
     fn update_outputs(&mut self, t: f64, values: &mut [f64]);
-    /// Advances from `t` over `h` with the inputs in `values`.
-    fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String>;
+    /// Advances from `t` over `h` with the inputs in `values`. `outputs_current`: the last
+    /// `update_outputs` was for this very `t` and these inputs, so work it shares with the step
+    /// (the controller's sample) need not be done again.
+    fn do_step(
+        &mut self,
+        t: f64,
+        h: f64,
+        values: &[f64],
+        outputs_current: bool,
+    ) -> Result<(), String>;
     /// Hands the notable event of the last step, if any, to `log` (the `logEvents` category)
     /// and forgets it. The event is kept as data and formatted only inside `log`, into the
     /// logger's stack buffer and only when the category is on: fmi2DoStep never allocates.

@@ -257,10 +257,22 @@ impl Slave for Controller {
         values[BARRIER_CLAMPS as usize] = c.barrier_clamps.min(i32::MAX as u64) as f64;
     }
 
-    fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String> {
-        let (q, q_dot) = measurement(values);
+    fn do_step(
+        &mut self,
+        t: f64,
+        h: f64,
+        values: &[f64],
+        outputs_current: bool,
+    ) -> Result<(), String> {
         let before = self.unit.counters().outside_bounds;
-        let u = self.unit.sample(t, &q, &q_dot);
+        // The sample behind the outputs the master read is the one to commit; taking it again
+        // for the same t and inputs would give the same bits at twice the cost.
+        let u = if outputs_current {
+            self.unit.signals().u_f
+        } else {
+            let (q, q_dot) = measurement(values);
+            self.unit.sample(t, &q, &q_dot)
+        };
         let s = *self.unit.signals();
         let first_outside = !s.bound_ok && before == 0;
         if first_outside {

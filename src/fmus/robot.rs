@@ -153,7 +153,7 @@ impl Slave for Robot {
         }
     }
 
-    fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String> {
+    fn do_step(&mut self, t: f64, h: f64, values: &[f64], _: bool) -> Result<(), String> {
         let u_f = Vector2::new(values[U_F1 as usize], values[U_F2 as usize]);
         self.plant.step(t, h, u_f);
         let faults = &self.plant.params().faults;
