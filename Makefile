@@ -45,6 +45,19 @@ demo: fmu venv
 bench:
 	$(CARGO) bench --bench core
 
+# FMI overhead (README "FMI overhead"): the C harness through dlopen, the adapter beside the
+# core in criterion, the loop from fmpy; bench-fmi-ir gives the load-independent callgrind
+# instruction counts per call.
+.PHONY: bench-fmi bench-fmi-ir
+bench-fmi: fmu venv
+	PY=$(PY) benches/fmi_overhead.sh
+	$(CARGO) bench --bench fmi2
+	$(PY) benches/fmpy_loop.py
+
+bench-fmi-ir: fmu venv
+	PY=$(PY) benches/fmi_overhead.sh --quick >/dev/null
+	benches/fmi_callgrind.sh
+
 # Regenerate the checked-in generated files (model descriptions, C headers).
 generate:
 	CRF_REGENERATE=1 $(CARGO) test --test model_description --test header --test fmi2_header
