@@ -168,19 +168,23 @@ impl Instance {
         })
     }
 
-    fn refresh_outputs(&mut self) -> Result<(), Fail> {
+    /// Brings at least the outputs among `vrs` up to date.
+    fn refresh_outputs(&mut self, vrs: &[fmi2ValueReference]) -> Result<(), Fail> {
         if !self.outputs_stale {
             return Ok(());
         }
         match &mut self.slave {
-            Some(slave) => slave.update_outputs(self.time, &mut self.values),
+            Some(slave) => {
+                self.outputs_stale =
+                    !slave.update_requested_outputs(self.time, &mut self.values, vrs);
+            }
             // Initialisation mode: the initial outputs of the parameters set so far.
             None => {
                 let mut provisional = self.build()?;
                 provisional.update_outputs(self.time, &mut self.values);
+                self.outputs_stale = false;
             }
         }
-        self.outputs_stale = false;
         Ok(())
     }
 
@@ -198,7 +202,7 @@ impl Instance {
             any_output |= self.variable(*vr, access)?.causality == Causality::Output;
         }
         if any_output {
-            self.refresh_outputs()?;
+            self.refresh_outputs(vrs)?;
         }
         for (i, vr) in vrs.iter().enumerate() {
             out(i, self.values[*vr as usize]);

@@ -9,6 +9,14 @@ use crate::snapshot::{Reader, SnapshotError, Writer};
 pub trait Slave: Send {
     /// Writes the outputs for time `t` and the current inputs into `values` (indexed by vr).
     fn update_outputs(&mut self, t: f64, values: &mut [f64]);
+    /// Writes at least the outputs among `vrs` (what a getter asked for) and says whether it
+    /// wrote all of them; if not, the next read asks again. For models whose outputs differ much
+    /// in cost; the default writes everything.
+    fn update_requested_outputs(&mut self, t: f64, values: &mut [f64], vrs: &[u32]) -> bool {
+        let _ = vrs;
+        self.update_outputs(t, values);
+        true
+    }
     /// Advances from `t` over `h` with the inputs in `values`. `outputs_current`: the last
     /// `update_outputs` was for this very `t` and these inputs, so work it shares with the step
     /// (the controller's sample) need not be done again.

@@ -138,18 +138,36 @@ fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> 
     Ok(Box::new(Robot { plant, event: None }))
 }
 
+impl Robot {
+    fn joint_state(&self, values: &mut [f64]) {
+        let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
+        values[THETA as usize] = q[0];
+        values[PHI as usize] = q[1];
+        values[THETA_DOT as usize] = q_dot[0];
+        values[PHI_DOT as usize] = q_dot[1];
+    }
+}
+
 impl Slave for Robot {
     fn update_outputs(&mut self, _t: f64, values: &mut [f64]) {
-        let p = &self.plant;
-        let o = p.outputs();
-        let set = |values: &mut [f64], vr: u32, x: f64| values[vr as usize] = x;
-        set(values, THETA, p.q()[0]);
-        set(values, PHI, p.q()[1]);
-        set(values, THETA_DOT, p.q_dot()[0]);
-        set(values, PHI_DOT, p.q_dot()[1]);
+        self.joint_state(values);
+        let o = self.plant.outputs();
         for (vr, v) in [(U1, o.u), (D1, o.d), (XI1, o.xi), (F_B1, o.friction)] {
-            set(values, vr, v[0]);
-            set(values, vr + 1, v[1]);
+            values[vr as usize] = v[0];
+            values[vr as usize + 1] = v[1];
+        }
+    }
+
+    /// The joint state is a copy, while the diagnostics (u, d, xi, F_b) evaluate friction,
+    /// disturbance and the dynamics: a master that reads only the state (the closed loop) does
+    /// not pay for them.
+    fn update_requested_outputs(&mut self, t: f64, values: &mut [f64], vrs: &[u32]) -> bool {
+        if vrs.iter().any(|vr| (U1..=F_B2).contains(vr)) {
+            self.update_outputs(t, values);
+            true
+        } else {
+            self.joint_state(values);
+            false
         }
     }
 
