@@ -3,6 +3,7 @@
 //! core doing the same work without FMI (Plant::step, ControlUnit::sample + advance). Both sides
 //! follow the same protocol as benches/c/fmi_overhead.c, so adapter overhead = FMI − core.
 //!
+//! `CRF_MEDIANS=1 cargo bench --bench fmi2` prints batch medians instead (see `medians`).
 //! `CRF_IR=NAME:REPS cargo bench --bench fmi2` runs one loop REPS times, untimed, instead of
 //! criterion: under callgrind, (Ir at 2·REPS − Ir at REPS) / REPS is instructions per call,
 //! independent of the machine's load (benches/fmi_callgrind.sh).
@@ -261,6 +262,33 @@ fn bench(c: &mut Criterion) {
 
 criterion_group!(benches, bench);
 
+/// `CRF_MEDIANS=1`: the C harness's statistic instead of criterion's, for the same comparison
+/// on a loaded machine: median and 99th percentile of the means of 1000 short batches (a
+/// batch of 50-200 µs mostly runs between two preemptions; criterion's samples of tens of ms
+/// include every other job's time slices).
+fn medians() {
+    for (name, mut body) in calls() {
+        let batch = if name.contains("controller fmi2DoStep") || name.contains("ControlUnit") {
+            200
+        } else if name.contains("DoStep") || name.contains("step") {
+            50
+        } else {
+            10_000
+        };
+        for _ in 0..20 {
+            body(batch); // warm-up
+        }
+        let mut means: Vec<f64> = (0..1000)
+            .map(|_| body(batch).as_secs_f64() * 1e9 / batch as f64)
+            .collect();
+        means.sort_by(f64::total_cmp);
+        println!(
+            "{name:<48} median {:9.2} ns   p99 {:9.2} ns   (1000 batches of {batch})",
+            means[500], means[989]
+        );
+    }
+}
+
 fn main() {
     if let Ok(spec) = std::env::var("CRF_IR") {
         let (name, reps) = spec.rsplit_once(':').expect("CRF_IR=NAME:REPS");
@@ -270,6 +298,10 @@ fn main() {
             .find(|(n, _)| *n == name)
             .unwrap_or_else(|| panic!("no benchmark named {name:?}"));
         black_box(body(reps));
+        return;
+    }
+    if std::env::var_os("CRF_MEDIANS").is_some() {
+        medians();
         return;
     }
     benches();

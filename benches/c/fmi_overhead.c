@@ -212,7 +212,7 @@ static void ctrl_do_step(Bench *b, int n) {
 }
 
 /* The paper scenario's loop (Gauss-Seidel, the native runner's order), from t = 0 over 60 s in
- * batches of 1 s; both instances restart for each 60 s run. */
+ * batches of 50 ms; both instances restart for each 60 s run. */
 static void loop_prepare(Bench *b) {
     if (b->plant->t > 60.0 - 0.5 * H) {
         restart(b->plant);
@@ -270,7 +270,9 @@ int main(int argc, char **argv) {
 
     Slave plant = instantiate("plant", argv[2]);
     Slave ctrl = instantiate("controller", argv[3]);
-    /* Batch sizes: a batch of calls takes 0.1-1 ms, far above the clock's resolution. */
+    /* Batch sizes: a batch takes 50-200 us, far above the clock's resolution and short
+     * against a scheduler time slice, so on a loaded machine most batches run unpreempted and
+     * the median is theirs. */
     Bench calls[] = {
         {"plant fmi2SetReal (u_F, 2 values)", "ns", 10000, plant_set_u, NULL, &plant, &ctrl},
         {"plant fmi2SetReal (1 value)", "ns", 10000, plant_set_1, NULL, &plant, &ctrl},
@@ -282,13 +284,13 @@ int main(int argc, char **argv) {
         {"controller fmi2GetReal (u_F, 2 values)", "ns", 10000, ctrl_get_u, ctrl_fresh, &plant,
          &ctrl},
         {"controller fmi2GetReal (1 value)", "ns", 10000, ctrl_get_1, ctrl_fresh, &plant, &ctrl},
-        {"plant fmi2DoStep (1 ms, 10 RK4 steps)", "ns", 1000, plant_do_step, plant_prepare,
+        {"plant fmi2DoStep (1 ms, 10 RK4 steps)", "ns", 50, plant_do_step, plant_prepare,
          &plant, &ctrl},
         {"controller fmi2DoStep (AFTC, 1 ms)", "ns", 200, ctrl_do_step, ctrl_prepare, &plant,
          &ctrl},
     };
     int n = (int)(sizeof calls / sizeof calls[0]);
-    Bench loop = {"closed loop per 1 ms step (plant + AFTC)", "us", 1000, loop_step,
+    Bench loop = {"closed loop per 1 ms step (plant + AFTC)", "us", 50, loop_step,
                   loop_prepare, &plant, &ctrl};
     if (only) {
         /* One benchmark, untimed, for an instruction count:
@@ -312,7 +314,7 @@ int main(int argc, char **argv) {
     restart(&ctrl);
     if (quick) loop.batch = 10;
     /* 20 warm-up seconds, then 5 runs of the 60 s scenario. */
-    measure(&loop, quick ? 1 : 20, quick ? 3 : 300);
+    measure(&loop, quick ? 1 : 400, quick ? 3 : 6000);
 
     fmi.free_instance(plant.c);
     fmi.free_instance(ctrl.c);
