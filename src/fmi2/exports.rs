@@ -54,7 +54,10 @@ fn call(c: fmi2Component, f: Function, body: impl FnOnce(&mut Instance) -> Outco
         return fmi2Error;
     }
     if inst.logger.enabled(Category::Calls) {
-        inst.logger.log(fmi2OK, Category::Calls, f.name());
+        // Into the logger's stack buffer: a traced call allocates no more than an untraced one.
+        let name = f.name();
+        inst.logger
+            .log_args(fmi2OK, Category::Calls, format_args!("{name}"));
     }
     match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
         Ok(Ok(status)) => status,
@@ -342,7 +345,7 @@ unsafe fn get<T>(
         // SAFETY: per the contract of the exported getter.
         let vrs = unsafe { slice(vr, nvr, "vr")? };
         let dst = unsafe { slice_mut(value, nvr, "value")? };
-        inst.get(vrs, access, &mut |i, x| dst[i] = convert(x))
+        inst.get(vrs, access, |i, x| dst[i] = convert(x))
     })
 }
 
@@ -443,7 +446,7 @@ unsafe fn set<T: Copy>(
         // SAFETY: per the contract of the exported setter.
         let vrs = unsafe { slice(vr, nvr, "vr")? };
         let src = unsafe { slice(value, nvr, "value")? };
-        inst.set(vrs, access, &|i| convert(src[i]))
+        inst.set(vrs, access, |i| convert(src[i]))
     })
 }
 

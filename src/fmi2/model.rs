@@ -15,13 +15,31 @@ pub trait Slave: Send {
         let _ = h;
         Ok(())
     }
-    /// Advances from `t` over `h` with the inputs in `values`.
-    fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String>;
-    /// Dynamic state (not the parameters, which the FMU state stores with all values).
-    /// A notable event of the last step for the `logEvents` category (rare: allocation is fine).
-    fn take_event(&mut self) -> Option<String> {
-        None
+    /// Writes at least the outputs among `vrs` (what a getter asked for) and says whether it
+    /// wrote all of them; if not, the next read asks again. For models whose outputs differ much
+    /// in cost; the default writes everything.
+    fn update_requested_outputs(&mut self, t: f64, values: &mut [f64], vrs: &[u32]) -> bool {
+        let _ = vrs;
+        self.update_outputs(t, values);
+        true
     }
+    /// Advances from `t` over `h` with the inputs in `values`. `outputs_current`: the last
+    /// `update_outputs` was for this very `t` and these inputs, so work it shares with the step
+    /// (the controller's sample) need not be done again.
+    fn do_step(
+        &mut self,
+        t: f64,
+        h: f64,
+        values: &[f64],
+        outputs_current: bool,
+    ) -> Result<(), String>;
+    /// Hands the notable event of the last step, if any, to `log` (the `logEvents` category)
+    /// and forgets it. The event is kept as data and formatted only inside `log`, into the
+    /// logger's stack buffer and only when the category is on: fmi2DoStep never allocates.
+    fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        let _ = log;
+    }
+    /// Dynamic state (not the parameters, which the FMU state stores with all values).
     fn save(&self, w: &mut Writer);
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError>;
     fn clone_box(&self) -> Box<dyn Slave>;

@@ -6,7 +6,7 @@
 use nalgebra::Vector2;
 
 use super::bind;
-use crate::control::{ControlUnit, ControllerParams};
+use crate::control::{ControlUnit, ControllerParams, Signals};
 use crate::fmi2::model::{BuildError, ModelDescription, Slave};
 use crate::fmi2::variables::{
     EnumType, VarType, Variable, choice, flag, input, integer, numbered, output, param,
@@ -209,7 +209,8 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
 #[derive(Clone)]
 struct Controller {
     unit: ControlUnit,
-    event: Option<String>,
+    /// First bound exit in the last step: its time and signals (formatted only if logged).
+    event: Option<(f64, Signals)>,
 }
 
 fn build(values: &[f64], _start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
@@ -256,18 +257,26 @@ impl Slave for Controller {
         values[BARRIER_CLAMPS as usize] = c.barrier_clamps.min(i32::MAX as u64) as f64;
     }
 
-    fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String> {
-        let (q, q_dot) = measurement(values);
+    fn do_step(
+        &mut self,
+        t: f64,
+        h: f64,
+        values: &[f64],
+        outputs_current: bool,
+    ) -> Result<(), String> {
         let before = self.unit.counters().outside_bounds;
-        let u = self.unit.sample(t, &q, &q_dot);
+        // The sample behind the outputs the master read is the one to commit; taking it again
+        // for the same t and inputs would give the same bits at twice the cost.
+        let u = if outputs_current {
+            self.unit.signals().u_f
+        } else {
+            let (q, q_dot) = measurement(values);
+            self.unit.sample(t, &q, &q_dot)
+        };
         let s = *self.unit.signals();
         let first_outside = !s.bound_ok && before == 0;
         if first_outside {
-            self.event = Some(format!(
-                "e1 = [{:.4}, {:.4}] left the prescribed bounds for the first time at t = {t} s \
-                 (k_b = [{:.4}, {:.4}], k_c = [{:.4}, {:.4}])",
-                s.e1[0], s.e1[1], s.k_b[0], s.k_b[1], s.k_c[0], s.k_c[1]
-            ));
+            self.event = Some((t, s));
         }
         self.unit
             .advance(h)
@@ -279,8 +288,14 @@ impl Slave for Controller {
         }
     }
 
-    fn take_event(&mut self) -> Option<String> {
-        self.event.take()
+    fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        if let Some((t, s)) = self.event.take() {
+            log(format_args!(
+                "e1 = [{:.4}, {:.4}] left the prescribed bounds for the first time at t = {t} s \
+                 (k_b = [{:.4}, {:.4}], k_c = [{:.4}, {:.4}])",
+                s.e1[0], s.e1[1], s.k_b[0], s.k_b[1], s.k_c[0], s.k_c[1]
+            ));
+        }
     }
 
     fn save(&self, w: &mut Writer) {

@@ -8,6 +8,7 @@ use nalgebra::Vector2;
 use super::bind;
 use crate::fmi2::model::{BuildError, ModelDescription, Slave};
 use crate::fmi2::variables::{Variable, flag, input, integer, numbered, output, param};
+use crate::robot::faults::FaultState;
 use crate::robot::{Plant, PlantParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
@@ -130,7 +131,8 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
 #[derive(Clone)]
 struct Robot {
     plant: Plant,
-    event: Option<String>,
+    /// Fault onset in the last step: onset time and the fault then (formatted only if logged).
+    event: Option<(f64, FaultState)>,
 }
 
 fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
@@ -140,18 +142,23 @@ fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> 
     Ok(Box::new(Robot { plant, event: None }))
 }
 
+impl Robot {
+    fn joint_state(&self, values: &mut [f64]) {
+        let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
+        values[THETA as usize] = q[0];
+        values[PHI as usize] = q[1];
+        values[THETA_DOT as usize] = q_dot[0];
+        values[PHI_DOT as usize] = q_dot[1];
+    }
+}
+
 impl Slave for Robot {
     fn update_outputs(&mut self, _t: f64, values: &mut [f64]) {
-        let p = &self.plant;
-        let o = p.outputs();
-        let set = |values: &mut [f64], vr: u32, x: f64| values[vr as usize] = x;
-        set(values, THETA, p.q()[0]);
-        set(values, PHI, p.q()[1]);
-        set(values, THETA_DOT, p.q_dot()[0]);
-        set(values, PHI_DOT, p.q_dot()[1]);
+        self.joint_state(values);
+        let o = self.plant.outputs();
         for (vr, v) in [(U1, o.u), (D1, o.d), (XI1, o.xi), (F_B1, o.friction)] {
-            set(values, vr, v[0]);
-            set(values, vr + 1, v[1]);
+            values[vr as usize] = v[0];
+            values[vr as usize + 1] = v[1];
         }
     }
 
@@ -169,16 +176,25 @@ impl Slave for Robot {
         Ok(())
     }
 
-    fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String> {
+    /// The joint state is a copy, while the diagnostics (u, d, xi, F_b) evaluate friction,
+    /// disturbance and the dynamics: a master that reads only the state (the closed loop) does
+    /// not pay for them.
+    fn update_requested_outputs(&mut self, t: f64, values: &mut [f64], vrs: &[u32]) -> bool {
+        if vrs.iter().any(|vr| (U1..=F_B2).contains(vr)) {
+            self.update_outputs(t, values);
+            true
+        } else {
+            self.joint_state(values);
+            false
+        }
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, values: &[f64], _: bool) -> Result<(), String> {
         let u_f = Vector2::new(values[U_F1 as usize], values[U_F2 as usize]);
         self.plant.step(t, h, u_f);
         let faults = &self.plant.params().faults;
         if faults.enabled && !faults.active_at(t) && faults.active_at(t + h) {
-            let f = self.plant.fault_state();
-            self.event = Some(format!(
-                "actuator faults active from t = {} s: rho = [{:.3}, {:.3}], varsigma = [{}, {}] N",
-                faults.onset, f.rho[0], f.rho[1], f.bias[0], f.bias[1]
-            ));
+            self.event = Some((faults.onset, self.plant.fault_state()));
         }
         let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
         if q.iter().chain(q_dot.iter()).all(|x| x.is_finite()) {
@@ -190,8 +206,13 @@ impl Slave for Robot {
         }
     }
 
-    fn take_event(&mut self) -> Option<String> {
-        self.event.take()
+    fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
+        if let Some((onset, f)) = self.event.take() {
+            log(format_args!(
+                "actuator faults active from t = {onset} s: rho = [{:.3}, {:.3}], varsigma = [{}, {}] N",
+                f.rho[0], f.rho[1], f.bias[0], f.bias[1]
+            ));
+        }
     }
 
     fn save(&self, w: &mut Writer) {
