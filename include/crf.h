@@ -371,6 +371,14 @@ typedef struct CrfAftcParams {
      * b of Psi, N·s/rad (> 0).
      */
     double psi_linear;
+    /**
+     * 1: the observer sees u_F clamped at `limit` (anti-windup, the default); 0: raw u_F.
+     */
+    int32_t anti_windup;
+    /**
+     * Actuator range the anti-windup assumes, N (> 0; default 50).
+     */
+    double limit[2];
 } CrfAftcParams;
 
 /**
@@ -664,6 +672,31 @@ typedef struct CrfFaultParams {
      * Bias force after the onset, N.
      */
     double bias[2];
+    /**
+     * 1: the gain and bias fault ends at `end` (healthy again); 0: it lasts (the default).
+     */
+    int32_t recovers;
+    /**
+     * End of the gain and bias fault when `recovers`, s (> onset).
+     */
+    double end;
+    /**
+     * 1: actuator `stuck_joint` delivers nothing of its command (rho = 0) over
+     * [stuck_start, stuck_start + stuck_duration); 0: never (the default).
+     */
+    int32_t stuck;
+    /**
+     * The stuck actuator: 1 (theta) or 2 (phi).
+     */
+    uint32_t stuck_joint;
+    /**
+     * Start of the stuck window, s.
+     */
+    double stuck_start;
+    /**
+     * Length of the stuck window, s (> 0).
+     */
+    double stuck_duration;
 } CrfFaultParams;
 
 /**

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{f6105ad0-eb9c-400e-a1de-a5e5580c9b8d}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{36ed829f-2dab-3536-c350-486a226eb2f5}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="AftcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/N"><BaseUnit kg="-1" m="-1" s="2"/></Unit>
@@ -304,151 +304,163 @@
       <Real unit="N.s/rad" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="Kp1" valueReference="63" description="PID: proportional gain, theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/rad" min="0.0" start="10.0"/>
+    <ScalarVariable name="aftc_anti_windup" valueReference="63" description="AFTC: the observer (32) sees u_F clamped at aftc_limit (anti-windup; inactive below the limit)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="Kp2" valueReference="64" description="PID: proportional gain, phi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/rad" min="0.0" start="10.0"/>
+    <ScalarVariable name="aftc_limit1" valueReference="64" description="AFTC: actuator range the anti-windup assumes, theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="1e-9" start="50.0"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="Ki1" valueReference="65" description="PID: integral gain, theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/(rad.s)" min="0.0" start="8.0"/>
+    <ScalarVariable name="aftc_limit2" valueReference="65" description="AFTC: actuator range the anti-windup assumes, phi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="1e-9" start="50.0"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="Ki2" valueReference="66" description="PID: integral gain, phi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N/(rad.s)" min="0.0" start="8.0"/>
+    <ScalarVariable name="Kp1" valueReference="66" description="PID: proportional gain, theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/rad" min="0.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="Kd1" valueReference="67" description="PID: derivative gain, theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/rad" min="0.0" start="20.0"/>
+    <ScalarVariable name="Kp2" valueReference="67" description="PID: proportional gain, phi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/rad" min="0.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="Kd2" valueReference="68" description="PID: derivative gain, phi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/rad" min="0.0" start="20.0"/>
+    <ScalarVariable name="Ki1" valueReference="68" description="PID: integral gain, theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/(rad.s)" min="0.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="pid_saturate" valueReference="69" description="PID: clamp |u_F| at pid_limit" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="false"/>
+    <ScalarVariable name="Ki2" valueReference="69" description="PID: integral gain, phi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/(rad.s)" min="0.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="pid_limit1" valueReference="70" description="PID: output limit, theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" start="50.0"/>
+    <ScalarVariable name="Kd1" valueReference="70" description="PID: derivative gain, theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/rad" min="0.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="pid_limit2" valueReference="71" description="PID: output limit, phi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" start="50.0"/>
+    <ScalarVariable name="Kd2" valueReference="71" description="PID: derivative gain, phi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/rad" min="0.0" start="20.0"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="pid_anti_windup" valueReference="72" description="PID: freeze the integral while saturated" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pid_saturate" valueReference="72" description="PID: clamp |u_F| at pid_limit" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="afftc_k_c" valueReference="73" description="AFFTC: sliding gain k_c" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="8.0"/>
+    <ScalarVariable name="pid_limit1" valueReference="73" description="PID: output limit, theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" start="50.0"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="lambda_b" valueReference="74" description="AFFTC: lambda_b of s = lambda_b e + e_dot" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s" min="0.0" start="6.0"/>
+    <ScalarVariable name="pid_limit2" valueReference="74" description="PID: output limit, phi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" start="50.0"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="c_a" valueReference="75" description="AFFTC: barrier gain c_a" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad2/s3" min="0.0" start="3.0"/>
+    <ScalarVariable name="pid_anti_windup" valueReference="75" description="PID: freeze the integral while saturated" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="b1" valueReference="76" description="AFFTC: barrier width b, theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="2.0"/>
+    <ScalarVariable name="afftc_k_c" valueReference="76" description="AFFTC: sliding gain k_c" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="b2" valueReference="77" description="AFFTC: barrier width b, phi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.6"/>
+    <ScalarVariable name="lambda_b" valueReference="77" description="AFFTC: lambda_b of s = lambda_b e + e_dot" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" min="0.0" start="6.0"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="varpi1" valueReference="78" description="AFFTC: admissible |s(0)|, theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="0.2"/>
+    <ScalarVariable name="c_a" valueReference="78" description="AFFTC: barrier gain c_a" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad2/s3" min="0.0" start="3.0"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="varpi2" valueReference="79" description="AFFTC: admissible |s(0)|, phi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" min="0.0" start="1.0"/>
+    <ScalarVariable name="b1" valueReference="79" description="AFFTC: barrier width b, theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 81 -->
-    <ScalarVariable name="Gamma_f" valueReference="80" description="AFFTC: fuzzy adaptation gain" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/s2" min="0.0" start="50.0"/>
+    <ScalarVariable name="b2" valueReference="80" description="AFFTC: barrier width b, phi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="0.6"/>
     </ScalarVariable>
     <!-- index 82 -->
-    <ScalarVariable name="sigma_f" valueReference="81" description="AFFTC: sigma-modification" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" start="0.1"/>
+    <ScalarVariable name="varpi1" valueReference="81" description="AFFTC: admissible |s(0)|, theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 83 -->
-    <ScalarVariable name="afftc_barrier" valueReference="82" description="AFFTC: barrier variable: Symmetric = 1, Shifted = 2" causality="parameter" variability="fixed" initial="exact">
-      <Enumeration declaredType="BarrierForm" start="1"/>
+    <ScalarVariable name="varpi2" valueReference="82" description="AFFTC: admissible |s(0)|, phi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 84 -->
-    <ScalarVariable name="nominal_length" valueReference="83" description="Nominal model: backbone length" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="1e-6" start="0.21"/>
+    <ScalarVariable name="Gamma_f" valueReference="83" description="AFFTC: fuzzy adaptation gain" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s2" min="0.0" start="50.0"/>
     </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="nominal_pitch_radius" valueReference="84" description="Nominal model: pitch radius" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" start="0.005"/>
+    <ScalarVariable name="sigma_f" valueReference="84" description="AFFTC: sigma-modification" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="nominal_r_norm" valueReference="85" description="Nominal model: force-equivalent lever arm" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="1e-9" start="0.005"/>
+    <ScalarVariable name="afftc_barrier" valueReference="85" description="AFFTC: barrier variable: Symmetric = 1, Shifted = 2" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="BarrierForm" start="1"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="nominal_disks" valueReference="86" description="Nominal model: moving disks" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="32" start="10"/>
+    <ScalarVariable name="nominal_length" valueReference="86" description="Nominal model: backbone length" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1e-6" start="0.21"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="nominal_disk_diameter" valueReference="87" description="Nominal model: disk diameter" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" start="0.016"/>
-    </ScalarVariable>
-    <!-- index 89 -->
-    <ScalarVariable name="nominal_spacer_thickness" valueReference="88" description="Nominal model: spacer thickness" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" start="0.003"/>
-    </ScalarVariable>
-    <!-- index 90 -->
-    <ScalarVariable name="nominal_end_disk_thickness" valueReference="89" description="Nominal model: end disk thickness" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="nominal_pitch_radius" valueReference="87" description="Nominal model: pitch radius" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.0" start="0.005"/>
     </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="nominal_r_norm" valueReference="88" description="Nominal model: force-equivalent lever arm" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1e-9" start="0.005"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="nominal_disks" valueReference="89" description="Nominal model: moving disks" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="32" start="10"/>
+    </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="nominal_disk_density" valueReference="90" description="Nominal model: disk density" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" min="0.0" start="2700.0"/>
+    <ScalarVariable name="nominal_disk_diameter" valueReference="90" description="Nominal model: disk diameter" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" start="0.016"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="nominal_tip_mass" valueReference="91" description="Nominal model: tool mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0" start="0.02"/>
+    <ScalarVariable name="nominal_spacer_thickness" valueReference="91" description="Nominal model: spacer thickness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" start="0.003"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="nominal_youngs_modulus" valueReference="92" description="Nominal model: Young&apos;s modulus" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="0.0" start="60000000000.0"/>
+    <ScalarVariable name="nominal_end_disk_thickness" valueReference="92" description="Nominal model: end disk thickness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="nominal_primary_diameter" valueReference="93" description="Nominal model: primary backbone diameter" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" start="0.001"/>
+    <ScalarVariable name="nominal_disk_density" valueReference="93" description="Nominal model: disk density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="0.0" start="2700.0"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="nominal_secondary_diameter" valueReference="94" description="Nominal model: secondary backbone diameter" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" start="0.0008"/>
+    <ScalarVariable name="nominal_tip_mass" valueReference="94" description="Nominal model: tool mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="nominal_backbone_density" valueReference="95" description="Nominal model: backbone density" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/m3" min="0.0" start="6450.0"/>
+    <ScalarVariable name="nominal_youngs_modulus" valueReference="95" description="Nominal model: Young&apos;s modulus" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="0.0" start="60000000000.0"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="nominal_gravity_x" valueReference="96" description="Nominal model: gravity x" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="0.0"/>
+    <ScalarVariable name="nominal_primary_diameter" valueReference="96" description="Nominal model: primary backbone diameter" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" start="0.001"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="nominal_gravity_y" valueReference="97" description="Nominal model: gravity y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="0.0"/>
+    <ScalarVariable name="nominal_secondary_diameter" valueReference="97" description="Nominal model: secondary backbone diameter" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" start="0.0008"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="nominal_gravity_z" valueReference="98" description="Nominal model: gravity z" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" start="-9.81"/>
+    <ScalarVariable name="nominal_backbone_density" valueReference="98" description="Nominal model: backbone density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" min="0.0" start="6450.0"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="nominal_epsilon_gen" valueReference="99" description="Nominal model: regularising inertia" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="nominal_gravity_x" valueReference="99" description="Nominal model: gravity x" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 101 -->
+    <ScalarVariable name="nominal_gravity_y" valueReference="100" description="Nominal model: gravity y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 102 -->
+    <ScalarVariable name="nominal_gravity_z" valueReference="101" description="Nominal model: gravity z" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" start="-9.81"/>
+    </ScalarVariable>
+    <!-- index 103 -->
+    <ScalarVariable name="nominal_epsilon_gen" valueReference="102" description="Nominal model: regularising inertia" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="1e-12" start="0.0001"/>
     </ScalarVariable>
   </ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ContinuumRobot" guid="{0adf56ff-feb2-8224-5314-b82b9810f5f3}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="ContinuumRobot" guid="{44897aab-e768-cd96-3132-14988ff1cbb9}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ContinuumRobot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
@@ -277,35 +277,59 @@
       <Real unit="N" start="0.8"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="actuator_limit_enabled" valueReference="63" description="Saturate the commanded force at the actuator limit" causality="parameter" variability="fixed" initial="exact">
-      <Boolean start="true"/>
+    <ScalarVariable name="fault_recovers" valueReference="63" description="The gain and bias fault ends at fault_end (healthy again)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="actuator_limit1" valueReference="64" description="Force range of actuator 1, |u_F1| &lt;= limit" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="1e-9" start="50.0"/>
+    <ScalarVariable name="fault_end" valueReference="64" description="End of the gain and bias fault when fault_recovers; the integrator lands on it" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="60.0"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="actuator_limit2" valueReference="65" description="Force range of actuator 2, |u_F2| &lt;= limit" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="1e-9" start="50.0"/>
+    <ScalarVariable name="stuck_enabled" valueReference="65" description="One actuator delivers nothing of its command (rho = 0) over the stuck window" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="theta0" valueReference="66" description="Initial theta" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.0"/>
+    <ScalarVariable name="stuck_joint" valueReference="66" description="The stuck actuator: 1 (theta) or 2 (phi)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="phi0" valueReference="67" description="Initial phi" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0.0"/>
+    <ScalarVariable name="stuck_start" valueReference="67" description="Start of the stuck window" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="10.0"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="theta_dot0" valueReference="68" description="Initial theta rate" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0.0"/>
+    <ScalarVariable name="stuck_duration" valueReference="68" description="Length of the stuck window" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-9" start="1.0"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="phi_dot0" valueReference="69" description="Initial phi rate" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad/s" start="0.0"/>
+    <ScalarVariable name="actuator_limit_enabled" valueReference="69" description="Saturate the commanded force at the actuator limit" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="internal_step" valueReference="70" description="Largest RK4 step inside a communication step" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="actuator_limit1" valueReference="70" description="Force range of actuator 1, |u_F1| &lt;= limit" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="1e-9" start="50.0"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="actuator_limit2" valueReference="71" description="Force range of actuator 2, |u_F2| &lt;= limit" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="1e-9" start="50.0"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="theta0" valueReference="72" description="Initial theta" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="phi0" valueReference="73" description="Initial phi" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="theta_dot0" valueReference="74" description="Initial theta rate" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="phi_dot0" valueReference="75" description="Initial phi rate" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="internal_step" valueReference="76" description="Largest RK4 step inside a communication step" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-9" start="0.0001"/>
     </ScalarVariable>
   </ModelVariables>

@@ -51,6 +51,10 @@ pub struct CrfAftcParams {
     pub psi_quadratic: f64,
     /// b of Psi, N·s/rad (> 0).
     pub psi_linear: f64,
+    /// 1: the observer sees u_F clamped at `limit` (anti-windup, the default); 0: raw u_F.
+    pub anti_windup: i32,
+    /// Actuator range the anti-windup assumes, N (> 0; default 50).
+    pub limit: [f64; 2],
 }
 
 /// PID baseline (spec §11): u_F = -Kp e - Kd de/dt - Ki integral(e).
@@ -123,6 +127,8 @@ impl From<&AftcParams> for CrfAftcParams {
             psi: p.psi as i32,
             psi_quadratic: p.psi_quadratic,
             psi_linear: p.psi_linear,
+            anti_windup: from_flag(p.anti_windup),
+            limit: p.limit,
         }
     }
 }
@@ -139,6 +145,8 @@ impl CrfAftcParams {
             psi: choice(&path(prefix, "aftc"), "psi", self.psi, &PSI)?,
             psi_quadratic: self.psi_quadratic,
             psi_linear: self.psi_linear,
+            anti_windup: flag(&path(prefix, "aftc"), "anti_windup", self.anti_windup)?,
+            limit: self.limit,
         })
     }
 }

@@ -70,6 +70,19 @@ pub struct CrfFaultParams {
     pub rho_omega: f64,
     /// Bias force after the onset, N.
     pub bias: [f64; 2],
+    /// 1: the gain and bias fault ends at `end` (healthy again); 0: it lasts (the default).
+    pub recovers: i32,
+    /// End of the gain and bias fault when `recovers`, s (> onset).
+    pub end: f64,
+    /// 1: actuator `stuck_joint` delivers nothing of its command (rho = 0) over
+    /// [stuck_start, stuck_start + stuck_duration); 0: never (the default).
+    pub stuck: i32,
+    /// The stuck actuator: 1 (theta) or 2 (phi).
+    pub stuck_joint: u32,
+    /// Start of the stuck window, s.
+    pub stuck_start: f64,
+    /// Length of the stuck window, s (> 0).
+    pub stuck_duration: f64,
 }
 
 /// Every plant parameter. Fill with `crf_plant_default_params` (the paper scenario's "true"
@@ -135,6 +148,12 @@ impl From<&PlantParams> for CrfPlantParams {
                 rho_cos_amplitude: x.rho_cos_amplitude,
                 rho_omega: x.rho_omega,
                 bias: x.bias,
+                recovers: from_flag(x.recovers),
+                end: x.end,
+                stuck: from_flag(x.stuck),
+                stuck_joint: x.stuck_joint,
+                stuck_start: x.stuck_start,
+                stuck_duration: x.stuck_duration,
             },
             actuator_limit_enabled: from_flag(p.actuator_limit_enabled),
             actuator_limit: p.actuator_limit,
@@ -175,6 +194,12 @@ impl CrfPlantParams {
                 rho_cos_amplitude: x.rho_cos_amplitude,
                 rho_omega: x.rho_omega,
                 bias: x.bias,
+                recovers: flag(&path(prefix, "faults"), "recovers", x.recovers)?,
+                end: x.end,
+                stuck: flag(&path(prefix, "faults"), "stuck", x.stuck)?,
+                stuck_joint: x.stuck_joint,
+                stuck_start: x.stuck_start,
+                stuck_duration: x.stuck_duration,
             },
             actuator_limit_enabled: flag(
                 prefix,

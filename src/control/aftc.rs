@@ -13,6 +13,17 @@ use crate::params::{self, ParamResult};
 use crate::robot::{Dynamics, RobotParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
+/// The observer gain Λ = Ψ′(e₂) the controller uses stays within [b/4, max(b, 25)] N·s/rad
+/// (b = Ψ′(0), `psi_linear`); beyond, Ψ continues linearly with that slope (C¹), so the observer
+/// keeps its structure (its gain is the slope of the Ψ it subtracts). Why: P1's Λ turns negative
+/// for e₂ < −b/(2a), an anti-stable observer, and any reading's Λ grows with |e₂| past the
+/// sampled-data limit h Λ (M₀⁻¹)ᵢᵢ < 2 (M₀⁻¹ reaches 42 on φ near θ = 0, so Λ ≤ 25 at 1 ms).
+/// Either sent δ̂ to infinity within 0.3 s of a bound exit in the robustness campaign. The
+/// paper scenario never reaches the guard (e₂ ∈ [−0.17, 0.13] rad/s; it acts at e₂ = −0.25 and
+/// 3.8 for the printed a = 3, b = 2).
+pub const PSI_SLOPE_MIN_FRACTION: f64 = 0.25;
+pub const PSI_SLOPE_MAX: f64 = 25.0;
+
 /// Reading of the printed "Ψ(e₂) = 3e₂² + 2e₂" (spec §8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -42,6 +53,14 @@ pub struct AftcParams {
     /// a and b of Ψ (printed 3 and 2), N·s²/rad² and N·s/rad.
     pub psi_quadratic: f64,
     pub psi_linear: f64,
+    /// The observer (32) sees the command clamped at `limit`, the force the actuator can give,
+    /// instead of the raw u_F. Without it, a saturated actuator makes δ̂ absorb u_F − sat(u_F),
+    /// which (28) feeds back into u_F: the command winds up without bound (to 10¹⁵ N in the
+    /// robustness campaign) and e₁ never returns into the funnel. Below the limit nothing
+    /// changes, bit for bit (the paper scenario peaks at 11.7 N).
+    pub anti_windup: bool,
+    /// Actuator force range the anti-windup assumes, N (the plant's default 50 N).
+    pub limit: [f64; 2],
 }
 
 impl Default for AftcParams {
@@ -56,6 +75,8 @@ impl Default for AftcParams {
             psi: PsiForm::P1,
             psi_quadratic: 3.0,
             psi_linear: 2.0,
+            anti_windup: true,
+            limit: [50.0, 50.0],
         }
     }
 }
@@ -69,7 +90,49 @@ impl AftcParams {
         params::each(prefix, "adaptation", &self.adaptation, params::non_negative)?;
         params::finite(prefix, "omega_f", self.omega_f)?;
         params::finite(prefix, "psi_quadratic", self.psi_quadratic)?;
-        params::positive(prefix, "psi_linear", self.psi_linear)
+        params::positive(prefix, "psi_linear", self.psi_linear)?;
+        params::each(prefix, "limit", &self.limit, params::positive)
+    }
+
+    /// Ψ and Λ with the slope guard of [`PSI_SLOPE_MAX`]: equal to [`AftcParams::psi`] where
+    /// b/4 ≤ Ψ′ ≤ max(b, 25), continued linearly beyond.
+    #[inline]
+    pub fn psi_guarded(&self, e2: &Vector2<f64>) -> (Vector2<f64>, Vector2<f64>) {
+        let (mut psi, mut slope) = self.psi(e2);
+        let (a, b) = (self.psi_quadratic, self.psi_linear);
+        let (lo, hi) = (PSI_SLOPE_MIN_FRACTION * b, PSI_SLOPE_MAX.max(b));
+        for i in 0..2 {
+            let bound = if slope[i] < lo {
+                lo
+            } else if slope[i] > hi {
+                hi
+            } else {
+                continue;
+            };
+            // Ψ′ is affine in x = e₂ (P1) or |e₂| (P3) and equals b at 0: it reaches `bound`
+            // once on the way from 0 to e₂ (a ≠ 0 here, or Ψ′ ≡ b would be in range).
+            let x = (bound - b) / (2.0 * a);
+            let knee = match self.psi {
+                PsiForm::P1 => x,
+                PsiForm::P3 => x.copysign(e2[i]),
+            };
+            let (at_knee, _) = self.psi(&Vector2::new(knee, knee));
+            psi[i] = at_knee[0] + bound * (e2[i] - knee);
+            slope[i] = bound;
+        }
+        (psi, slope)
+    }
+
+    /// The command as the observer sees it (anti-windup).
+    #[inline]
+    fn applied(&self, u: &Vector2<f64>) -> Vector2<f64> {
+        if !self.anti_windup {
+            return *u;
+        }
+        Vector2::new(
+            u[0].clamp(-self.limit[0], self.limit[0]),
+            u[1].clamp(-self.limit[1], self.limit[1]),
+        )
     }
 
     /// Ψ(e₂ᵢ) and Λᵢ = Ψ′(e₂ᵢ), element-wise.
@@ -175,7 +238,8 @@ impl Controller for Aftc {
 
         let phi = fourier::basis(t, p.omega_f);
         let fat = self.w_hat.transpose() * phi; // Ŵᵀφ (25)
-        let (psi, slope) = p.psi(&e2);
+        let (psi, slope) = p.psi_guarded(&e2);
+        let raw_slope = p.psi(&e2).1;
         let e3_hat = if self.started { self.e3_hat } else { psi };
         let delta_hat = e3_hat - psi; // (33), R2: δ̂ = ê₃ − Ψ(e₂)
 
@@ -189,8 +253,8 @@ impl Controller for Aftc {
             + m.gravity()
             + m_eta1_dot
             + delta_hat;
-        // (32), R2: ê̇₃ = +Λ M₀⁻¹ [u_F − C₀q̇ − G₀ − δ̂ − M₀η̇₁ − Ŵᵀφ]
-        let bracket = u - c_q_dot - m.gravity() - delta_hat - m_eta1_dot - fat;
+        // (32), R2: ê̇₃ = +Λ M₀⁻¹ [u_F − C₀q̇ − G₀ − δ̂ − M₀η̇₁ − Ŵᵀφ], u_F as applied
+        let bracket = p.applied(&u) - c_q_dot - m.gravity() - delta_hat - m_eta1_dot - fat;
         let e3_hat_rate = slope.component_mul(&m.solve(&bracket));
 
         s.t = t;
@@ -207,7 +271,8 @@ impl Controller for Aftc {
             e3_hat_rate,
             e3_hat,
             clamped: bar.clamped.iter().any(|c| *c),
-            observer_unstable: slope.iter().any(|l| *l <= 0.0),
+            // The printed observer's gain, before the guard.
+            observer_unstable: raw_slope.iter().any(|l| *l <= 0.0),
         });
         u
     }

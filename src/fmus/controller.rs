@@ -150,6 +150,9 @@ pub static VARIABLES: &[Variable] = &numbered([
     choice("psi", "aftc.psi", &PSI_FORM, 1, "AFTC: reading of Psi(e2): P1 = 1 (printed), P3 = 3"),
     param("psi_quadratic", "aftc.psi_quadratic", 3.0, "N.s2/rad2", "AFTC: a of Psi = a e2^2 + b e2"),
     param("psi_linear", "aftc.psi_linear", 2.0, "N.s/rad", "AFTC: b of Psi = a e2^2 + b e2").min(0.0),
+    flag("aftc_anti_windup", "aftc.anti_windup", true, "AFTC: the observer (32) sees u_F clamped at aftc_limit (anti-windup; inactive below the limit)"),
+    param("aftc_limit1", "aftc.limit[0]", 50.0, "N", "AFTC: actuator range the anti-windup assumes, theta").min(1e-9),
+    param("aftc_limit2", "aftc.limit[1]", 50.0, "N", "AFTC: actuator range the anti-windup assumes, phi").min(1e-9),
     // PID gains (Table 1).
     param("Kp1", "pid.kp[0]", 10.0, "N/rad", "PID: proportional gain, theta").min(0.0),
     param("Kp2", "pid.kp[1]", 10.0, "N/rad", "PID: proportional gain, phi").min(0.0),

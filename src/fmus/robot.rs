@@ -98,6 +98,13 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("rho_omega", "faults.rho_omega", 1.0, "rad/s", "Angular frequency w of the gain faults"),
     param("bias1", "faults.bias[0]", 0.6, "N", "Bias force varsigma1 after the onset"),
     param("bias2", "faults.bias[1]", 0.8, "N", "Bias force varsigma2 after the onset"),
+    // Beyond the paper, off by default: a fault that recovers, a stuck actuator (campaign).
+    flag("fault_recovers", "faults.recovers", false, "The gain and bias fault ends at fault_end (healthy again)"),
+    param("fault_end", "faults.end", 60.0, "s", "End of the gain and bias fault when fault_recovers; the integrator lands on it"),
+    flag("stuck_enabled", "faults.stuck", false, "One actuator delivers nothing of its command (rho = 0) over the stuck window"),
+    integer("stuck_joint", "faults.stuck_joint", 1, 1, 2, "The stuck actuator: 1 (theta) or 2 (phi)"),
+    param("stuck_start", "faults.stuck_start", 10.0, "s", "Start of the stuck window"),
+    param("stuck_duration", "faults.stuck_duration", 1.0, "s", "Length of the stuck window").min(1e-9),
     // Actuator range (an assumption of ours; the paper prints none).
     flag("actuator_limit_enabled", "actuator_limit_enabled", true, "Saturate the commanded force at the actuator limit"),
     param("actuator_limit1", "actuator_limit[0]", 50.0, "N", "Force range of actuator 1, |u_F1| <= limit").min(1e-9),

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::disturbance::{DisturbanceParams, HARMONICS, Harmonic};
 use super::dynamics::{Dynamics, Terms};
-use super::faults::{FaultParams, FaultState};
+use super::faults::{FaultParams, FaultPhase, FaultState};
 use super::friction::FrictionParams;
 use super::params::RobotParams;
 use crate::params::{self, ParamError, ParamResult, path};
@@ -158,11 +158,11 @@ struct TimeForcing {
 }
 
 /// The last time forcing `integrate` evaluated, at the end of its last step, and for which
-/// time and fault side: the next step starts there and `outputs` reports there.
+/// time and fault phase: the next step starts there and `outputs` reports there.
 #[derive(Debug, Clone, Copy)]
 struct LastForcing {
     t: f64,
-    active: bool,
+    phase: FaultPhase,
     at: TimeForcing,
 }
 
@@ -240,13 +240,13 @@ impl Plant {
         )
     }
 
-    /// The time-only part of the right-hand side: ρ, ς and d at t (`active`: fault side).
+    /// The time-only part of the right-hand side: ρ, ς and d at t in fault phase `phase`.
     /// Term for term `FaultParams::state` and `DisturbanceParams::at`, with the sin/cos of
     /// harmonics that share ω evaluated once.
     #[inline(always)]
-    fn time_forcing(&self, t: f64, active: bool) -> TimeForcing {
+    fn time_forcing(&self, t: f64, phase: FaultPhase) -> TimeForcing {
         let p = &self.params;
-        let take = &self.sources.take[usize::from(active)];
+        let take = &self.sources.take[usize::from(phase.faulty)];
         let (mut sin, mut cos) = ([0.0; SOURCES], [0.0; SOURCES]);
         for k in 0..SOURCES {
             match take[k] {
@@ -255,7 +255,7 @@ impl Plant {
                 j => (sin[k], cos[k]) = (sin[j], cos[j]),
             }
         }
-        let state = if active {
+        let mut state = if phase.faulty {
             let f = &p.faults;
             let (s, c) = (sin[FAULT], cos[FAULT]);
             let rho =
@@ -267,6 +267,7 @@ impl Plant {
         } else {
             FaultState::HEALTHY
         };
+        p.faults.apply_stuck(&mut state, phase);
         let d = if p.disturbance.enabled {
             let sum = |h: &[Harmonic; HARMONICS], first: usize| {
                 let term = |(k, x): (usize, &Harmonic)| {
@@ -289,10 +290,10 @@ impl Plant {
 
     /// The same, reused from the last step's end when it is the very same instant.
     #[inline(always)]
-    fn time_forcing_at(&self, t: f64, active: bool) -> TimeForcing {
+    fn time_forcing_at(&self, t: f64, phase: FaultPhase) -> TimeForcing {
         match self.last {
-            Some(l) if l.t.to_bits() == t.to_bits() && l.active == active => l.at,
-            _ => self.time_forcing(t, active),
+            Some(l) if l.t.to_bits() == t.to_bits() && l.phase == phase => l.at,
+            _ => self.time_forcing(t, phase),
         }
     }
 
@@ -331,8 +332,8 @@ impl Plant {
         self.accel(terms, f, &self.params.friction.force(q, q_dot), q_dot)
     }
 
-    /// Advances from `t0` over `h` with u_F held, landing exactly on t0 + h and on the fault
-    /// onset if it lies inside.
+    /// Advances from `t0` over `h` with u_F held, landing exactly on t0 + h and on every fault
+    /// switch (onset, recovery, stuck window) that lies inside.
     pub fn step(&mut self, t0: f64, h: f64, u_f: Vector2<f64>) {
         self.u_f = u_f;
         self.u_sat = self.saturate(u_f);
@@ -340,18 +341,23 @@ impl Plant {
         let t1 = t0 + h;
         let faults = self.params.faults;
         let tol = SLACK * h.abs().max(f64::EPSILON);
-        if faults.enabled && faults.onset > t0 + tol && faults.onset < t1 - tol {
-            self.integrate(t0, faults.onset, false);
-            self.integrate(faults.onset, t1, true);
-        } else {
-            // A segment starting within `tol` of the onset is on its faulty side.
-            let active = faults.enabled && t0 >= faults.onset - tol;
-            self.integrate(t0, t1, active);
+        let (mut switches, n) = faults.switches();
+        let inside = &mut switches[..n];
+        inside.sort_by(f64::total_cmp);
+        let mut ta = t0;
+        for &tb in inside.iter() {
+            // A switch within `tol` of a segment end is that end (rounding of k·T).
+            if tb > ta + tol && tb < t1 - tol {
+                self.integrate(ta, tb, faults.phase_at(ta, tol));
+                ta = tb;
+            }
         }
+        // A segment starting within `tol` of a switch is on its far side.
+        self.integrate(ta, t1, faults.phase_at(ta, tol));
         self.t = t1;
     }
 
-    fn integrate(&mut self, ta: f64, tb: f64, active: bool) {
+    fn integrate(&mut self, ta: f64, tb: f64, phase: FaultPhase) {
         let len = tb - ta;
         if len <= 0.0 {
             return;
@@ -362,14 +368,14 @@ impl Plant {
         let hs = len / n;
         let (mut q, mut v) = (self.q, self.q_dot);
         // ρ, ς, d depend on time only: two new evaluations per step, the end one reused.
-        let mut tf_end = self.time_forcing_at(ta, active);
+        let mut tf_end = self.time_forcing_at(ta, phase);
         let mut t_end = ta;
         let mut f_start = self.forcing(&tf_end);
         for i in 0..n as u64 {
             let t = ta + i as f64 * hs;
-            let f_mid = self.forcing(&self.time_forcing(t + 0.5 * hs, active));
+            let f_mid = self.forcing(&self.time_forcing(t + 0.5 * hs, phase));
             t_end = ta + (i + 1) as f64 * hs;
-            tf_end = self.time_forcing(t_end, active);
+            tf_end = self.time_forcing(t_end, phase);
             let f_end = self.forcing(&tf_end);
             // M, C, G depend on q only, and RK4 knows the stage positions two at a time:
             // q₁ = q and q₂ = q + v h/2 at once, q₃ and q₄ once a₂ is known.
@@ -390,7 +396,7 @@ impl Plant {
         }
         self.last = Some(LastForcing {
             t: t_end,
-            active,
+            phase,
             at: tf_end,
         });
         self.q = q;
@@ -402,8 +408,8 @@ impl Plant {
         let p = &self.params;
         let t = self.t;
         let (q, q_dot) = (&self.q, &self.q_dot);
-        let active = p.faults.active_at(t);
-        let f = self.forcing(&self.time_forcing_at(t, active));
+        let phase = p.faults.phase_at(t, 0.0);
+        let f = self.forcing(&self.time_forcing_at(t, phase));
         let friction = p.friction.force(q, q_dot);
         let q_ddot = self.accel(&self.truth.terms(q[0], q[1]), &f, &friction, q_dot);
         let nominal = self.nominal.terms(q[0], q[1]);
@@ -425,7 +431,7 @@ impl Plant {
     /// ρ and ς at the current time.
     pub fn fault_state(&self) -> FaultState {
         let f = &self.params.faults;
-        f.state(self.t, f.active_at(self.t))
+        f.state(self.t, f.phase_at(self.t, 0.0))
     }
 }
 
