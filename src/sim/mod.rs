@@ -1,5 +1,6 @@
 //! Closed-loop simulation: scenario files, the native runner, summaries and CSV output.
 
+pub mod campaign;
 pub mod csv;
 pub mod runner;
 pub mod scenario;

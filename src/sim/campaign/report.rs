@@ -1,0 +1,258 @@
+//! What a campaign found, per algorithm: the share of scenarios inside the bounds, the worst μ,
+//! the RMSE distribution per joint and the failing scenarios; as CSV and a markdown table.
+//! Pure text: the same records give the same bytes.
+
+use std::fmt::Write;
+
+use super::draw::FaultClass;
+use super::{Config, Record};
+use crate::control::Algorithm;
+
+/// Median, 95th percentile and maximum (nearest rank).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dist {
+    pub median: f64,
+    pub p95: f64,
+    pub max: f64,
+}
+
+impl Dist {
+    fn of(mut v: Vec<f64>) -> Self {
+        if v.is_empty() {
+            return Self {
+                median: f64::NAN,
+                p95: f64::NAN,
+                max: f64::NAN,
+            };
+        }
+        v.sort_by(f64::total_cmp);
+        let rank = |p: f64| v[((p * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
+        Self {
+            median: rank(0.5),
+            p95: rank(0.95),
+            max: v[v.len() - 1],
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stats {
+    pub algorithm: Algorithm,
+    pub runs: usize,
+    pub inside: usize,
+    /// Largest μ over both joints and all scenarios, and the scenario it came from.
+    pub worst_mu: f64,
+    pub worst_mu_index: u64,
+    pub rmse: [Dist; 2],
+    /// Scenario indices that left the bounds (or became non-finite), ascending.
+    pub failures: Vec<u64>,
+    /// Scenario indices whose run became non-finite.
+    pub non_finite: Vec<u64>,
+    /// Per fault class: runs and runs inside.
+    pub by_class: Vec<(FaultClass, usize, usize)>,
+    /// Largest commanded |u_F| over all scenarios, N.
+    pub peak_u_f: f64,
+}
+
+impl Stats {
+    pub fn fraction_inside(&self) -> f64 {
+        self.inside as f64 / self.runs.max(1) as f64
+    }
+}
+
+pub fn stats(records: &[Record], algorithm: Algorithm) -> Stats {
+    let mine: Vec<&Record> = records
+        .iter()
+        .filter(|r| r.results.algorithm == algorithm.name())
+        .collect();
+    let (mut worst_mu, mut worst_mu_index) = (f64::NEG_INFINITY, 0);
+    for r in &mine {
+        if r.worst_mu() > worst_mu {
+            (worst_mu, worst_mu_index) = (r.worst_mu(), r.draw.index);
+        }
+    }
+    let by_class = FaultClass::ALL
+        .iter()
+        .map(|&c| {
+            let of: Vec<_> = mine.iter().filter(|r| r.draw.class == c).collect();
+            (c, of.len(), of.iter().filter(|r| r.inside()).count())
+        })
+        .collect();
+    Stats {
+        algorithm,
+        runs: mine.len(),
+        inside: mine.iter().filter(|r| r.inside()).count(),
+        worst_mu,
+        worst_mu_index,
+        rmse: [
+            Dist::of(mine.iter().map(|r| r.results.rmse_theta).collect()),
+            Dist::of(mine.iter().map(|r| r.results.rmse_phi).collect()),
+        ],
+        failures: mine
+            .iter()
+            .filter(|r| !r.inside())
+            .map(|r| r.draw.index)
+            .collect(),
+        non_finite: mine
+            .iter()
+            .filter(|r| r.results.non_finite_at.is_some())
+            .map(|r| r.draw.index)
+            .collect(),
+        by_class,
+        peak_u_f: mine
+            .iter()
+            .map(|r| r.results.peak_u_f[0].max(r.results.peak_u_f[1]))
+            .fold(0.0, f64::max),
+    }
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map(|v| v.to_string()).unwrap_or_default()
+}
+
+/// One row per scenario × algorithm: the draw, then the results. Floats in shortest
+/// round-trip form, so the CSV holds the exact numbers.
+pub fn records_csv(records: &[Record]) -> String {
+    let mut out = String::from(
+        "index,seed,class,algorithm,rho1,rho2,bias1,bias2,onset,end,stuck_joint,\
+         disturbance_scale,mass_factor,inside,samples,samples_outside,first_exit_time,\
+         max_mu1,max_mu2,rmse_theta,rmse_phi,peak_u_f1,peak_u_f2,samples_saturated,\
+         barrier_clamps,observer_unstable,non_finite_at\n",
+    );
+    for r in records {
+        let (d, x) = (&r.draw, &r.results);
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            d.index,
+            d.seed,
+            d.class.name(),
+            x.algorithm,
+            d.rho[0],
+            d.rho[1],
+            d.bias[0],
+            d.bias[1],
+            d.onset,
+            opt(d.end),
+            d.stuck_joint.map(|j| j.to_string()).unwrap_or_default(),
+            d.disturbance_scale,
+            d.mass_factor,
+            r.inside(),
+            x.samples,
+            x.samples_outside_bounds,
+            opt(x.first_exit_time),
+            x.max_mu[0],
+            x.max_mu[1],
+            x.rmse_theta,
+            x.rmse_phi,
+            x.peak_u_f[0],
+            x.peak_u_f[1],
+            x.samples_saturated,
+            x.barrier_clamps,
+            x.observer_unstable,
+            opt(x.non_finite_at),
+        );
+    }
+    out
+}
+
+fn indices(v: &[u64]) -> String {
+    v.iter().map(u64::to_string).collect::<Vec<_>>().join(" ")
+}
+
+/// One row per algorithm.
+pub fn summary_csv(stats: &[Stats]) -> String {
+    let mut out = String::from(
+        "algorithm,runs,inside,fraction_inside,worst_mu,worst_mu_index,\
+         rmse_theta_median,rmse_theta_p95,rmse_theta_max,rmse_phi_median,rmse_phi_p95,\
+         rmse_phi_max,peak_u_f,non_finite,failures\n",
+    );
+    for s in stats {
+        let [a, b] = &s.rmse;
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            s.algorithm.name(),
+            s.runs,
+            s.inside,
+            s.fraction_inside(),
+            s.worst_mu,
+            s.worst_mu_index,
+            a.median,
+            a.p95,
+            a.max,
+            b.median,
+            b.p95,
+            b.max,
+            s.peak_u_f,
+            s.non_finite.len(),
+            indices(&s.failures),
+        );
+    }
+    out
+}
+
+/// Failures listed in full up to this many; beyond, the CSV has them all.
+const LIST: usize = 30;
+
+/// The printed table: per algorithm, then per fault class, then the failing indices.
+pub fn summary_markdown(config: &Config, stats: &[Stats]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Campaign: {} scenarios, seed {}, {} s each.\n",
+        config.n, config.seed, config.t_end
+    );
+    out.push_str(
+        "| algorithm | inside the bounds | worst μ (scenario) | RMSE θ median / p95 / max (rad) \
+         | RMSE φ median / p95 / max (rad) | peak \\|u_F\\| (N) | non-finite |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for s in stats {
+        let [a, b] = &s.rmse;
+        let _ = writeln!(
+            out,
+            "| {} | {} of {} ({:.1} %) | {:.3} ({}) | {:.3e} / {:.3e} / {:.3e} | {:.3e} / {:.3e} / {:.3e} | {:.1} | {} |",
+            s.algorithm.name().to_uppercase(),
+            s.inside,
+            s.runs,
+            100.0 * s.fraction_inside(),
+            s.worst_mu,
+            s.worst_mu_index,
+            a.median,
+            a.p95,
+            a.max,
+            b.median,
+            b.p95,
+            b.max,
+            s.peak_u_f,
+            s.non_finite.len(),
+        );
+    }
+    out.push_str("\nInside the bounds, by fault class:\n\n| algorithm |");
+    for c in FaultClass::ALL {
+        let _ = write!(out, " {} |", c.name());
+    }
+    out.push_str("\n|---|---|---|---|\n");
+    for s in stats {
+        let _ = write!(out, "| {} |", s.algorithm.name().to_uppercase());
+        for (_, runs, inside) in &s.by_class {
+            let _ = write!(out, " {inside} of {runs} |");
+        }
+        out.push('\n');
+    }
+    out.push_str("\nScenarios that left the bounds:\n\n");
+    for s in stats {
+        let shown = &s.failures[..s.failures.len().min(LIST)];
+        let more = s.failures.len() - shown.len();
+        let _ = writeln!(
+            out,
+            "- {} ({}): {}{}",
+            s.algorithm.name().to_uppercase(),
+            s.failures.len(),
+            if shown.is_empty() { "none".into() } else { indices(shown) },
+            if more > 0 { format!(" … and {more} more (summary.csv)") } else { String::new() },
+        );
+    }
+    out
+}
