@@ -168,7 +168,9 @@ fn campaign(args: &[String]) -> Result<(), String> {
         return Err("--jobs 0: need at least one thread".into());
     }
     if !(t_end.is_finite() && t_end > 0.0) {
-        return Err(format!("--duration {t_end}: must be a positive number of seconds"));
+        return Err(format!(
+            "--duration {t_end}: must be a positive number of seconds"
+        ));
     }
     let write = |path: &std::path::Path, text: &str| {
         std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
@@ -181,7 +183,9 @@ fn campaign(args: &[String]) -> Result<(), String> {
             let s = draw.scenario(seed, t_end, a);
             let path = out.join(format!("scenario-{k}-{}.toml", a.name()));
             write(&path, &s.to_toml())?;
-            let r = sim::run(&s, |_| {}).map_err(|e| format!("scenario: {e}"))?.results;
+            let r = sim::run(&s, |_| {})
+                .map_err(|e| format!("scenario: {e}"))?
+                .results;
             println!(
                 "scenario {k} ({}) {}: inside {}, max mu [{}, {}], RMSE [{}, {}] rad -> {}",
                 draw.class.name(),

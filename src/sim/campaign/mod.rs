@@ -66,7 +66,13 @@ pub fn run_campaign(config: &Config, jobs: usize) -> Result<Vec<Record>, String>
     let records: Result<Vec<Record>, ParamError> = pool.install(|| {
         (0..config.n * algorithms)
             .into_par_iter()
-            .map(|k| record(config, k / algorithms, config.algorithms[(k % algorithms) as usize]))
+            .map(|k| {
+                record(
+                    config,
+                    k / algorithms,
+                    config.algorithms[(k % algorithms) as usize],
+                )
+            })
             .collect()
     });
     records.map_err(|e| format!("scenario: {e}"))

@@ -250,8 +250,16 @@ pub fn summary_markdown(config: &Config, stats: &[Stats]) -> String {
             "- {} ({}): {}{}",
             s.algorithm.name().to_uppercase(),
             s.failures.len(),
-            if shown.is_empty() { "none".into() } else { indices(shown) },
-            if more > 0 { format!(" … and {more} more (summary.csv)") } else { String::new() },
+            if shown.is_empty() {
+                "none".into()
+            } else {
+                indices(shown)
+            },
+            if more > 0 {
+                format!(" … and {more} more (summary.csv)")
+            } else {
+                String::new()
+            },
         );
     }
     out

@@ -69,7 +69,11 @@ mod tests {
         let got: Vec<u64> = (0..3).map(|_| splitmix64(&mut x)).collect();
         assert_eq!(
             got,
-            [6457827717110365317, 3203168211198807973, 9817491932198370423]
+            [
+                6457827717110365317,
+                3203168211198807973,
+                9817491932198370423
+            ]
         );
     }
 
@@ -84,7 +88,11 @@ mod tests {
     #[test]
     fn unit_stays_in_range_and_seeds_differ_per_index() {
         let mut r = Rng::new(42);
-        assert!((0..10_000).map(|_| r.unit()).all(|u| (0.0..1.0).contains(&u)));
+        assert!(
+            (0..10_000)
+                .map(|_| r.unit())
+                .all(|u| (0.0..1.0).contains(&u))
+        );
         assert_ne!(scenario_seed(42, 0), scenario_seed(42, 1));
         assert_ne!(scenario_seed(42, 0), scenario_seed(43, 0));
     }

@@ -1,0 +1,382 @@
+//! The robustness campaign: what AFTC does when the bound is lost (finite forces, `bound_ok`
+//! false while outside, true again after re-entry), the draw ranges, and reproducibility from
+//! the seed for any thread count, through the library and through `crf campaign`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crf::control::Algorithm;
+use crf::control::aftc::AftcParams;
+use crf::sim::campaign::{self, Config, Draw, FaultClass, draw, report};
+use crf::sim::{self, Scenario};
+
+/// The paper scenario with the φ actuator stuck (ρ₂ = 0) for 1.5 s from 10 s: only ς₂ = 0.8 N
+/// reaches φ against the 5 sin t disturbance, so e₁ leaves the funnel, and comes back once the
+/// actuator works again.
+fn stuck_phi() -> Scenario {
+    let mut s = Scenario {
+        t_end: 20.0,
+        ..Scenario::default()
+    };
+    let f = &mut s.plant.faults;
+    f.stuck = true;
+    f.stuck_joint = 2;
+    f.stuck_start = 10.0;
+    f.stuck_duration = 1.5;
+    s
+}
+
+/// (t, bound_ok, inside by our own test of e₁ against k_b, k_c) at every sample.
+fn trace(s: &Scenario) -> (Vec<(f64, bool, bool)>, sim::Summary) {
+    let mut out = Vec::new();
+    let summary = sim::run(s, |row| {
+        let c = &row.control;
+        assert!(
+            c.u_f.iter().all(|u| u.is_finite()),
+            "u_F = {:?} at t = {}",
+            c.u_f,
+            row.t
+        );
+        let e1 = row.q - c.q_d;
+        let inside = (0..2).all(|i| c.k_b[i] < e1[i] && e1[i] < c.k_c[i]);
+        out.push((row.t, c.bound_ok, inside));
+    })
+    .unwrap();
+    (out, summary)
+}
+
+#[test]
+fn aftc_losing_the_bound_stays_finite_flags_it_and_recovers() {
+    let (rows, summary) = trace(&stuck_phi());
+    assert_eq!(summary.results.non_finite_at, None);
+    assert_eq!(rows.len(), 20001, "the run went to the end");
+    for &(t, ok, inside) in &rows {
+        assert_eq!(
+            ok, inside,
+            "bound_ok = {ok} but e1 inside = {inside} at t = {t}"
+        );
+    }
+    let exit = rows
+        .iter()
+        .find(|r| !r.1)
+        .expect("e1 must leave the funnel")
+        .0;
+    assert!(
+        (10.0..11.5).contains(&exit),
+        "exit at {exit} s, inside the stuck window"
+    );
+    let last_out = rows.iter().rev().find(|r| !r.1).unwrap().0;
+    assert!(last_out < 15.0, "still outside at {last_out} s");
+    assert!(
+        rows.iter().filter(|r| r.0 > last_out).all(|r| r.1),
+        "back inside from {last_out} s to the end"
+    );
+    assert!(summary.results.samples_outside_bounds > 0);
+    assert!(summary.results.max_mu[1] >= 1.0);
+}
+
+#[test]
+fn without_the_anti_windup_the_same_exit_winds_the_command_up() {
+    // The failure the anti-windup removes: the observer absorbs u_F − sat(u_F) and (28) feeds
+    // it back, so the command grows far beyond anything the barrier term alone commands.
+    let mut s = stuck_phi();
+    s.controller.aftc = AftcParams {
+        anti_windup: false,
+        ..AftcParams::default()
+    };
+    let off = sim::run(&s, |_| {}).unwrap().results;
+    let on = sim::run(&stuck_phi(), |_| {}).unwrap().results;
+    let peak = |r: &sim::Results| r.peak_u_f[0].max(r.peak_u_f[1]);
+    assert!(
+        off.non_finite_at.is_some()
+            || (peak(&off) > 100.0 * peak(&on)
+                && off.samples_outside_bounds > 3 * on.samples_outside_bounds),
+        "anti-windup off: peak {} N, outside {}; on: peak {} N, outside {}",
+        peak(&off),
+        off.samples_outside_bounds,
+        peak(&on),
+        on.samples_outside_bounds
+    );
+}
+
+#[test]
+fn the_observer_gain_guard_is_c1_and_exact_in_range() {
+    for p in [
+        AftcParams::default(),
+        AftcParams {
+            psi: crf::control::aftc::PsiForm::P3,
+            ..AftcParams::default()
+        },
+    ] {
+        let b = p.psi_linear;
+        let (lo, hi) = (0.25 * b, 25.0_f64.max(b));
+        let mut prev: Option<(f64, f64, f64)> = None;
+        let mut e = -8.0;
+        while e <= 8.0 {
+            let x = nalgebra::Vector2::new(e, e);
+            let (g, gs) = p.psi_guarded(&x);
+            let (r, rs) = p.psi(&x);
+            assert!(gs[0] >= lo && gs[0] <= hi, "slope {} at e2 = {e}", gs[0]);
+            if rs[0] >= lo && rs[0] <= hi {
+                assert_eq!((g[0], gs[0]), (r[0], rs[0]), "changed in range at {e}");
+            }
+            if let Some((e0, g0, s0)) = prev {
+                // Ψ is the integral of the guarded slope: trapezoid over the small step.
+                let step = (g[0] - g0) - 0.5 * (gs[0] + s0) * (e - e0);
+                assert!(step.abs() < 1e-6, "{:?}: Ψ jumps by {step} at {e}", p.psi);
+            }
+            prev = Some((e, g[0], gs[0]));
+            e += 1e-3;
+        }
+    }
+}
+
+#[test]
+fn draws_stay_in_their_ranges_and_cover_every_class() {
+    let in_range = |x: f64, r: (f64, f64)| r.0 <= x && x < r.1;
+    let mut classes = [0; 3];
+    for k in 0..3000 {
+        let d = Draw::new(5, k, 60.0);
+        assert!(d.rho.iter().all(|&x| in_range(x, draw::RHO)), "{d:?}");
+        assert!(d.bias.iter().all(|&x| in_range(x, draw::BIAS)), "{d:?}");
+        assert!(in_range(d.onset, draw::ONSET));
+        assert!(in_range(d.disturbance_scale, draw::DISTURBANCE_SCALE));
+        assert!(in_range(d.mass_factor, draw::MASS_FACTOR));
+        assert_eq!(d.end.is_some(), d.class == FaultClass::Recovering);
+        assert_eq!(d.stuck_joint.is_some(), d.class == FaultClass::Stuck);
+        if let Some(end) = d.end {
+            assert!(end > d.onset);
+        }
+        classes[FaultClass::ALL.iter().position(|c| *c == d.class).unwrap()] += 1;
+        // Every draw is a valid scenario for every algorithm.
+        for a in Algorithm::ALL {
+            d.scenario(5, 60.0, a).validate().unwrap();
+        }
+    }
+    // Half persistent, a quarter each: a 3000-draw count within 5 % of that.
+    let share = classes.map(|c| c as f64 / 3000.0);
+    assert!(
+        (share[0] - 0.5).abs() < 0.05 && (share[1] - 0.25).abs() < 0.05,
+        "{share:?}"
+    );
+    assert_eq!(Draw::new(5, 17, 60.0), Draw::new(5, 17, 60.0));
+    assert_ne!(Draw::new(5, 17, 60.0), Draw::new(6, 17, 60.0));
+}
+
+#[test]
+fn the_campaign_is_the_same_for_any_thread_count_and_changes_with_the_seed() {
+    let config = |seed| Config {
+        n: 6,
+        seed,
+        t_end: 3.0,
+        algorithms: Algorithm::ALL.to_vec(),
+    };
+    let csv =
+        |seed, jobs| report::records_csv(&campaign::run_campaign(&config(seed), jobs).unwrap());
+    let one = csv(11, 1);
+    assert_eq!(one.lines().count(), 1 + 6 * 3);
+    assert_eq!(one, csv(11, 2), "1 vs 2 threads");
+    assert_eq!(one, csv(11, 3), "again, 3 threads");
+    assert_ne!(one, csv(12, 2), "another seed, another campaign");
+    // A record is the scenario run alone.
+    let records = campaign::run_campaign(&config(11), 2).unwrap();
+    let r = &records[3 * 4 + 1];
+    assert_eq!((r.draw.index, r.results.algorithm.as_str()), (4, "pid"));
+    let alone = sim::run(
+        &Draw::new(11, 4, 3.0).scenario(11, 3.0, Algorithm::Pid),
+        |_| {},
+    )
+    .unwrap()
+    .results;
+    assert_eq!(r.results, alone);
+}
+
+#[test]
+fn summary_statistics_match_the_records() {
+    let config = Config {
+        n: 9,
+        seed: 2,
+        t_end: 3.0,
+        algorithms: vec![Algorithm::Aftc, Algorithm::Pid],
+    };
+    let records = campaign::run_campaign(&config, 2).unwrap();
+    for a in [Algorithm::Aftc, Algorithm::Pid] {
+        let s = report::stats(&records, a);
+        let mine: Vec<_> = records
+            .iter()
+            .filter(|r| r.results.algorithm == a.name())
+            .collect();
+        assert_eq!(s.runs, 9);
+        assert_eq!(
+            s.inside,
+            mine.iter()
+                .filter(|r| r.results.samples_outside_bounds == 0)
+                .count()
+        );
+        let worst = mine
+            .iter()
+            .map(|r| r.results.max_mu[0].max(r.results.max_mu[1]));
+        assert_eq!(s.worst_mu, worst.fold(f64::MIN, f64::max));
+        let mut rmse: Vec<f64> = mine.iter().map(|r| r.results.rmse_phi).collect();
+        rmse.sort_by(f64::total_cmp);
+        // Nearest rank on 9 values: the median is the 5th, p95 and max the 9th.
+        assert_eq!(
+            (s.rmse[1].median, s.rmse[1].p95, s.rmse[1].max),
+            (rmse[4], rmse[8], rmse[8])
+        );
+        let failures: Vec<u64> = mine
+            .iter()
+            .filter(|r| !r.inside())
+            .map(|r| r.draw.index)
+            .collect();
+        assert_eq!(s.failures, failures);
+    }
+}
+
+fn crf() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_crf"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("crf-campaign-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn campaign_cli(out: &Path, jobs: &str) {
+    let o = crf()
+        .args([
+            "campaign",
+            "--n",
+            "15",
+            "--seed",
+            "2026",
+            "--duration",
+            "4",
+            "--jobs",
+            jobs,
+        ])
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(
+        table,
+        std::fs::read_to_string(out.join("summary.md")).unwrap()
+    );
+    assert!(table.contains("| AFTC |") && table.contains("| PID |") && table.contains("| AFFTC |"));
+}
+
+fn read(p: PathBuf) -> String {
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// One CSV field of a campaign row by column name.
+fn field<'a>(header: &str, row: &'a str, name: &str) -> &'a str {
+    let i = header.split(',').position(|h| h == name).unwrap();
+    row.split(',').nth(i).unwrap()
+}
+
+#[test]
+fn cli_campaign_is_reproducible_and_its_scenario_files_rerun_it() {
+    let (a, b) = (tmp("a"), tmp("b"));
+    campaign_cli(&a, "2");
+    campaign_cli(&b, "1");
+    for f in ["campaign.csv", "summary.csv", "summary.md"] {
+        assert_eq!(read(a.join(f)), read(b.join(f)), "{f}: 2 threads vs 1");
+    }
+    let csv = read(a.join("campaign.csv"));
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 15 * 3);
+
+    // Every AFTC failure has its scenario file, and it reproduces the row exactly.
+    for row in rows
+        .iter()
+        .filter(|r| field(header, r, "algorithm") == "aftc")
+    {
+        let k = field(header, row, "index");
+        let file = a.join("failures").join(format!("aftc-{k}.toml"));
+        assert_eq!(
+            field(header, row, "inside") == "false",
+            file.exists(),
+            "scenario {k}"
+        );
+    }
+    // --only K writes K's scenario for each controller; crf simulate reruns it bit for bit.
+    let k = 7;
+    let o = crf()
+        .args([
+            "campaign",
+            "--seed",
+            "2026",
+            "--duration",
+            "4",
+            "--only",
+            &k.to_string(),
+        ])
+        .arg("--out")
+        .arg(&a)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for alg in ["aftc", "pid", "afftc"] {
+        let file = a.join(format!("scenario-{k}-{alg}.toml"));
+        let o = crf()
+            .arg("simulate")
+            .arg("--scenario")
+            .arg(&file)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let summary: toml::Table = String::from_utf8(o.stdout).unwrap().parse().unwrap();
+        let results = summary["results"].as_table().unwrap();
+        let row = rows
+            .iter()
+            .find(|r| {
+                field(header, r, "index") == k.to_string() && field(header, r, "algorithm") == alg
+            })
+            .unwrap();
+        for name in ["rmse_theta", "rmse_phi"] {
+            let csv_value: f64 = field(header, row, name).parse().unwrap();
+            assert_eq!(results[name].as_float().unwrap(), csv_value, "{alg} {name}");
+        }
+        let outside = results["samples_outside_bounds"].as_integer().unwrap();
+        assert_eq!(outside.to_string(), field(header, row, "samples_outside"));
+    }
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn cli_campaign_rejects_bad_arguments() {
+    let err = |args: &[&str]| {
+        let o = crf().arg("campaign").args(args).output().unwrap();
+        assert!(!o.status.success());
+        String::from_utf8(o.stderr).unwrap()
+    };
+    let out = tmp("bad");
+    let o = out.to_str().unwrap();
+    assert!(err(&["--n", "3", "--out", o]).contains("--seed"));
+    assert!(err(&["--n", "x", "--seed", "1", "--out", o]).contains("--n x"));
+    assert!(err(&["--n", "3", "--seed", "1", "--out", o, "--jobs", "0"]).contains("--jobs 0"));
+    assert!(
+        err(&[
+            "--n",
+            "3",
+            "--seed",
+            "1",
+            "--out",
+            o,
+            "--controllers",
+            "lqr"
+        ])
+        .contains("lqr")
+    );
+    assert!(
+        err(&["--n", "3", "--seed", "1", "--out", o, "--duration", "-1"]).contains("--duration")
+    );
+}
