@@ -52,3 +52,9 @@ generate:
 clean:
 	$(CARGO) clean
 	rm -rf $(FMUS) results $(VENV)
+
+# The controller robustness campaign of the README (1000 random fault scenarios x 3
+# controllers, 60 s each, on all cores); `crf campaign --help` for the options.
+.PHONY: campaign
+campaign: build
+	./target/release/crf campaign --n 1000 --seed 42 --out results/campaign

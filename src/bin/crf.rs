@@ -138,6 +138,10 @@ fn campaign(args: &[String]) -> Result<(), String> {
     let mut algorithms = Algorithm::ALL.to_vec();
     let mut it = args.iter();
     while let Some(flag) = it.next() {
+        if matches!(flag.as_str(), "--help" | "-h") {
+            println!("{USAGE}");
+            return Ok(());
+        }
         let value = it
             .next()
             .ok_or_else(|| format!("{flag} needs a value"))?
