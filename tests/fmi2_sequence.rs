@@ -40,8 +40,18 @@ const REACHES: [Reach; 6] = [
     Reach::ErrorAfterFailedStep,
 ];
 
-/// Makes the model's next step fail: a finite force beyond any physical one into the plant with
-/// its actuator limit off; a measurement of 10³⁰⁰ rad into the controller.
+/// A finite input that makes the next step fail: a force beyond any physical one into the plant
+/// with its actuator limit off; 10³⁰⁸ rad into the controller, whose error terms then overflow
+/// (at 10³⁰⁰ rad AFTC still commands a finite force, by its guards outside the bounds).
+fn step_breaking_input(is_plant: bool) -> (&'static str, f64) {
+    if is_plant {
+        ("u_F1", 1e300)
+    } else {
+        ("theta", 1e308)
+    }
+}
+
+/// Makes the model's next step fail (see `step_breaking_input`).
 fn fail_a_step(f: &Fmu) {
     let is_plant = std::ptr::eq(f.desc, &robot::DESCRIPTION);
     if is_plant {
@@ -51,11 +61,7 @@ fn fail_a_step(f: &Fmu) {
     }
     f.init(None);
     assert_eq!(f.step(0.0, 1e-3), fmi2OK);
-    let (name, value) = if is_plant {
-        ("u_F1", 1e300)
-    } else {
-        ("theta", 1e300)
-    };
+    let (name, value) = step_breaking_input(is_plant);
     assert_eq!(f.set(name, value), fmi2OK);
     assert_eq!(f.step(1e-3, 1e-3), fmi2Error, "{:?}", f.messages());
     assert!(
@@ -232,11 +238,7 @@ fn a_state_saved_before_an_error_restores_the_run() {
         let mut saved: fmi2FMUstate = null_mut();
         // SAFETY: live instance.
         assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut saved) }, fmi2OK);
-        let (name, value) = if is_plant {
-            ("u_F1", 1e300)
-        } else {
-            ("theta", 1e300)
-        };
+        let (name, value) = step_breaking_input(is_plant);
         assert_eq!(f.set(name, value), fmi2OK);
         assert_eq!(f.step(1e-3, 1e-3), fmi2Error);
         // SAFETY: live instance.
