@@ -984,8 +984,9 @@ CrfStatus crf_plant_reset(struct CrfPlant *p);
  * The plant takes `t0` as its current time (pass the time of the controller sample).
  *
  * Errors: `CRF_ERR_NON_FINITE` for NaN/Inf `t0`, `h` or `u_f`, `CRF_ERR_INVALID_ARGUMENT` for
- * `h <= 0` (nothing is changed); `CRF_ERR_DIVERGED` if the state became non-finite (the state is
- * then stored as it is). Allocation-free, lock-free; the run time grows with `h / internal_step`.
+ * `h <= 0` or a step of more than 10^6 internal steps (`h / internal_step`; nothing is changed);
+ * `CRF_ERR_DIVERGED` if the state became non-finite (the state is then stored as it is).
+ * Allocation-free, lock-free; the run time grows with `h / internal_step`.
  *
  * # Safety
  * `p` must be NULL or a live plant handle, used by one thread at a time. `u_f` must point to

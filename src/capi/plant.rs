@@ -36,6 +36,12 @@ unsafe fn step(
     ffi::check_optional(state, "state")?;
     ffi::finite(t0, "t0")?;
     ffi::step_length(h, "h")?;
+    p.check_step(h).map_err(|e| {
+        fail(
+            CrfStatus::CRF_ERR_INVALID_ARGUMENT,
+            format_args!("h = {h:e}: {e}"),
+        )
+    })?;
     let u = unsafe { ffi::read_pair(u_f, "u_f")? };
     p.step(t0, h, Vector2::from(u));
     let (q, q_dot) = (p.q(), p.q_dot());
@@ -107,8 +113,9 @@ pub unsafe extern "C" fn crf_plant_reset(p: *mut CrfPlant) -> CrfStatus {
 /// The plant takes `t0` as its current time (pass the time of the controller sample).
 ///
 /// Errors: `CRF_ERR_NON_FINITE` for NaN/Inf `t0`, `h` or `u_f`, `CRF_ERR_INVALID_ARGUMENT` for
-/// `h <= 0` (nothing is changed); `CRF_ERR_DIVERGED` if the state became non-finite (the state is
-/// then stored as it is). Allocation-free, lock-free; the run time grows with `h / internal_step`.
+/// `h <= 0` or a step of more than 10^6 internal steps (`h / internal_step`; nothing is changed);
+/// `CRF_ERR_DIVERGED` if the state became non-finite (the state is then stored as it is).
+/// Allocation-free, lock-free; the run time grows with `h / internal_step`.
 ///
 /// # Safety
 /// `p` must be NULL or a live plant handle, used by one thread at a time. `u_f` must point to

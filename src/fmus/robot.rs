@@ -29,10 +29,6 @@ pub const F_B2: u32 = 13;
 
 const NONE: &[u32] = &[];
 
-/// Most internal RK4 steps one fmi2DoStep may take (100 s of communication step at the default
-/// internal_step of 0.1 ms).
-const MAX_SUBSTEPS: f64 = 1e6;
-
 #[rustfmt::skip]
 pub static VARIABLES: &[Variable] = &numbered([
     input("u_F1", "N", "Commanded driving force of the theta actuator (force-equivalent, model.md §3)"),
@@ -169,18 +165,10 @@ impl Slave for Robot {
         }
     }
 
-    /// The RK4 takes ⌈h / internal_step⌉ sub-steps: an unbounded h (say 1e300) would keep the
-    /// host's thread busy for ever, so one step is capped at `MAX_SUBSTEPS` (~3 s of CPU).
     fn check_step(&self, h: f64) -> Result<(), String> {
-        let dt = self.plant.params().internal_step;
-        if h / dt > MAX_SUBSTEPS {
-            return Err(format!(
-                "communicationStepSize = {h} needs {:.3e} internal steps of internal_step = {dt} \
-                 (at most {MAX_SUBSTEPS:e} per step): take smaller communication steps",
-                (h / dt).ceil()
-            ));
-        }
-        Ok(())
+        self.plant
+            .check_step(h)
+            .map_err(|e| format!("communicationStepSize = {h:e}: {e}"))
     }
 
     /// The joint state is a copy, while the diagnostics (u, d, xi, F_b) evaluate friction,

@@ -13,4 +13,4 @@ pub mod shape;
 
 pub use dynamics::{Dynamics, Terms};
 pub use params::RobotParams;
-pub use plant::{Plant, PlantOutputs, PlantParams};
+pub use plant::{MAX_SUBSTEPS, Plant, PlantOutputs, PlantParams, StepTooLong};

@@ -11,6 +11,29 @@ use super::friction::FrictionParams;
 use super::params::RobotParams;
 use crate::params::{self, ParamError, ParamResult, path};
 
+/// Most RK4 sub-steps one `Plant::step` may take: 100 s at the default 0.1 ms internal step,
+/// about 3 s of CPU.
+pub const MAX_SUBSTEPS: f64 = 1e6;
+
+/// A step refused by `Plant::check_step`. Formats without allocating (the C API's error path).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepTooLong {
+    pub h: f64,
+    pub internal_step: f64,
+}
+
+impl std::fmt::Display for StepTooLong {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "a step of {:e} s needs {:.3e} internal steps of internal_step = {:e} s (at most {MAX_SUBSTEPS:e} per step): take shorter steps",
+            self.h,
+            (self.h / self.internal_step).ceil(),
+            self.internal_step
+        )
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlantParams {
@@ -330,6 +353,18 @@ impl Plant {
         q_dot: &Vector2<f64>,
     ) -> Vector2<f64> {
         self.accel(terms, f, &self.params.friction.force(q, q_dot), q_dot)
+    }
+
+    /// Whether `step` can take `h` in bounded time: the RK4 takes ⌈h / internal_step⌉ sub-steps,
+    /// so an unbounded h (say 1e300) would keep the caller's thread busy for ever. The adapters
+    /// (FMU, C API) refuse such a step before anything moves.
+    pub fn check_step(&self, h: f64) -> Result<(), StepTooLong> {
+        let internal_step = self.params.internal_step;
+        if h / internal_step > MAX_SUBSTEPS {
+            Err(StepTooLong { h, internal_step })
+        } else {
+            Ok(())
+        }
     }
 
     /// Advances from `t0` over `h` with u_F held, landing exactly on t0 + h and on every fault
