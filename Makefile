@@ -60,7 +60,7 @@ sysdeps: venv
 	chmod +x $(VENV)/lib/python3*/site-packages/ecospy/binaries/ecos \
 	    $(VENV)/lib/python3*/site-packages/ecospy/binaries/proxyfmu
 
-$(FMI_SIM):
+$(FMI_SIM): | sysdeps
 	@if dpkg-query -W -f='$${Status}' libclang-dev 2>/dev/null | grep -q 'ok installed'; then \
 	    nice $(CARGO) install fmi-sim --version 0.7.0 --locked --root .tools; \
 	else echo "fmi-sim: libclang-dev is missing, not building it (its test will skip)"; fi
