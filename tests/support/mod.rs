@@ -1,1 +1,4 @@
+pub mod budget;
+pub mod corpus;
 pub mod fmi;
+pub mod host;
