@@ -241,6 +241,7 @@ impl Instance {
         // the FMU from drifting against a master that computes t_k = k·h instead of adding h.
         let t = cp;
         let slave = self.slave.as_mut().expect("StepComplete has a slave");
+        slave.check_step(h).map_err(Fail::Error)?;
         if let Err(e) = slave.do_step(t, h, &self.values) {
             self.state = State::Error;
             return error(format!("step from t = {t} over {h} failed: {e}"));

@@ -11,6 +11,11 @@ pub trait Slave: Send {
     fn update_outputs(&mut self, t: f64, values: &mut [f64]);
     /// Advances from `t` over `h` with the inputs in `values`.
     fn do_step(&mut self, t: f64, h: f64, values: &[f64]) -> Result<(), String>;
+    /// Refuses a step the model cannot take in bounded time (checked before anything changes,
+    /// so a refused step leaves the instance as it was).
+    fn check_step(&self, _h: f64) -> Result<(), String> {
+        Ok(())
+    }
     /// Dynamic state (not the parameters, which the FMU state stores with all values).
     /// A notable event of the last step for the `logEvents` category (rare: allocation is fine).
     fn take_event(&mut self) -> Option<String> {

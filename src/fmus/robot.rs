@@ -172,6 +172,21 @@ impl Slave for Robot {
         }
     }
 
+    /// RK4 splits a step into ⌈h / internal_step⌉ sub-steps: without a bound, h = 1e300 would
+    /// never return. 10⁷ sub-steps (1000 s at the default 0.1 ms) take a few seconds.
+    fn check_step(&self, h: f64) -> Result<(), String> {
+        const MAX_SUBSTEPS: f64 = 1e7;
+        let internal = self.plant.params().internal_step;
+        let n = h / internal;
+        if n > MAX_SUBSTEPS {
+            return Err(format!(
+                "communicationStepSize = {h} needs {n:.3e} internal steps of internal_step = \
+                 {internal} s, more than {MAX_SUBSTEPS:.0e}: use shorter communication steps"
+            ));
+        }
+        Ok(())
+    }
+
     fn take_event(&mut self) -> Option<String> {
         self.event.take()
     }

@@ -1,0 +1,38 @@
+//! Reproducers of the bugs the fuzzers (tests/fuzz_fmi2.rs) found, one test each, through the
+//! exported functions.
+#![cfg(all(target_arch = "x86_64", target_os = "linux"))]
+
+mod support;
+
+use crf::fmi2::exports::*;
+use crf::fmi2::types::*;
+use crf::fmus::{controller, robot};
+use support::host::Host;
+
+fn running(desc: &'static crf::fmi2::model::ModelDescription) -> Host {
+    let h = Host::new(desc, "regression");
+    assert_eq!(fmi2SetupExperiment(h.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+    assert_eq!(fmi2EnterInitializationMode(h.c), fmi2OK);
+    assert_eq!(fmi2ExitInitializationMode(h.c), fmi2OK);
+    h
+}
+
+/// A communication step of 1e300 s without a stop time made the plant's RK4 loop run for
+/// ever (it splits a step into ⌈h / internal_step⌉ sub-steps), hanging the host. Now a step
+/// needing more sub-steps than a bound is refused with fmi2Error and a reason, and the
+/// instance stays usable.
+#[test]
+fn a_giant_step_is_refused_not_run_for_ever() {
+    for h in [1e300, f64::MAX, 1e9] {
+        let p = running(&robot::DESCRIPTION);
+        assert_eq!(fmi2DoStep(p.c, 0.0, h, 1), fmi2Error);
+        let r = p.records();
+        assert!(r.last().unwrap().text.contains("internal steps"), "{r:?}");
+        assert_eq!(fmi2DoStep(p.c, 0.0, 1e-3, 1), fmi2OK, "{:?}", p.records());
+    }
+    // The controller takes any step in constant time (its adaptive states may blow up, which
+    // is reported as a failed step, never a panic).
+    let c = running(&controller::DESCRIPTION);
+    assert_ne!(fmi2DoStep(c.c, 0.0, 1e300, 1), fmi2Fatal);
+}
+
