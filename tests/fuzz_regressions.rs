@@ -36,3 +36,40 @@ fn a_giant_step_is_refused_not_run_for_ever() {
     assert_ne!(fmi2DoStep(c.c, 0.0, 1e300, 1), fmi2Fatal);
 }
 
+/// The controller took a step of h = f64::MAX with fmi2OK (its control had been finite at the
+/// sample), after which u_F read back as inf with fmi2OK. Now no getter returns fmi2OK with a
+/// non-finite value: the read fails, names the variable and writes nothing.
+#[test]
+fn no_infinite_output_with_ok_after_an_overflowing_step() {
+    for algorithm in [1, 2, 3] {
+        let c = Host::new(&controller::DESCRIPTION, "regression");
+        let alg = c.vr("algorithm");
+        assert_eq!(c.set_integer(&[alg], &[algorithm]), fmi2OK);
+        assert_eq!(fmi2SetupExperiment(c.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(fmi2EnterInitializationMode(c.c), fmi2OK);
+        assert_eq!(fmi2ExitInitializationMode(c.c), fmi2OK);
+        let step = fmi2DoStep(c.c, 0.0, f64::MAX, 1);
+        assert_ne!(step, fmi2Fatal);
+        let vrs: Vec<u32> = controller::DESCRIPTION
+            .variables
+            .iter()
+            .filter(|v| v.ty == crf::fmi2::variables::VarType::Real)
+            .map(|v| v.vr)
+            .collect();
+        for vr in vrs {
+            let mut x = 12.5;
+            // SAFETY: one element each.
+            let s = unsafe { fmi2GetReal(c.c, &vr, 1, &mut x) };
+            if s == fmi2OK {
+                assert!(
+                    x.is_finite(),
+                    "algorithm {algorithm}: vr {vr} = {x} with fmi2OK"
+                );
+            } else {
+                assert_eq!(x, 12.5, "a failed get wrote its output");
+                let last = c.records().last().unwrap().text.clone();
+                assert!(last.contains(&format!("vr {vr} (")), "{last}");
+            }
+        }
+    }
+}

@@ -189,6 +189,18 @@ impl Instance {
         if any_output {
             self.refresh_outputs()?;
         }
+        // A model whose state overflowed (say a controller advanced over h = 1e308) must not
+        // hand out inf or NaN with fmi2OK; nothing is written unless every value is finite.
+        for vr in vrs {
+            let x = self.values[*vr as usize];
+            if !x.is_finite() {
+                let name = self.desc.variables[*vr as usize].name;
+                return error(format!(
+                    "vr {vr} ({name}) = {x}: the model's state is no longer finite; \
+                     reset the instance or restore a saved FMU state"
+                ));
+            }
+        }
         for (i, vr) in vrs.iter().enumerate() {
             out(i, self.values[*vr as usize]);
         }
