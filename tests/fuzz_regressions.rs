@@ -73,3 +73,33 @@ fn no_infinite_output_with_ok_after_an_overflowing_step() {
         }
     }
 }
+
+/// Two steps of h = f64::MAX on a PID controller (which steps in constant time) took its clock
+/// to t = inf with fmi2OK, so fmi2GetRealStatus(fmi2LastSuccessfulTime) answered inf. Now a
+/// step whose end time overflows is refused and the clock stays finite.
+#[test]
+fn the_clock_never_overflows_to_infinity() {
+    let c = Host::new(&controller::DESCRIPTION, "regression");
+    let alg = c.vr("algorithm");
+    assert_eq!(c.set_integer(&[alg], &[2]), fmi2OK);
+    assert_eq!(fmi2SetupExperiment(c.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+    assert_eq!(fmi2EnterInitializationMode(c.c), fmi2OK);
+    assert_eq!(fmi2ExitInitializationMode(c.c), fmi2OK);
+    let mut t = 0.0;
+    for _ in 0..2 {
+        let s = fmi2DoStep(c.c, t, f64::MAX, 1);
+        if s != fmi2OK {
+            assert!(
+                c.records().last().unwrap().text.contains("overflow"),
+                "{:?}",
+                c.records()
+            );
+            break;
+        }
+        t += f64::MAX;
+    }
+    let mut now = f64::NAN;
+    // SAFETY: one writable double.
+    let s = unsafe { fmi2GetRealStatus(c.c, fmi2LastSuccessfulTime, &mut now) };
+    assert!(s != fmi2OK || now.is_finite(), "t = {now} with fmi2OK");
+}

@@ -242,6 +242,12 @@ impl Instance {
                 self.time
             ));
         }
+        if !(cp + h).is_finite() {
+            return error(format!(
+                "a step from {cp} over {h} ends at t = {}: time would overflow",
+                cp + h
+            ));
+        }
         if let Some(stop) = self.stop_time
             && cp + h > stop + time_tolerance(stop, h)
         {
