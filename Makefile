@@ -48,7 +48,13 @@ bench:
 # Regenerate the checked-in generated files (model descriptions, C headers).
 generate:
 	CRF_REGENERATE=1 $(CARGO) test --test model_description --test header --test fmi2_header
+	CRF_REGENERATE=1 $(CARGO) test --test fuzz_fmi2 seed_corpus
 
 clean:
 	$(CARGO) clean
 	rm -rf $(FMUS) results $(VENV)
+
+# The long fuzz run (make test runs 30 s per fuzzer); CRF_FUZZ_SECONDS is per fuzzer.
+.PHONY: fuzz-long
+fuzz-long:
+	CRF_FUZZ_SECONDS=$${CRF_FUZZ_SECONDS:-3600} $(CARGO) test --release --test fuzz_fmi2 -- --nocapture

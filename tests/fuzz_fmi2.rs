@@ -1,5 +1,5 @@
-//! Fuzzing the FMI 2.0 layer on stable Rust with proptest (cargo-fuzz needs a nightly compiler
-//! the CI machine does not have):
+//! Fuzzing the FMI 2.0 layer on stable Rust with proptest (cargo-fuzz needs a nightly compiler,
+//! and the project builds and tests with the machine's stable toolchain):
 //!
 //! * `call_sequences`: random sequences of FMI calls with random arguments against both FMUs,
 //!   checked against invariants (valid statuses, finite outputs after fmi2OK, every failure
@@ -8,9 +8,11 @@
 //! * `state_blobs`: the seed corpus (tests/fuzz-corpus/) mutated, and random bytes, into
 //!   fmi2DeSerializeFMUstate: only an intact blob of the same FMU is accepted.
 //!
-//! Each fuzzer runs for `CRF_FUZZ_SECONDS` (default 25 s, the CI smoke run); a long run:
+//! Each fuzzer runs for `CRF_FUZZ_SECONDS` (default 30 s, the CI smoke run; the two run in
+//! parallel). A long run: `make fuzz-long`, i.e.
 //! `CRF_FUZZ_SECONDS=3600 cargo test --release --test fuzz_fmi2 -- --nocapture`.
-//! `CRF_FUZZ_SEED=<n>` replays a printed seed; failures are kept in proptest-regressions/.
+//! `CRF_FUZZ_SEED=<n>` replays a printed seed; failures are kept in
+//! proptest-regressions/fuzz_fmi2.txt and replayed first by every run.
 #![cfg(all(target_arch = "x86_64", target_os = "linux"))]
 
 mod support;
@@ -29,7 +31,7 @@ use crf::fmus::{controller, robot};
 use support::corpus;
 use support::host::Host;
 
-const SMOKE_SECONDS: f64 = 25.0;
+const SMOKE_SECONDS: f64 = 30.0;
 const REGRESSIONS: &str = "proptest-regressions/fuzz_fmi2.txt";
 const SLOTS: usize = 3;
 const STATE_SLOTS: usize = 4;
