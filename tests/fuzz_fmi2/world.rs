@@ -1,25 +1,9 @@
-//! Fuzzing the FMI 2.0 layer on stable Rust with proptest (cargo-fuzz needs a nightly compiler,
-//! and the project builds and tests with the machine's stable toolchain):
-//!
-//! * `call_sequences`: random sequences of FMI calls with random arguments against both FMUs,
-//!   checked against invariants (valid statuses, finite outputs after fmi2OK, every failure
-//!   logged with the instance name, illegal sequences rejected, a rejected set changes nothing,
-//!   no internal panic, a free always works).
-//! * `state_blobs`: the seed corpus (tests/fuzz-corpus/) mutated, and random bytes, into
-//!   fmi2DeSerializeFMUstate: only an intact blob of the same FMU is accepted.
-//!
-//! Each fuzzer runs for `CRF_FUZZ_SECONDS` (default 30 s, the CI smoke run; the two run in
-//! parallel). A long run: `make fuzz-long`, i.e.
-//! `CRF_FUZZ_SECONDS=3600 cargo test --release --test fuzz_fmi2 -- --nocapture`.
-//! `CRF_FUZZ_SEED=<n>` replays a printed seed; failures are kept in
-//! proptest-regressions/fuzz_fmi2.txt and replayed first by every run.
-#![cfg(all(target_arch = "x86_64", target_os = "linux"))]
-
-mod support;
+//! The sequence fuzzer's world: up to three instances, four FMU-state slots and a pool of
+//! serialized blobs, with the test's own idea of each instance's state, and every call checked
+//! against the invariants.
 
 use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 
-use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 
 use crf::fmi2::exports::*;
@@ -28,311 +12,48 @@ use crf::fmi2::state::{Function, State};
 use crf::fmi2::types::*;
 use crf::fmi2::variables::VarType;
 use crf::fmus::{controller, robot};
-use support::corpus;
-use support::host::Host;
 
-const SMOKE_SECONDS: f64 = 30.0;
-const REGRESSIONS: &str = "proptest-regressions/fuzz_fmi2.txt";
-const SLOTS: usize = 3;
-const STATE_SLOTS: usize = 4;
-const MODELS: [&ModelDescription; 2] = [&robot::DESCRIPTION, &controller::DESCRIPTION];
+use crate::generate::{Guid, Mutation, Op, mutate};
+use crate::support;
+use crate::support::host::Host;
 
-// ---------------------------------------------------------------------------------------------
-// Generators
-// ---------------------------------------------------------------------------------------------
+pub const SLOTS: usize = 3;
+pub const STATE_SLOTS: usize = 4;
+pub const MODELS: [&ModelDescription; 2] = [&robot::DESCRIPTION, &controller::DESCRIPTION];
 
-fn special_f64() -> impl Strategy<Value = f64> {
-    prop::sample::select(vec![
-        f64::NAN,
-        -f64::NAN,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        0.0,
-        -0.0,
-        f64::MAX,
-        f64::MIN,
-        f64::MIN_POSITIVE,
-        5e-324,
-        1e300,
-        -1e300,
-        1e-12,
-        1.0,
-        -1.0,
-        60.0,
-    ])
-}
-
-/// Mostly plausible numbers (so runs get going), often hostile ones.
-fn real() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        4 => -2.0..2.0f64,
-        2 => 0.0..100.0f64,
-        2 => special_f64(),
-        1 => proptest::num::f64::ANY,
-    ]
-}
-
-fn step_size() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        6 => 1e-5..2e-2f64,
-        1 => 0.02..1.0f64,
-        1 => special_f64(),
-        1 => -1.0..0.0f64,
-    ]
-}
-
-fn vr() -> impl Strategy<Value = u32> {
-    prop_oneof![
-        8 => 0u32..110,
-        1 => any::<u32>(),
-    ]
-}
-
-fn name() -> impl Strategy<Value = Option<String>> {
-    prop_oneof![
-        4 => "[a-z]{1,8}".prop_map(Some),
-        2 => "\\PC{0,12}".prop_map(Some),
-        1 => prop::sample::select(vec!["", " a b ", "%s%n%x", "plant ü 名", "file%20x"])
-            .prop_map(|s| Some(s.to_string())),
-        1 => Just(None),
-    ]
-}
-
-#[derive(Debug, Clone)]
-enum Guid {
-    Model(usize),
-    Garbage(String),
-    Null,
-}
-
-fn guid() -> impl Strategy<Value = Guid> {
-    prop_oneof![
-        8 => (0..2usize).prop_map(Guid::Model),
-        1 => "\\PC{0,40}".prop_map(Guid::Garbage),
-        1 => Just(Guid::Null),
-    ]
-}
-
-/// Damage done to a blob.
-#[derive(Debug, Clone)]
-enum Mutation {
-    Truncate(usize),
-    FlipBit(usize),
-    SetByte(usize, u8),
-    Insert(usize, Vec<u8>),
-    Delete(usize, usize),
-    /// The first n bytes from another seed (a foreign header on this body).
-    Splice(usize, usize),
-    Append(Vec<u8>),
-    Random(Vec<u8>),
-}
-
-fn mutation() -> impl Strategy<Value = Mutation> {
-    prop_oneof![
-        2 => any::<usize>().prop_map(Mutation::Truncate),
-        4 => any::<usize>().prop_map(Mutation::FlipBit),
-        2 => (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Mutation::SetByte(i, b)),
-        1 => (any::<usize>(), prop::collection::vec(any::<u8>(), 1..9))
-            .prop_map(|(i, b)| Mutation::Insert(i, b)),
-        1 => (any::<usize>(), 1..64usize).prop_map(|(i, n)| Mutation::Delete(i, n)),
-        1 => (any::<usize>(), 1..40usize).prop_map(|(s, n)| Mutation::Splice(s, n)),
-        1 => prop::collection::vec(any::<u8>(), 1..16).prop_map(Mutation::Append),
-        1 => prop::collection::vec(any::<u8>(), 0..2048).prop_map(Mutation::Random),
-    ]
-}
-
-fn mutate(blob: &mut Vec<u8>, m: &Mutation, seeds: &[(String, Vec<u8>)]) {
-    let at = |i: usize, len: usize| if len == 0 { 0 } else { i % len };
-    match m {
-        Mutation::Truncate(i) => blob.truncate(at(*i, blob.len())),
-        Mutation::FlipBit(i) => {
-            if !blob.is_empty() {
-                let bit = at(*i, blob.len() * 8);
-                blob[bit / 8] ^= 1 << (bit % 8);
-            }
-        }
-        Mutation::SetByte(i, b) => {
-            if !blob.is_empty() {
-                let i = at(*i, blob.len());
-                blob[i] = *b;
-            }
-        }
-        Mutation::Insert(i, bytes) => {
-            let i = at(*i, blob.len() + 1);
-            blob.splice(i..i, bytes.iter().copied());
-        }
-        Mutation::Delete(i, n) => {
-            let i = at(*i, blob.len());
-            let end = (i + n).min(blob.len());
-            blob.drain(i..end);
-        }
-        Mutation::Splice(s, n) => {
-            let other = &seeds[s % seeds.len()].1;
-            let n = (*n).min(other.len()).min(blob.len());
-            blob[..n].copy_from_slice(&other[..n]);
-        }
-        Mutation::Append(bytes) => blob.extend_from_slice(bytes),
-        Mutation::Random(bytes) => *blob = bytes.clone(),
-    }
-}
-
-/// Rewrites the frame's length and CRC-32 so that damage inside the payload reaches the
-/// payload parser instead of stopping at the checksum.
-fn reseal(blob: &mut [u8]) {
-    const HEADER: usize = 16;
-    if blob.len() < HEADER + 4 {
-        return;
-    }
-    let body = blob.len() - 4;
-    blob[8..16].copy_from_slice(&((body - HEADER) as u64).to_le_bytes());
-    let crc = crf::snapshot::crc32(&blob[..body]);
-    blob[body..].copy_from_slice(&crc.to_le_bytes());
-}
-
-#[derive(Debug, Clone)]
-enum Op {
-    /// Instantiate + setup + enter + exit with valid arguments: gets runs going.
-    Boot {
-        slot: usize,
-        model: usize,
-        algorithm: i32,
-    },
-    Instantiate {
-        slot: usize,
-        name: Option<String>,
-        guid: Guid,
-        fmu_type: i32,
-        logging: bool,
-    },
-    DebugLogging {
-        slot: usize,
-        on: bool,
-        categories: Vec<usize>,
-    },
-    Setup {
-        slot: usize,
-        tolerance: Option<f64>,
-        start: f64,
-        stop: Option<f64>,
-    },
-    Enter(usize),
-    Exit(usize),
-    Terminate(usize),
-    Reset(usize),
-    SetReal(usize, Vec<(u32, f64)>),
-    SetInteger(usize, Vec<(u32, i32)>),
-    SetBoolean(usize, Vec<(u32, bool)>),
-    SetString(usize, Vec<u32>),
-    /// Getter family 0..4 (Real, Integer, Boolean, String).
-    Get(usize, u8, Vec<u32>),
-    /// n steps of h from the FMU's own last successful time.
-    Steps {
-        slot: usize,
-        n: usize,
-        h: f64,
-    },
-    DoStep {
-        slot: usize,
-        cp: f64,
-        h: f64,
-    },
-    GetState(usize, usize),
-    SetState(usize, usize),
-    FreeState(usize, usize),
-    Serialize(usize, usize),
-    Deserialize {
-        slot: usize,
-        blob: usize,
-        state: usize,
-        damage: Option<Mutation>,
-    },
-    /// Status family 0..5 with a status kind.
-    Status(usize, u8, i32),
-    /// Directional derivative, input derivatives, output derivatives, cancel step.
-    Unsupported(usize, u8),
-    Free(usize),
-}
-
-fn op() -> impl Strategy<Value = Op> {
-    let s = || 0..SLOTS;
-    let st = || 0..STATE_SLOTS;
-    prop_oneof![
-        6 => (s(), 0..2usize, 1..4i32).prop_map(|(slot, model, algorithm)| Op::Boot { slot, model, algorithm }),
-        2 => (s(), name(), guid(), prop_oneof![4 => Just(1), 1 => Just(0), 1 => any::<i32>()], any::<bool>())
-            .prop_map(|(slot, name, guid, fmu_type, logging)| Op::Instantiate { slot, name, guid, fmu_type, logging }),
-        1 => (s(), any::<bool>(), prop::collection::vec(0..6usize, 0..4))
-            .prop_map(|(slot, on, categories)| Op::DebugLogging { slot, on, categories }),
-        2 => (s(), prop::option::of(real()), prop_oneof![3 => Just(0.0), 1 => real()], prop::option::of(real()))
-            .prop_map(|(slot, tolerance, start, stop)| Op::Setup { slot, tolerance, start, stop }),
-        2 => s().prop_map(Op::Enter),
-        2 => s().prop_map(Op::Exit),
-        1 => s().prop_map(Op::Terminate),
-        1 => s().prop_map(Op::Reset),
-        6 => (s(), prop::collection::vec((vr(), real()), 0..6)).prop_map(|(i, v)| Op::SetReal(i, v)),
-        2 => (s(), prop::collection::vec((vr(), prop_oneof![-3..40i32, any::<i32>()]), 0..4))
-            .prop_map(|(i, v)| Op::SetInteger(i, v)),
-        1 => (s(), prop::collection::vec((vr(), any::<bool>()), 0..4)).prop_map(|(i, v)| Op::SetBoolean(i, v)),
-        1 => (s(), prop::collection::vec(vr(), 0..3)).prop_map(|(i, v)| Op::SetString(i, v)),
-        5 => (s(), 0..4u8, prop::collection::vec(vr(), 0..8)).prop_map(|(i, f, v)| Op::Get(i, f, v)),
-        6 => (s(), 1..40usize, step_size()).prop_map(|(slot, n, h)| Op::Steps { slot, n, h }),
-        2 => (s(), real(), step_size()).prop_map(|(slot, cp, h)| Op::DoStep { slot, cp, h }),
-        2 => (s(), st()).prop_map(|(i, j)| Op::GetState(i, j)),
-        2 => (s(), st()).prop_map(|(i, j)| Op::SetState(i, j)),
-        1 => (s(), st()).prop_map(|(i, j)| Op::FreeState(i, j)),
-        2 => (s(), st()).prop_map(|(i, j)| Op::Serialize(i, j)),
-        2 => (s(), any::<usize>(), st(), prop::option::weighted(0.3, mutation()))
-            .prop_map(|(slot, blob, state, damage)| Op::Deserialize { slot, blob, state, damage }),
-        1 => (s(), 0..5u8, -1..5i32).prop_map(|(i, f, k)| Op::Status(i, f, k)),
-        1 => (s(), 0..4u8).prop_map(|(i, f)| Op::Unsupported(i, f)),
-        2 => s().prop_map(Op::Free),
-    ]
-}
-
-// ---------------------------------------------------------------------------------------------
-// The sequence fuzzer
-// ---------------------------------------------------------------------------------------------
-
-static CALLS: AtomicU64 = AtomicU64::new(0);
+pub static CALLS: AtomicU64 = AtomicU64::new(0);
 /// Statuses seen, by value (OK, Warning, Discard, Error, Fatal, Pending).
-static STATUSES: [AtomicU64; 6] = [const { AtomicU64::new(0) }; 6];
-static STEPS_OK: AtomicU64 = AtomicU64::new(0);
+pub static STATUSES: [AtomicU64; 6] = [const { AtomicU64::new(0) }; 6];
+pub static STEPS_OK: AtomicU64 = AtomicU64::new(0);
 
 /// An instance with the test's own idea of its state (None: not known, e.g. after a failed
 /// step, which may or may not have moved it to Error).
-struct Slot {
+pub struct Slot {
     host: Host,
     model: usize,
     state: Option<State>,
 }
 
 /// An FMU state pointer, the model it belongs to and the instance state it holds.
-struct Saved {
+pub struct Saved {
     ptr: fmi2FMUstate,
     model: usize,
     state: Option<State>,
 }
 
-struct Blob {
+pub struct Blob {
     bytes: Vec<u8>,
     model: usize,
     state: Option<State>,
 }
 
-struct World {
+pub struct World {
     slots: Vec<Option<Slot>>,
     saved: Vec<Option<Saved>>,
     blobs: Vec<Blob>,
 }
 
-macro_rules! check {
-    ($cond:expr, $($fmt:tt)+) => {
-        if !$cond {
-            return Err(TestCaseError::fail(format!($($fmt)+)));
-        }
-    };
-}
-
-fn count(status: fmi2Status) -> Result<(), TestCaseError> {
+pub fn count(status: fmi2Status) -> Result<(), TestCaseError> {
     CALLS.fetch_add(1, Relaxed);
     check!(
         (fmi2OK..=fmi2Pending).contains(&status),
@@ -348,7 +69,7 @@ fn count(status: fmi2Status) -> Result<(), TestCaseError> {
 }
 
 /// The state an allowed call leads to when it succeeds.
-fn after_ok(f: Function, before: Option<State>) -> Option<State> {
+pub fn after_ok(f: Function, before: Option<State>) -> Option<State> {
     match f {
         Function::EnterInitializationMode => Some(State::InitializationMode),
         Function::ExitInitializationMode | Function::DoStep => Some(State::StepComplete),
@@ -359,7 +80,7 @@ fn after_ok(f: Function, before: Option<State>) -> Option<State> {
 }
 
 impl World {
-    fn new() -> Self {
+    pub fn new() -> Self {
         Self {
             slots: (0..SLOTS).map(|_| None).collect(),
             saved: (0..STATE_SLOTS).map(|_| None).collect(),
@@ -367,7 +88,7 @@ impl World {
         }
     }
 
-    fn c(&self, slot: usize) -> fmi2Component {
+    pub fn c(&self, slot: usize) -> fmi2Component {
         self.slots[slot]
             .as_ref()
             .map_or(std::ptr::null_mut(), |s| s.host.c)
@@ -375,7 +96,7 @@ impl World {
 
     /// One instance call: the status is valid; a failure is logged with the instance name and
     /// the function's name; the state machine's verdict and the test's shadow state agree.
-    fn call(
+    pub fn call(
         &mut self,
         slot: usize,
         f: Function,
@@ -456,14 +177,14 @@ impl World {
         Ok(status)
     }
 
-    fn free(&mut self, slot: usize) {
+    pub fn free(&mut self, slot: usize) {
         if let Some(mut s) = self.slots[slot].take() {
             s.host.free();
             CALLS.fetch_add(1, Relaxed);
         }
     }
 
-    fn instantiate(
+    pub fn instantiate(
         &mut self,
         slot: usize,
         name: Option<&str>,
@@ -534,12 +255,12 @@ impl World {
         Ok(())
     }
 
-    fn model(&self, slot: usize) -> Option<usize> {
+    pub fn model(&self, slot: usize) -> Option<usize> {
         self.slots[slot].as_ref().map(|s| s.model)
     }
 
     /// All Real variables of the slot's model: after fmi2OK every one is finite.
-    fn check_reals(&mut self, slot: usize, why: &str) -> Result<(), TestCaseError> {
+    pub fn check_reals(&mut self, slot: usize, why: &str) -> Result<(), TestCaseError> {
         let Some(m) = self.model(slot) else {
             return Ok(());
         };
@@ -565,7 +286,7 @@ impl World {
         Ok(())
     }
 
-    fn apply(&mut self, op: &Op) -> Result<(), TestCaseError> {
+    pub fn apply(&mut self, op: &Op) -> Result<(), TestCaseError> {
         match op {
             Op::Boot {
                 slot,
@@ -819,7 +540,7 @@ impl World {
     }
 
     /// fmi2SetReal; when it fails, the values it named read back unchanged.
-    fn set_unchanged_on_error(
+    pub fn set_unchanged_on_error(
         &mut self,
         slot: usize,
         vrs: &[u32],
@@ -855,7 +576,7 @@ impl World {
         Ok(())
     }
 
-    fn get(&mut self, slot: usize, family: u8, vrs: &[u32]) -> Result<(), TestCaseError> {
+    pub fn get(&mut self, slot: usize, family: u8, vrs: &[u32]) -> Result<(), TestCaseError> {
         let n = vrs.len();
         let p = vrs.as_ptr();
         match family {
@@ -900,7 +621,7 @@ impl World {
         Ok(())
     }
 
-    fn do_step(&mut self, slot: usize, cp: f64, h: f64) -> Result<fmi2Status, TestCaseError> {
+    pub fn do_step(&mut self, slot: usize, cp: f64, h: f64) -> Result<fmi2Status, TestCaseError> {
         let s = self.call(slot, Function::DoStep, |c| fmi2DoStep(c, cp, h, 0))?;
         if s == fmi2OK {
             STEPS_OK.fetch_add(1, Relaxed);
@@ -910,7 +631,7 @@ impl World {
         Ok(s)
     }
 
-    fn serialize(&mut self, slot: usize, j: usize) -> Result<(), TestCaseError> {
+    pub fn serialize(&mut self, slot: usize, j: usize) -> Result<(), TestCaseError> {
         let ptr = self.saved[j]
             .as_ref()
             .map_or(std::ptr::null_mut(), |s| s.ptr);
@@ -942,7 +663,7 @@ impl World {
         Ok(())
     }
 
-    fn deserialize(
+    pub fn deserialize(
         &mut self,
         slot: usize,
         blob: usize,
@@ -997,7 +718,7 @@ impl World {
         Ok(())
     }
 
-    fn status(&mut self, slot: usize, family: u8, kind: i32) -> Result<(), TestCaseError> {
+    pub fn status(&mut self, slot: usize, family: u8, kind: i32) -> Result<(), TestCaseError> {
         let (f, s) = match family {
             0 => {
                 let mut v = -1;
@@ -1047,7 +768,7 @@ impl World {
     }
 
     /// Frees a state through a fresh instance of its model (states outlive their instance).
-    fn free_saved(&self, s: Saved) {
+    pub fn free_saved(&self, s: Saved) {
         let h = Host::new(MODELS[s.model], "sweeper");
         let mut ptr = s.ptr;
         // SAFETY: a live state of this model.
@@ -1055,194 +776,12 @@ impl World {
     }
 
     /// A free always works, in whatever state the case left an instance.
-    fn teardown(&mut self) {
+    pub fn teardown(&mut self) {
         for s in std::mem::take(&mut self.saved).into_iter().flatten() {
             self.free_saved(s);
         }
         for i in 0..SLOTS {
             self.free(i);
-        }
-    }
-}
-
-#[test]
-fn call_sequences() {
-    let ops = prop::collection::vec(op(), 1..40);
-    let cases = support::budget::run(
-        "call_sequences",
-        support::budget::seconds(SMOKE_SECONDS),
-        file!(),
-        REGRESSIONS,
-        ops,
-        |ops| {
-            let mut w = World::new();
-            let r = ops.iter().try_for_each(|op| w.apply(op));
-            w.teardown();
-            r
-        },
-    );
-    let s: Vec<u64> = STATUSES.iter().map(|a| a.load(Relaxed)).collect();
-    eprintln!(
-        "call_sequences: {cases} cases, {} FMI calls (OK {}, Warning {}, Discard {}, Error {}), \
-         {} successful steps",
-        CALLS.load(Relaxed),
-        s[0],
-        s[1],
-        s[2],
-        s[3],
-        STEPS_OK.load(Relaxed)
-    );
-    // A fuzzer that never gets past initialisation, or never hits an error, tests little.
-    assert!(STEPS_OK.load(Relaxed) > 0 && s[3] > 0, "{s:?}");
-}
-
-// ---------------------------------------------------------------------------------------------
-// The blob fuzzer
-// ---------------------------------------------------------------------------------------------
-
-/// An instance of each FMU in the state `which` (Instantiated, StepComplete, Terminated).
-fn target(model: usize, which: u8) -> Host {
-    let h = Host::new(MODELS[model], "target");
-    if which > 0 {
-        assert_eq!(fmi2SetupExperiment(h.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(h.c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(h.c), fmi2OK);
-    }
-    if which > 1 {
-        assert_eq!(fmi2Terminate(h.c), fmi2OK);
-    }
-    h
-}
-
-#[test]
-fn state_blobs() {
-    let seeds = corpus::load();
-    let n = seeds.len();
-    let strategy = (
-        0..n,
-        prop::collection::vec(mutation(), 1..4),
-        0..2usize,
-        0..3u8,
-        prop::bool::weighted(0.5),
-    );
-    let accepted = AtomicU64::new(0);
-    let cases = support::budget::run(
-        "state_blobs",
-        support::budget::seconds(SMOKE_SECONDS),
-        file!(),
-        REGRESSIONS,
-        strategy,
-        |(seed, mutations, model, which, resealed)| {
-            let mut blob = seeds[seed].1.clone();
-            for m in &mutations {
-                mutate(&mut blob, m, &seeds);
-            }
-            if resealed {
-                reseal(&mut blob);
-            }
-            let h = target(model, which);
-            let own = |(name, bytes): &(String, Vec<u8>)| {
-                corpus::is_robot(name) == (model == 0) && *bytes == blob
-            };
-            let intact = seeds.iter().any(own);
-            let before = h.log_len();
-            let (status, st) = h.deserialize(&blob);
-            count(status)?;
-            if status != fmi2OK {
-                check!(st.is_null(), "a rejected blob produced a state");
-                check!(!intact, "an intact seed was rejected: {:?}", h.records());
-                let r = h.records();
-                check!(
-                    r[before..]
-                        .iter()
-                        .any(|r| r.text.starts_with("fmi2DeSerializeFMUstate: ")
-                            && r.status == fmi2Error),
-                    "rejection without a message: {r:?}"
-                );
-                return Ok(());
-            }
-            accepted.fetch_add(1, Relaxed);
-            // Without resealing, only an unchanged seed can pass the CRC-32 (a 2^-32 chance
-            // per mutation otherwise): anything else accepted is a hole in the frame check.
-            check!(
-                intact || resealed,
-                "a damaged blob passed the frame check: {mutations:?}"
-            );
-            // A resealed blob whose payload still parses is a valid state with other values:
-            // it must restore and serialise back. An intact seed comes back byte for byte; a
-            // resealed one may hold don't-care bytes (the stop time when none is set) that
-            // saving writes canonically, so there save-after-restore must be a fixed point.
-            let s = unsafe { fmi2SetFMUstate(h.c, st) };
-            count(s)?;
-            check!(
-                s == fmi2OK,
-                "deserialised but not restorable: {:?}",
-                h.records()
-            );
-            let mut st = st;
-            unsafe { fmi2FreeFMUstate(h.c, &mut st) };
-            let fail = |s| TestCaseError::fail(format!("serialising a restored state: {s}"));
-            let again = h.serialize().map_err(fail)?;
-            if intact {
-                check!(again == blob, "restore then save changed an intact seed");
-            } else {
-                let (s, mut st) = h.deserialize(&again);
-                check!(s == fmi2OK, "a state this FMU saved was rejected");
-                check!(
-                    unsafe { fmi2SetFMUstate(h.c, st) } == fmi2OK,
-                    "not restorable"
-                );
-                unsafe { fmi2FreeFMUstate(h.c, &mut st) };
-                check!(
-                    h.serialize().map_err(fail)? == again,
-                    "save after restore is not stable"
-                );
-            }
-            Ok(())
-        },
-    );
-    eprintln!(
-        "state_blobs: {cases} cases, {} blobs accepted (intact or resealed-and-valid)",
-        accepted.load(Relaxed)
-    );
-}
-
-/// The checked-in seeds are what the generator makes today (`make generate` rewrites them), and
-/// each is accepted by its own FMU and rejected by the other.
-#[test]
-fn seed_corpus_is_current_and_valid() {
-    let fresh = corpus::generate();
-    if std::env::var_os("CRF_REGENERATE").is_some() {
-        let dir = corpus::dir();
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        for (name, bytes) in &fresh {
-            std::fs::write(dir.join(name), bytes).unwrap();
-        }
-    }
-    let mut fresh_sorted = fresh.clone();
-    fresh_sorted.sort();
-    let stored = corpus::load();
-    let names = |v: &[(String, Vec<u8>)]| v.iter().map(|s| s.0.clone()).collect::<Vec<_>>();
-    assert_eq!(names(&stored), names(&fresh_sorted), "run `make generate`");
-    for ((name, a), (_, b)) in stored.iter().zip(&fresh_sorted) {
-        assert!(
-            a == b,
-            "{name} drifted from the generator: run `make generate`"
-        );
-        for model in 0..2 {
-            let h = target(model, 1);
-            let (status, mut st) = h.deserialize(a);
-            let own = corpus::is_robot(name) == (model == 0);
-            assert_eq!(
-                status == fmi2OK,
-                own,
-                "{name} into {}",
-                MODELS[model].model_name
-            );
-            if own {
-                unsafe { fmi2FreeFMUstate(h.c, &mut st) };
-            }
         }
     }
 }
