@@ -210,16 +210,11 @@ fn seed_corpus_is_current_and_valid() {
             a == b,
             "{name} drifted from the generator: run `make generate`"
         );
-        for model in 0..2 {
+        for (model, desc) in MODELS.iter().enumerate() {
             let h = target(model, 1);
             let (status, mut st) = h.deserialize(a);
             let own = corpus::is_robot(name) == (model == 0);
-            assert_eq!(
-                status == fmi2OK,
-                own,
-                "{name} into {}",
-                MODELS[model].model_name
-            );
+            assert_eq!(status == fmi2OK, own, "{name} into {}", desc.model_name);
             if own {
                 unsafe { fmi2FreeFMUstate(h.c, &mut st) };
             }
