@@ -1,2 +1,5 @@
+pub mod budget;
+pub mod corpus;
 pub mod fmi;
 pub mod fmi2_table;
+pub mod host;

@@ -1,0 +1,787 @@
+//! The sequence fuzzer's world: up to three instances, four FMU-state slots and a pool of
+//! serialized blobs, with the test's own idea of each instance's state, and every call checked
+//! against the invariants.
+
+use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+
+use proptest::test_runner::TestCaseError;
+
+use crf::fmi2::exports::*;
+use crf::fmi2::model::ModelDescription;
+use crf::fmi2::state::{Function, State};
+use crf::fmi2::types::*;
+use crf::fmi2::variables::VarType;
+use crf::fmus::{controller, robot};
+
+use crate::generate::{Guid, Mutation, Op, mutate};
+use crate::support;
+use crate::support::host::Host;
+
+pub const SLOTS: usize = 3;
+pub const STATE_SLOTS: usize = 4;
+pub const MODELS: [&ModelDescription; 2] = [&robot::DESCRIPTION, &controller::DESCRIPTION];
+
+pub static CALLS: AtomicU64 = AtomicU64::new(0);
+/// Statuses seen, by value (OK, Warning, Discard, Error, Fatal, Pending).
+pub static STATUSES: [AtomicU64; 6] = [const { AtomicU64::new(0) }; 6];
+pub static STEPS_OK: AtomicU64 = AtomicU64::new(0);
+
+/// An instance with the test's own idea of its state (None: not known, e.g. after a failed
+/// step, which may or may not have moved it to Error).
+pub struct Slot {
+    host: Host,
+    model: usize,
+    state: Option<State>,
+}
+
+/// An FMU state pointer, the model it belongs to and the instance state it holds.
+pub struct Saved {
+    ptr: fmi2FMUstate,
+    model: usize,
+    state: Option<State>,
+}
+
+pub struct Blob {
+    bytes: Vec<u8>,
+    model: usize,
+    state: Option<State>,
+}
+
+pub struct World {
+    slots: Vec<Option<Slot>>,
+    saved: Vec<Option<Saved>>,
+    blobs: Vec<Blob>,
+}
+
+pub fn count(status: fmi2Status) -> Result<(), TestCaseError> {
+    CALLS.fetch_add(1, Relaxed);
+    check!(
+        (fmi2OK..=fmi2Pending).contains(&status),
+        "status {status} is not an fmi2Status"
+    );
+    STATUSES[status as usize].fetch_add(1, Relaxed);
+    check!(
+        status != fmi2Fatal,
+        "fmi2Fatal: an internal panic was caught"
+    );
+    check!(status != fmi2Pending, "fmi2Pending from a synchronous FMU");
+    Ok(())
+}
+
+/// The state an allowed call leads to when it succeeds.
+pub fn after_ok(f: Function, before: Option<State>) -> Option<State> {
+    match f {
+        Function::EnterInitializationMode => Some(State::InitializationMode),
+        Function::ExitInitializationMode | Function::DoStep => Some(State::StepComplete),
+        Function::Terminate => Some(State::Terminated),
+        Function::Reset => Some(State::Instantiated),
+        _ => before,
+    }
+}
+
+impl World {
+    pub fn new() -> Self {
+        Self {
+            slots: (0..SLOTS).map(|_| None).collect(),
+            saved: (0..STATE_SLOTS).map(|_| None).collect(),
+            blobs: Vec::new(),
+        }
+    }
+
+    pub fn c(&self, slot: usize) -> fmi2Component {
+        self.slots[slot]
+            .as_ref()
+            .map_or(std::ptr::null_mut(), |s| s.host.c)
+    }
+
+    /// One instance call: the status is valid; a failure is logged with the instance name and
+    /// the function's name; the state machine's verdict and the test's shadow state agree.
+    pub fn call(
+        &mut self,
+        slot: usize,
+        f: Function,
+        body: impl FnOnce(fmi2Component) -> fmi2Status,
+    ) -> Result<fmi2Status, TestCaseError> {
+        let c = self.c(slot);
+        let before_log = self.slots[slot].as_ref().map_or(0, |s| s.host.log_len());
+        let status = body(c);
+        count(status)?;
+        let Some(s) = self.slots[slot].as_mut() else {
+            check!(
+                status == fmi2Error,
+                "{} on a NULL instance gave {status}",
+                f.name()
+            );
+            return Ok(status);
+        };
+        let records = s.host.records();
+        let new = &records[before_log..];
+        for r in new {
+            check!(
+                r.name == s.host.name,
+                "message for instance {:?} arrived as {:?}: {}",
+                s.host.name,
+                r.name,
+                r.text
+            );
+        }
+        let errors: Vec<_> = new
+            .iter()
+            .filter(|r| r.category == "logStatusError")
+            .collect();
+        let illegal = errors
+            .iter()
+            .any(|r| r.text.contains("illegal call sequence"));
+        if status == fmi2OK {
+            check!(
+                errors.is_empty(),
+                "{} returned fmi2OK but logged {:?}",
+                f.name(),
+                errors
+            );
+        } else {
+            check!(
+                errors
+                    .iter()
+                    .any(|r| r.status == status && r.text.starts_with(f.name())),
+                "{} returned {status} without a message naming it: {new:?}",
+                f.name()
+            );
+        }
+        match s.state {
+            Some(state) if !f.allowed_in(state) => {
+                check!(
+                    status == fmi2Error && illegal,
+                    "{} in {state:?} gave {status} ({new:?}), not an illegal-sequence error",
+                    f.name()
+                );
+                s.state = Some(State::Error);
+            }
+            known => {
+                check!(
+                    !(illegal && known.is_some()),
+                    "{} in {known:?} (allowed) was called illegal: {new:?}",
+                    f.name()
+                );
+                s.state = if illegal {
+                    Some(State::Error)
+                } else if status == fmi2OK {
+                    after_ok(f, known)
+                } else if f == Function::DoStep {
+                    None // a rejected argument keeps the state, a failed step enters Error
+                } else {
+                    known // a rejected call changes nothing
+                };
+            }
+        }
+        Ok(status)
+    }
+
+    pub fn free(&mut self, slot: usize) {
+        if let Some(mut s) = self.slots[slot].take() {
+            s.host.free();
+            CALLS.fetch_add(1, Relaxed);
+        }
+    }
+
+    pub fn instantiate(
+        &mut self,
+        slot: usize,
+        name: Option<&str>,
+        guid: &Guid,
+        fmu_type: i32,
+        logging: bool,
+    ) -> Result<(), TestCaseError> {
+        self.free(slot);
+        let (model, guid_text) = match guid {
+            Guid::Model(m) => (Some(*m), Some(MODELS[*m].guid())),
+            Guid::Garbage(g) => (MODELS.iter().position(|d| d.guid() == *g), Some(g.clone())),
+            Guid::Null => (None, None),
+        };
+        let desc = MODELS[model.unwrap_or(0)];
+        let host = match name {
+            Some(n) => Host::instantiate(desc, n, guid_text.as_deref(), fmu_type, logging),
+            None => {
+                // A NULL instanceName: instantiate by hand.
+                let log: Box<support::host::Log> = Box::default();
+                let cb = support::host::callbacks(&*log);
+                let g = guid_text
+                    .as_ref()
+                    .map(|g| std::ffi::CString::new(g.as_str()).unwrap());
+                // SAFETY: NULL name, valid GUID or NULL, valid callbacks.
+                let c = unsafe {
+                    fmi2Instantiate(
+                        std::ptr::null(),
+                        fmu_type,
+                        g.as_ref().map_or(std::ptr::null(), |g| g.as_ptr()),
+                        std::ptr::null(),
+                        &*cb,
+                        0,
+                        0,
+                    )
+                };
+                check!(c.is_null(), "a NULL instanceName was accepted");
+                let r = log.lock().unwrap().clone();
+                check!(
+                    r.iter().any(|r| r.text.contains("instanceName is NULL")),
+                    "no message for a NULL instanceName: {r:?}"
+                );
+                CALLS.fetch_add(1, Relaxed);
+                return Ok(());
+            }
+        };
+        CALLS.fetch_add(1, Relaxed);
+        let expected = model.is_some() && fmu_type == fmi2CoSimulation;
+        check!(
+            host.c.is_null() != expected,
+            "fmi2Instantiate(guid {guid:?}, type {fmu_type}) gave {:?}",
+            host.c
+        );
+        if host.c.is_null() {
+            let r = host.records();
+            check!(
+                r.iter().any(|r| r.status == fmi2Error
+                    && r.text.starts_with("fmi2Instantiate")
+                    && r.name == host.name),
+                "refused instantiate without a message: {r:?}"
+            );
+        } else {
+            self.slots[slot] = Some(Slot {
+                host,
+                model: model.unwrap(),
+                state: Some(State::Instantiated),
+            });
+        }
+        Ok(())
+    }
+
+    pub fn model(&self, slot: usize) -> Option<usize> {
+        self.slots[slot].as_ref().map(|s| s.model)
+    }
+
+    /// All Real variables of the slot's model: after fmi2OK every one is finite.
+    pub fn check_reals(&mut self, slot: usize, why: &str) -> Result<(), TestCaseError> {
+        let Some(m) = self.model(slot) else {
+            return Ok(());
+        };
+        let vrs: Vec<u32> = MODELS[m]
+            .variables
+            .iter()
+            .filter(|v| v.ty == VarType::Real)
+            .map(|v| v.vr)
+            .collect();
+        let mut out = vec![f64::NAN; vrs.len()];
+        let status = self.call(slot, Function::GetReal, |c| unsafe {
+            fmi2GetReal(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        })?;
+        if status == fmi2OK {
+            for (vr, x) in vrs.iter().zip(&out) {
+                check!(
+                    x.is_finite(),
+                    "after {why}: {} (vr {vr}) = {x} with fmi2OK",
+                    MODELS[m].variables[*vr as usize].name
+                );
+            }
+        }
+        Ok(())
+    }
+
+    pub fn apply(&mut self, op: &Op) -> Result<(), TestCaseError> {
+        match op {
+            Op::Boot {
+                slot,
+                model,
+                algorithm,
+            } => {
+                let slot = *slot;
+                self.instantiate(slot, Some("boot"), &Guid::Model(*model), 1, false)?;
+                if *model == 1 {
+                    let vr = controller::DESCRIPTION.by_name("algorithm").unwrap().vr;
+                    self.call(slot, Function::SetInteger, |c| unsafe {
+                        fmi2SetInteger(c, &vr, 1, algorithm)
+                    })?;
+                }
+                self.call(slot, Function::SetupExperiment, |c| {
+                    fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+                })?;
+                self.call(slot, Function::EnterInitializationMode, |c| {
+                    fmi2EnterInitializationMode(c)
+                })?;
+                let s = self.call(slot, Function::ExitInitializationMode, |c| {
+                    fmi2ExitInitializationMode(c)
+                })?;
+                check!(s == fmi2OK, "default parameters rejected");
+            }
+            Op::Instantiate {
+                slot,
+                name,
+                guid,
+                fmu_type,
+                logging,
+            } => self.instantiate(*slot, name.as_deref(), guid, *fmu_type, *logging)?,
+            Op::DebugLogging {
+                slot,
+                on,
+                categories,
+            } => {
+                let names: Vec<std::ffi::CString> = categories
+                    .iter()
+                    .map(|i| {
+                        let n = [
+                            "logStatusError",
+                            "logStatusWarning",
+                            "logEvents",
+                            "logCalls",
+                            "logNonsense",
+                            "",
+                        ][*i];
+                        std::ffi::CString::new(n).unwrap()
+                    })
+                    .collect();
+                let ptrs: Vec<fmi2String> = names.iter().map(|n| n.as_ptr()).collect();
+                self.call(*slot, Function::SetDebugLogging, |c| unsafe {
+                    fmi2SetDebugLogging(c, fmi2Boolean::from(*on), ptrs.len(), ptrs.as_ptr())
+                })?;
+            }
+            Op::Setup {
+                slot,
+                tolerance,
+                start,
+                stop,
+            } => {
+                self.call(*slot, Function::SetupExperiment, |c| {
+                    fmi2SetupExperiment(
+                        c,
+                        fmi2Boolean::from(tolerance.is_some()),
+                        tolerance.unwrap_or(0.0),
+                        *start,
+                        fmi2Boolean::from(stop.is_some()),
+                        stop.unwrap_or(0.0),
+                    )
+                })?;
+            }
+            Op::Enter(i) => {
+                self.call(*i, Function::EnterInitializationMode, |c| {
+                    fmi2EnterInitializationMode(c)
+                })?;
+            }
+            Op::Exit(i) => {
+                let s = self.call(*i, Function::ExitInitializationMode, |c| {
+                    fmi2ExitInitializationMode(c)
+                })?;
+                if s == fmi2OK {
+                    self.check_reals(*i, "fmi2ExitInitializationMode")?;
+                }
+            }
+            Op::Terminate(i) => {
+                self.call(*i, Function::Terminate, |c| fmi2Terminate(c))?;
+            }
+            Op::Reset(i) => {
+                self.call(*i, Function::Reset, |c| fmi2Reset(c))?;
+            }
+            Op::SetReal(i, pairs) => {
+                let (vrs, xs): (Vec<u32>, Vec<f64>) = pairs.iter().copied().unzip();
+                self.set_unchanged_on_error(*i, &vrs, |c| unsafe {
+                    fmi2SetReal(c, vrs.as_ptr(), vrs.len(), xs.as_ptr())
+                })?;
+            }
+            Op::SetInteger(i, pairs) => {
+                let (vrs, xs): (Vec<u32>, Vec<i32>) = pairs.iter().copied().unzip();
+                self.call(*i, Function::SetInteger, |c| unsafe {
+                    fmi2SetInteger(c, vrs.as_ptr(), vrs.len(), xs.as_ptr())
+                })?;
+            }
+            Op::SetBoolean(i, pairs) => {
+                let vrs: Vec<u32> = pairs.iter().map(|p| p.0).collect();
+                let xs: Vec<fmi2Boolean> = pairs.iter().map(|p| fmi2Boolean::from(p.1)).collect();
+                self.call(*i, Function::SetBoolean, |c| unsafe {
+                    fmi2SetBoolean(c, vrs.as_ptr(), vrs.len(), xs.as_ptr())
+                })?;
+            }
+            Op::SetString(i, vrs) => {
+                let xs: Vec<fmi2String> = vrs.iter().map(|_| c"x".as_ptr()).collect();
+                let s = self.call(*i, Function::SetString, |c| unsafe {
+                    fmi2SetString(c, vrs.as_ptr(), vrs.len(), xs.as_ptr())
+                })?;
+                check!(
+                    vrs.is_empty() || s != fmi2OK,
+                    "fmi2SetString accepted vrs {vrs:?} of an FMU without String variables"
+                );
+            }
+            Op::Get(i, family, vrs) => self.get(*i, *family, vrs)?,
+            Op::Steps { slot, n, h } => {
+                let mut t = f64::NAN;
+                let s = self.call(*slot, Function::GetRealStatus, |c| unsafe {
+                    fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t)
+                })?;
+                if s != fmi2OK {
+                    return Ok(());
+                }
+                check!(t.is_finite(), "fmi2LastSuccessfulTime = {t}");
+                for _ in 0..*n {
+                    if self.do_step(*slot, t, *h)? != fmi2OK {
+                        break;
+                    }
+                    t += h;
+                }
+            }
+            Op::DoStep { slot, cp, h } => {
+                self.do_step(*slot, *cp, *h)?;
+            }
+            Op::GetState(i, j) => {
+                let mut ptr = self.saved[*j]
+                    .as_ref()
+                    .map_or(std::ptr::null_mut(), |s| s.ptr);
+                let status = self.call(*i, Function::GetFMUstate, |c| unsafe {
+                    fmi2GetFMUstate(c, &mut ptr)
+                })?;
+                if status == fmi2OK {
+                    let model = self.model(*i).unwrap();
+                    let state = self.slots[*i].as_ref().unwrap().state;
+                    if let Some(old) = &self.saved[*j] {
+                        check!(old.ptr == ptr, "an overwritten FMU state moved");
+                        check!(
+                            old.model == model,
+                            "a state of the other FMU was overwritten"
+                        );
+                    }
+                    self.saved[*j] = Some(Saved { ptr, model, state });
+                }
+            }
+            Op::SetState(i, j) => {
+                let (ptr, model, state) = self.saved[*j]
+                    .as_ref()
+                    .map_or((std::ptr::null_mut(), None, None), |s| {
+                        (s.ptr, Some(s.model), s.state)
+                    });
+                let status = self.call(*i, Function::SetFMUstate, |c| unsafe {
+                    fmi2SetFMUstate(c, ptr)
+                })?;
+                if status == fmi2OK {
+                    check!(
+                        model == self.model(*i),
+                        "fmi2SetFMUstate accepted a state of model {model:?}"
+                    );
+                    self.slots[*i].as_mut().unwrap().state = state;
+                }
+            }
+            Op::FreeState(i, j) => {
+                let mut ptr = self.saved[*j]
+                    .as_ref()
+                    .map_or(std::ptr::null_mut(), |s| s.ptr);
+                let status = self.call(*i, Function::FreeFMUstate, |c| unsafe {
+                    fmi2FreeFMUstate(c, &mut ptr)
+                })?;
+                if status == fmi2OK {
+                    check!(ptr.is_null(), "fmi2FreeFMUstate left the pointer set");
+                    self.saved[*j] = None;
+                }
+            }
+            Op::Serialize(i, j) => self.serialize(*i, *j)?,
+            Op::Deserialize {
+                slot,
+                blob,
+                state,
+                damage,
+            } => self.deserialize(*slot, *blob, *state, damage.as_ref())?,
+            Op::Status(i, family, kind) => self.status(*i, *family, *kind)?,
+            Op::Unsupported(i, which) => {
+                let vr = [0u32];
+                let order = [1];
+                let mut x = [0.0];
+                let (f, status_of): (Function, Box<dyn FnOnce(fmi2Component) -> fmi2Status>) =
+                    match which {
+                        0 => (
+                            Function::GetDirectionalDerivative,
+                            Box::new(|c| unsafe {
+                                fmi2GetDirectionalDerivative(
+                                    c,
+                                    vr.as_ptr(),
+                                    1,
+                                    vr.as_ptr(),
+                                    1,
+                                    x.as_ptr(),
+                                    x.as_mut_ptr(),
+                                )
+                            }),
+                        ),
+                        1 => (
+                            Function::SetRealInputDerivatives,
+                            Box::new(|c| unsafe {
+                                fmi2SetRealInputDerivatives(
+                                    c,
+                                    vr.as_ptr(),
+                                    1,
+                                    order.as_ptr(),
+                                    x.as_ptr(),
+                                )
+                            }),
+                        ),
+                        2 => (
+                            Function::GetRealOutputDerivatives,
+                            Box::new(|c| unsafe {
+                                fmi2GetRealOutputDerivatives(
+                                    c,
+                                    vr.as_ptr(),
+                                    1,
+                                    order.as_ptr(),
+                                    x.as_mut_ptr(),
+                                )
+                            }),
+                        ),
+                        _ => (Function::CancelStep, Box::new(|c| fmi2CancelStep(c))),
+                    };
+                let s = self.call(*i, f, status_of)?;
+                check!(s != fmi2OK, "{} succeeded but is not provided", f.name());
+            }
+            Op::Free(i) => self.free(*i),
+        }
+        Ok(())
+    }
+
+    /// fmi2SetReal; when it fails, the values it named read back unchanged.
+    pub fn set_unchanged_on_error(
+        &mut self,
+        slot: usize,
+        vrs: &[u32],
+        body: impl FnOnce(fmi2Component) -> fmi2Status,
+    ) -> Result<(), TestCaseError> {
+        let readable = |w: &Self| {
+            w.slots[slot].as_ref().is_some_and(|s| {
+                s.state.is_some_and(|st| Function::GetReal.allowed_in(st))
+                    && vrs.iter().all(|vr| {
+                        MODELS[s.model]
+                            .variable(*vr)
+                            .is_some_and(|v| v.ty == VarType::Real)
+                    })
+            })
+        };
+        let snapshot = |w: &Self| -> Option<Vec<u64>> {
+            let s = w.slots[slot].as_ref()?;
+            let mut out = vec![0.0; vrs.len()];
+            (s.host.get_real(vrs, &mut out) == fmi2OK)
+                .then(|| out.iter().map(|x| x.to_bits()).collect())
+        };
+        let before = readable(self).then(|| snapshot(self)).flatten();
+        let status = self.call(slot, Function::SetReal, body)?;
+        if status != fmi2OK
+            && let Some(before) = before
+            && readable(self)
+        {
+            check!(
+                snapshot(self) == Some(before),
+                "a rejected fmi2SetReal changed vrs {vrs:?}"
+            );
+        }
+        Ok(())
+    }
+
+    pub fn get(&mut self, slot: usize, family: u8, vrs: &[u32]) -> Result<(), TestCaseError> {
+        let n = vrs.len();
+        let p = vrs.as_ptr();
+        match family {
+            0 => {
+                let mut out = vec![f64::NAN; n];
+                let s = self.call(slot, Function::GetReal, |c| unsafe {
+                    fmi2GetReal(c, p, n, out.as_mut_ptr())
+                })?;
+                if s == fmi2OK {
+                    check!(
+                        out.iter().all(|x| x.is_finite()),
+                        "fmi2GetReal({vrs:?}) = {out:?} with fmi2OK"
+                    );
+                }
+            }
+            1 => {
+                let mut out = vec![0; n];
+                self.call(slot, Function::GetInteger, |c| unsafe {
+                    fmi2GetInteger(c, p, n, out.as_mut_ptr())
+                })?;
+            }
+            2 => {
+                let mut out = vec![7; n];
+                let s = self.call(slot, Function::GetBoolean, |c| unsafe {
+                    fmi2GetBoolean(c, p, n, out.as_mut_ptr())
+                })?;
+                if s == fmi2OK {
+                    check!(
+                        out.iter().all(|b| *b == 0 || *b == 1),
+                        "fmi2GetBoolean = {out:?}"
+                    );
+                }
+            }
+            _ => {
+                let mut out = vec![std::ptr::null(); n];
+                let s = self.call(slot, Function::GetString, |c| unsafe {
+                    fmi2GetString(c, p, n, out.as_mut_ptr())
+                })?;
+                check!(n == 0 || s != fmi2OK, "fmi2GetString({vrs:?}) succeeded");
+            }
+        }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, slot: usize, cp: f64, h: f64) -> Result<fmi2Status, TestCaseError> {
+        let s = self.call(slot, Function::DoStep, |c| fmi2DoStep(c, cp, h, 0))?;
+        if s == fmi2OK {
+            STEPS_OK.fetch_add(1, Relaxed);
+            check!(h.is_finite() && h > 0.0, "fmi2DoStep accepted h = {h}");
+            self.check_reals(slot, "fmi2DoStep")?;
+        }
+        Ok(s)
+    }
+
+    pub fn serialize(&mut self, slot: usize, j: usize) -> Result<(), TestCaseError> {
+        let ptr = self.saved[j]
+            .as_ref()
+            .map_or(std::ptr::null_mut(), |s| s.ptr);
+        let mut size = usize::MAX;
+        let s = self.call(slot, Function::SerializedFMUstateSize, |c| unsafe {
+            fmi2SerializedFMUstateSize(c, ptr, &mut size)
+        })?;
+        if s != fmi2OK {
+            return Ok(());
+        }
+        let saved = self.saved[j].as_ref().unwrap();
+        check!(
+            Some(saved.model) == self.model(slot),
+            "sized a state of the other FMU"
+        );
+        check!(size < 1 << 20, "a state of {size} bytes");
+        let (model, state) = (saved.model, saved.state);
+        let mut bytes = vec![0u8; size];
+        let s = self.call(slot, Function::SerializeFMUstate, |c| unsafe {
+            fmi2SerializeFMUstate(c, ptr, bytes.as_mut_ptr() as *mut fmi2Byte, size)
+        })?;
+        if s == fmi2OK && self.blobs.len() < 8 {
+            self.blobs.push(Blob {
+                bytes,
+                model,
+                state,
+            });
+        }
+        Ok(())
+    }
+
+    pub fn deserialize(
+        &mut self,
+        slot: usize,
+        blob: usize,
+        j: usize,
+        damage: Option<&Mutation>,
+    ) -> Result<(), TestCaseError> {
+        if self.blobs.is_empty() {
+            return Ok(());
+        }
+        let b = &self.blobs[blob % self.blobs.len()];
+        let (model, state) = (b.model, b.state);
+        let mut bytes = b.bytes.clone();
+        if let Some(m) = damage {
+            let seeds: Vec<(String, Vec<u8>)> = self
+                .blobs
+                .iter()
+                .map(|b| (String::new(), b.bytes.clone()))
+                .collect();
+            mutate(&mut bytes, m, &seeds);
+        }
+        let intact = self
+            .blobs
+            .iter()
+            .any(|o| o.model == model && o.bytes == bytes);
+        let mut ptr: fmi2FMUstate = std::ptr::null_mut();
+        let s = self.call(slot, Function::DeSerializeFMUstate, |c| unsafe {
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut ptr)
+        })?;
+        let Some(target) = self.model(slot) else {
+            return Ok(());
+        };
+        if s == fmi2OK {
+            check!(
+                intact && target == model,
+                "fmi2DeSerializeFMUstate accepted a damaged or foreign blob ({damage:?})"
+            );
+            if let Some(old) = self.saved[j].take() {
+                self.free_saved(old);
+            }
+            self.saved[j] = Some(Saved { ptr, model, state });
+        } else {
+            check!(ptr.is_null(), "a rejected blob still produced a state");
+            let allowed = self.slots[slot]
+                .as_ref()
+                .and_then(|s| s.state)
+                .is_some_and(|st| Function::DeSerializeFMUstate.allowed_in(st));
+            check!(
+                !(allowed && intact && target == model),
+                "an intact blob of the same FMU was rejected"
+            );
+        }
+        Ok(())
+    }
+
+    pub fn status(&mut self, slot: usize, family: u8, kind: i32) -> Result<(), TestCaseError> {
+        let (f, s) = match family {
+            0 => {
+                let mut v = -1;
+                let f = Function::GetStatus;
+                (
+                    f,
+                    self.call(slot, f, |c| unsafe { fmi2GetStatus(c, kind, &mut v) })?,
+                )
+            }
+            1 => {
+                let mut v = f64::NAN;
+                let f = Function::GetRealStatus;
+                let s = self.call(slot, f, |c| unsafe { fmi2GetRealStatus(c, kind, &mut v) })?;
+                check!(s != fmi2OK || v.is_finite(), "fmi2GetRealStatus = {v}");
+                (f, s)
+            }
+            2 => {
+                let mut v = 0;
+                let f = Function::GetIntegerStatus;
+                (
+                    f,
+                    self.call(slot, f, |c| unsafe {
+                        fmi2GetIntegerStatus(c, kind, &mut v)
+                    })?,
+                )
+            }
+            3 => {
+                let mut v = 7;
+                let f = Function::GetBooleanStatus;
+                let s = self.call(slot, f, |c| unsafe {
+                    fmi2GetBooleanStatus(c, kind, &mut v)
+                })?;
+                check!(s != fmi2OK || v == fmi2False, "fmi2GetBooleanStatus = {v}");
+                (f, s)
+            }
+            _ => {
+                let mut v = std::ptr::null();
+                let f = Function::GetStringStatus;
+                (
+                    f,
+                    self.call(slot, f, |c| unsafe { fmi2GetStringStatus(c, kind, &mut v) })?,
+                )
+            }
+        };
+        let _ = (f, s);
+        Ok(())
+    }
+
+    /// Frees a state through a fresh instance of its model (states outlive their instance).
+    pub fn free_saved(&self, s: Saved) {
+        let h = Host::new(MODELS[s.model], "sweeper");
+        let mut ptr = s.ptr;
+        // SAFETY: a live state of this model.
+        assert_eq!(unsafe { fmi2FreeFMUstate(h.c, &mut ptr) }, fmi2OK);
+    }
+
+    /// A free always works, in whatever state the case left an instance.
+    pub fn teardown(&mut self) {
+        for s in std::mem::take(&mut self.saved).into_iter().flatten() {
+            self.free_saved(s);
+        }
+        for i in 0..SLOTS {
+            self.free(i);
+        }
+    }
+}
