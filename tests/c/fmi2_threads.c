@@ -7,7 +7,8 @@
  *   cc -std=c99 -pthread -I<fmi2 headers> fmi2_threads.c -ldl -o fmi2_threads
  *   ./fmi2_threads libcrf.so '<robot guid>' '<controller guid>' [steps [warm]]
  *
- * "warm" first runs one plant output evaluation on the main thread, so that std's CPU-feature
+ * "warm" first runs one plant step on the main thread (a state read alone no longer evaluates
+ * the dynamics: the plant computes its diagnostics lazily), so that std's CPU-feature
  * cache (is_x86_feature_detected, written once with relaxed atomics, which valgrind's tools do
  * not model) is filled before the threads start; see tests/python/test_threads_valgrind.py.
  */
@@ -141,7 +142,8 @@ int main(int argc, char **argv) {
         const fmi2ValueReference theta = 2;
         double x = 0.0;
         if (!p || SetupExperiment(p, fmi2False, 0.0, 0.0, fmi2False, 0.0) != fmi2OK ||
-            EnterInit(p) != fmi2OK || ExitInit(p) != fmi2OK || GetReal(p, &theta, 1, &x) != fmi2OK)
+            EnterInit(p) != fmi2OK || ExitInit(p) != fmi2OK || GetReal(p, &theta, 1, &x) != fmi2OK ||
+            DoStep(p, 0.0, 1e-3, fmi2True) != fmi2OK)
             return 3;
         FreeInstance(p);
     }
