@@ -66,31 +66,7 @@ unsafe extern "C" fn quiet_logger(
 }
 
 fn instance(desc: &'static crf::fmi2::model::ModelDescription, seen: &'static Seen) -> fmi::Fmu {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    type Variadic = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: see `quiet_logger`.
-    let logger = Some(unsafe { std::mem::transmute::<Fixed, Variadic>(quiet_logger) });
-    let cb = Box::new(fmi2CallbackFunctions {
-        logger,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: seen as *const Seen as *mut c_void,
-    });
+    let cb = fmi::callbacks_with(quiet_logger, seen as *const Seen as *mut c_void);
     fmi::Fmu::with_callbacks(desc, Box::leak(Box::default()), cb)
 }
 

@@ -37,14 +37,22 @@ unsafe extern "C" fn logger(
 }
 
 pub fn callbacks(log: &'static Log) -> Box<fmi2CallbackFunctions> {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
+    callbacks_with(logger, log as *const Log as *mut c_void)
+}
+
+/// A logger with the fixed signature the FMU calls it with (see `logger`).
+pub type FixedLogger = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    *const c_char,
+);
+
+/// Callbacks with `logger` in the C-variadic slot and `env` as the component environment; no
+/// allocator (FMI 2.0 lets the FMU use its own).
+pub fn callbacks_with(logger: FixedLogger, env: *mut c_void) -> Box<fmi2CallbackFunctions> {
     type Variadic = unsafe extern "C" fn(
         fmi2ComponentEnvironment,
         fmi2String,
@@ -54,14 +62,13 @@ pub fn callbacks(log: &'static Log) -> Box<fmi2CallbackFunctions> {
         ...
     );
     // SAFETY: see `logger` (x86-64 System V register convention).
-    let variadic: fmi2CallbackLogger =
-        Some(unsafe { std::mem::transmute::<Fixed, Variadic>(logger) });
+    let variadic = unsafe { std::mem::transmute::<FixedLogger, Variadic>(logger) };
     Box::new(fmi2CallbackFunctions {
-        logger: variadic,
+        logger: Some(variadic),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
+        componentEnvironment: env,
     })
 }
 

@@ -52,31 +52,7 @@ unsafe extern "C" fn logger(
 }
 
 pub fn callbacks(log: *const Log) -> Box<fmi2CallbackFunctions> {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        *const c_char,
-    );
-    type Variadic = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        ...
-    );
-    // SAFETY: see `logger`.
-    let variadic = unsafe { std::mem::transmute::<Fixed, Variadic>(logger) };
-    Box::new(fmi2CallbackFunctions {
-        logger: Some(variadic),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *mut c_void,
-    })
+    super::fmi::callbacks_with(logger, log as *mut c_void)
 }
 
 /// One instance with its own log; `c` may be NULL when instantiation was refused.
