@@ -1,7 +1,7 @@
 //! The master's logger, always called as `logger(env, instanceName, status, category, "%s", msg)`
 //! so that no message text is ever taken as a format string.
 
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
 use std::fmt;
 
 use super::model::LOG_CATEGORIES;
@@ -97,24 +97,8 @@ impl Logger {
     /// Errors reach the master whatever the debug-logging setting; other categories only when
     /// enabled.
     pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
-        if category != Category::Error && !self.enabled(category) {
-            return;
-        }
-        let Some(callback) = self.callback else {
-            return;
-        };
-        let text = c_string(message);
-        // SAFETY: all strings are NUL-terminated and outlive the call; the format "%s" consumes
-        // exactly the one `const char*` passed.
-        unsafe {
-            callback(
-                self.env,
-                self.instance.as_ptr(),
-                status,
-                self.categories[category as usize].as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
+        if self.wants(category) {
+            self.emit(status, category, &c_string(message));
         }
     }
 
@@ -122,15 +106,23 @@ impl Logger {
     /// string, so that messages of the step path cost no allocation; nothing is formatted when
     /// the category is off.
     pub fn log_args(&self, status: fmi2Status, category: Category, message: fmt::Arguments<'_>) {
-        if category != Category::Error && !self.enabled(category) {
-            return;
+        if self.wants(category) {
+            let mut text = StackText::default();
+            let _ = fmt::Write::write_fmt(&mut text, message);
+            self.emit(status, category, text.as_c_str());
         }
+    }
+
+    fn wants(&self, category: Category) -> bool {
+        self.callback.is_some() && (category == Category::Error || self.enabled(category))
+    }
+
+    fn emit(&self, status: fmi2Status, category: Category, text: &CStr) {
         let Some(callback) = self.callback else {
             return;
         };
-        let mut text = StackText::default();
-        let _ = fmt::Write::write_fmt(&mut text, message);
-        // SAFETY: as in `log`; `text` is NUL-terminated.
+        // SAFETY: all strings are NUL-terminated and outlive the call; the format "%s" consumes
+        // exactly the one `const char*` passed.
         unsafe {
             callback(
                 self.env,
@@ -165,8 +157,10 @@ impl Default for StackText {
 }
 
 impl StackText {
-    fn as_ptr(&self) -> *const std::ffi::c_char {
-        self.bytes.as_ptr().cast()
+    fn as_c_str(&self) -> &CStr {
+        // The buffer's last byte is never written and interior NULs are replaced, so the text
+        // ends at the first NUL, at `len`.
+        CStr::from_bytes_until_nul(&self.bytes).expect("the last byte stays NUL")
     }
 }
 

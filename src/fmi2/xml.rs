@@ -6,7 +6,8 @@ use super::model::{LOG_CATEGORIES, ModelDescription};
 use super::units;
 use super::variables::{Causality, VarType, Variable};
 
-fn escape(s: &str) -> String {
+/// XML attribute and text escaping (also used by the SSP writer of the packer).
+pub fn escape(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
         match c {
@@ -19,6 +20,22 @@ fn escape(s: &str) -> String {
         }
     }
     out
+}
+
+/// One unit with its SI base-unit exponents, `<{ns}Unit name="N"><{ns}BaseUnit kg="1" .../>`:
+/// the FMI `UnitDefinitions` and the SSP `Units` differ only by the namespace prefix `ns`.
+pub fn unit_element(name: &str, ns: &str) -> String {
+    let b = units::lookup(name).unwrap_or_else(|| panic!("unit {name} missing in units.rs"));
+    let mut attrs = String::new();
+    for (sym, e) in [("kg", b.kg), ("m", b.m), ("s", b.s), ("rad", b.rad)] {
+        if e != 0 {
+            let _ = write!(attrs, r#" {sym}="{e}""#);
+        }
+    }
+    format!(
+        r#"<{ns}Unit name="{}"><{ns}BaseUnit{attrs}/></{ns}Unit>"#,
+        escape(name)
+    )
 }
 
 /// Shortest text that reads back as the same f64.
@@ -58,18 +75,7 @@ pub fn model_description(desc: &ModelDescription) -> String {
     used.dedup();
     let _ = writeln!(w, "  <UnitDefinitions>");
     for name in used {
-        let b = units::lookup(name).unwrap_or_else(|| panic!("unit {name} missing in units.rs"));
-        let mut attrs = String::new();
-        for (sym, e) in [("kg", b.kg), ("m", b.m), ("s", b.s), ("rad", b.rad)] {
-            if e != 0 {
-                let _ = write!(attrs, r#" {sym}="{e}""#);
-            }
-        }
-        let _ = writeln!(
-            w,
-            r#"    <Unit name="{}"><BaseUnit{attrs}/></Unit>"#,
-            escape(name)
-        );
+        let _ = writeln!(w, "    {}", unit_element(name, ""));
     }
     let _ = writeln!(w, "  </UnitDefinitions>");
 

@@ -10,8 +10,8 @@ use std::io::Write as _;
 use std::path::Path;
 
 use crf::fmi2::model::ModelDescription;
-use crf::fmi2::units;
 use crf::fmi2::variables::{Causality, VarType, Variable};
+use crf::fmi2::xml::{escape, unit_element};
 use zip::write::SimpleFileOptions;
 
 /// One FMU in the system: the component name and the model it instantiates.
@@ -63,13 +63,6 @@ pub fn connections<'a>(components: &[Component<'a>]) -> Vec<Connection<'a>> {
         }
     }
     out
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 /// The SSC type element of a connector.
@@ -220,18 +213,7 @@ fn unit_definitions(w: &mut String, components: &[Component<'_>]) {
     }
     let _ = writeln!(w, "  <ssd:Units>");
     for name in used {
-        let b = units::lookup(name).unwrap_or_else(|| panic!("unit {name} missing in units.rs"));
-        let mut attrs = String::new();
-        for (sym, e) in [("kg", b.kg), ("m", b.m), ("s", b.s), ("rad", b.rad)] {
-            if e != 0 {
-                let _ = write!(attrs, r#" {sym}="{e}""#);
-            }
-        }
-        let _ = writeln!(
-            w,
-            r#"    <ssc:Unit name="{}"><ssc:BaseUnit{attrs}/></ssc:Unit>"#,
-            escape(name)
-        );
+        let _ = writeln!(w, "    {}", unit_element(name, "ssc:"));
     }
     let _ = writeln!(w, "  </ssd:Units>");
 }
