@@ -8,7 +8,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 FMUS := fmu/ContinuumRobot.fmu fmu/AftcController.fmu
 
-.PHONY: all build fmu venv test lint rust-test py-test demo bench generate clean sysdeps interop
+.PHONY: all build fmu venv test lint rust-test py-test demo figures bench generate clean sysdeps interop
 
 all: fmu
 
@@ -67,13 +67,16 @@ $(FMI_SIM): | sysdeps
 
 interop: sysdeps $(FMI_SIM)
 
-demo: fmu venv
-	$(PY) examples/python/paper_demo.py --out results
+# The demo also refreshes the README's Fig. 2 (docs/img/fig2_tracking_errors.png).
+demo: figures
+
+figures: fmu venv
+	$(PY) examples/python/paper_demo.py --out results --docs-img docs/img
 
 bench:
 	$(CARGO) bench --bench core
 
-# FMI overhead (README "FMI overhead"): the C harness through dlopen, the adapter beside the
+# FMI overhead (docs/performance.md §2): the C harness through dlopen, the adapter beside the
 # core in criterion, the loop from fmpy; bench-fmi-ir gives the load-independent callgrind
 # instruction counts per call.
 .PHONY: bench-fmi bench-fmi-ir
@@ -95,7 +98,7 @@ clean:
 	$(CARGO) clean
 	rm -rf $(FMUS) fmu/ClosedLoop.ssp results $(VENV)
 
-# The controller robustness campaign of the README (1000 random fault scenarios x 3
+# The controller robustness campaign (docs/campaign.md §1; 1000 random fault scenarios x 3
 # controllers, 60 s each, on all cores); `crf campaign --help` for the options.
 .PHONY: campaign
 campaign: build

@@ -1,11 +1,13 @@
 """The paper's closed-loop scenario through fmpy, for AFTC, PID and AFFTC: prints the RMSE and
 bound table beside the paper's Table 2 and writes the plots of the paper's Figs. 2-5.
 
-    python examples/python/paper_demo.py --out results        (what `make demo` runs)
+    python examples/python/paper_demo.py --out results --docs-img docs/img   (`make figures`,
+                                                                    which `make demo` runs)
 """
 
 import argparse
 import os
+import shutil
 import sys
 
 import numpy as np
@@ -111,16 +113,21 @@ if __name__ == "__main__":
     p.add_argument("--fmu-dir", default="fmu")
     p.add_argument("--out", default="results")
     p.add_argument("--t-end", type=float, default=60.0)
+    p.add_argument("--docs-img", help="also copy the Fig. 2 plot into this folder (docs/img)")
     args = p.parse_args()
     os.makedirs(args.out, exist_ok=True)
     robot = os.path.join(args.fmu_dir, "ContinuumRobot.fmu")
     ctrl = os.path.join(args.fmu_dir, "AftcController.fmu")
     runs = {name: closed_loop(robot, ctrl, name, t_end=args.t_end) for name in ("aftc", "pid", "afftc")}
     results = {name: summary(run) for name, run in runs.items()}
-    print(f"Paper scenario through fmpy, {args.t_end:g} s at 1 ms (our plant model, see README):\n")
+    print(f"Paper scenario through fmpy, {args.t_end:g} s at 1 ms (our plant model, see docs/results.md):\n")
     print(table(results))
     plots(runs, args.out)
     for name, run in runs.items():
         np.savetxt(os.path.join(args.out, f"{name}.csv"), np.column_stack(list(run.values())),
                    delimiter=",", header=",".join(run.keys()), comments="")
     print(f"\nplots and per-sample CSVs written to {args.out}/")
+    if args.docs_img:
+        os.makedirs(args.docs_img, exist_ok=True)
+        shutil.copy(os.path.join(args.out, "fig2_tracking_errors.png"), args.docs_img)
+        print(f"Fig. 2 copied to {args.docs_img}/")
