@@ -1,5 +1,5 @@
 //! Speed goals of the core (issue 2): AFTC sample ≤ 0.3 µs, plant 1 ms step (10 RK4 steps)
-//! ≤ 2.5 µs, the 60 s AFTC paper scenario ≤ 0.15 s on one core. Medians go into the README.
+//! ≤ 2.5 µs, the 60 s AFTC paper scenario ≤ 0.15 s on one core. Medians go into docs/performance.md §1.
 
 use std::hint::black_box;
 use std::time::Duration;

@@ -142,7 +142,7 @@ typedef int32_t CrfAlgorithm;
 #endif // __cplusplus
 
 /**
- * Reading of the observer's printed Psi(e2) = 3 e2^2 + 2 e2 (spec §8); `CrfAftcParams::psi`.
+ * Reading of the observer's printed Psi(e2) = 3 e2^2 + 2 e2 (docs/equations.md §8); `CrfAftcParams::psi`.
  */
 enum CrfPsiForm
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -167,7 +167,7 @@ typedef int32_t CrfPsiForm;
 #endif // __cplusplus
 
 /**
- * AFFTC barrier variable (spec §12); `CrfAfftcParams::barrier`.
+ * AFFTC barrier variable (docs/equations.md §12); `CrfAfftcParams::barrier`.
  */
 enum CrfBarrierForm
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -265,7 +265,7 @@ typedef struct CrfFunnelParams {
 } CrfFunnelParams;
 
 /**
- * Physical parameters of the multi-backbone continuum robot (model.md §5). The defaults are the
+ * Physical parameters of the multi-backbone continuum robot (docs/model.md §5). The defaults are the
  * paper scenario's; everything except `length` and `pitch_radius` is an assumption.
  */
 typedef struct CrfRobotParams {
@@ -382,7 +382,7 @@ typedef struct CrfAftcParams {
 } CrfAftcParams;
 
 /**
- * PID baseline (spec §11): u_F = -Kp e - Kd de/dt - Ki integral(e).
+ * PID baseline (docs/equations.md §11): u_F = -Kp e - Kd de/dt - Ki integral(e).
  */
 typedef struct CrfPidParams {
     /**
@@ -412,7 +412,7 @@ typedef struct CrfPidParams {
 } CrfPidParams;
 
 /**
- * AFFTC baseline (spec §12).
+ * AFFTC baseline (docs/equations.md §12).
  */
 typedef struct CrfAfftcParams {
     /**
@@ -853,7 +853,7 @@ CrfStatus crf_controller_sample(struct CrfController *c,
 
 /**
  * Commits the pending sample: integrates the adaptive and observer states over `h` seconds
- * (forward Euler, spec §13), normally the sample period T, and counts the sample.
+ * (forward Euler, docs/equations.md §13), normally the sample period T, and counts the sample.
  *
  * Errors: `CRF_ERR_NOT_SAMPLED` without a pending sample, `CRF_ERR_NON_FINITE` or
  * `CRF_ERR_INVALID_ARGUMENT` for a NaN/Inf or non-positive `h`. Allocation-free.

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ContinuumRobot" guid="{44897aab-e768-cd96-3132-14988ff1cbb9}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="ContinuumRobot" guid="{82a3ee15-b876-b82a-31a9-2d1e911204f5}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ContinuumRobot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
@@ -25,11 +25,11 @@
   <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.001"/>
   <ModelVariables>
     <!-- index 1 -->
-    <ScalarVariable name="u_F1" valueReference="0" description="Commanded driving force of the theta actuator (force-equivalent, model.md §3)" causality="input" variability="continuous">
+    <ScalarVariable name="u_F1" valueReference="0" description="Commanded driving force of the theta actuator (force-equivalent, docs/model.md §3)" causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 2 -->
-    <ScalarVariable name="u_F2" valueReference="1" description="Commanded driving force of the phi actuator (force-equivalent, model.md §3)" causality="input" variability="continuous">
+    <ScalarVariable name="u_F2" valueReference="1" description="Commanded driving force of the phi actuator (force-equivalent, docs/model.md §3)" causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 3 -->
@@ -89,7 +89,7 @@
       <Real unit="m" min="0.0" start="0.005"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="r_norm" valueReference="16" description="Lever arm of the force-equivalent units (model.md §3); 1 gives N.m" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="r_norm" valueReference="16" description="Lever arm of the force-equivalent units (docs/model.md §3); 1 gives N.m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1e-9" start="0.005"/>
     </ScalarVariable>
     <!-- index 18 -->
@@ -145,11 +145,11 @@
       <Real unit="m/s2" start="-9.81"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="epsilon_gen" valueReference="30" description="Regularising inertia added to M (model.md §4)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="epsilon_gen" valueReference="30" description="Regularising inertia added to M (docs/model.md §4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="1e-12" start="0.0001"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="mass_factor" valueReference="31" description="True masses and inertias = nominal x mass_factor (model.md §5)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mass_factor" valueReference="31" description="True masses and inertias = nominal x mass_factor (docs/model.md §5)" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-6" start="1.2"/>
     </ScalarVariable>
     <!-- index 33 -->

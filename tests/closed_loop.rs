@@ -56,21 +56,24 @@ fn aftc_keeps_e1_strictly_inside_the_funnel_and_beats_pid() {
     assert_eq!(res.samples_outside_bounds, 0);
     assert_eq!(res.first_exit_time, None);
     assert_eq!(res.barrier_clamps, 0);
-    assert_eq!(res.observer_unstable, 0, "Ψ′(e2) stayed positive (spec §8)");
+    assert_eq!(
+        res.observer_unstable, 0,
+        "Ψ′(e2) stayed positive (docs/equations.md §8)"
+    );
     assert!(res.max_mu.iter().all(|m| *m < 0.1), "{:?}", res.max_mu);
     assert_eq!(res.samples_saturated, 0);
 
     let (pid, _) = run(Algorithm::Pid);
     assert!(res.rmse_theta < pid.results.rmse_theta);
     assert!(res.rmse_phi < pid.results.rmse_phi);
-    // Measured on our model (README): far below the paper's 0.0102 / 0.0118.
+    // Measured on our model (README, docs/results.md §1): far below the paper's 0.0102 / 0.0118.
     assert!(res.rmse_theta < 1e-3 && res.rmse_phi < 3e-3, "{res:?}");
 }
 
 #[test]
 fn pid_leaves_the_funnel_before_the_fault() {
     // Measured: first exit at 0.699 s, on φ; the 5 sin t disturbance alone keeps φ's PID
-    // error above ~0.18 rad (spec §10), far outside k_c = 0.07.
+    // error above ~0.18 rad (docs/equations.md §10.1), far outside k_c = 0.07.
     let (pid, rows) = run(Algorithm::Pid);
     assert!(all_finite(&rows));
     let res = &pid.results;
@@ -83,7 +86,7 @@ fn pid_leaves_the_funnel_before_the_fault() {
     );
     assert!(
         res.rmse_phi > 0.18,
-        "spec §10 lower bound for any plant: {}",
+        "docs/equations.md §10.1 lower bound for any plant: {}",
         res.rmse_phi
     );
     assert_eq!(res.samples_saturated, 0);

@@ -1,4 +1,4 @@
-//! Controller pieces against independently computed values (spec §§3-8, 11, 12).
+//! Controller pieces against independently computed values (docs/equations.md §3-§8, §11, §12).
 
 use crf::control::aftc::{PsiForm, virtual_control};
 use crf::control::funnel::FunnelParams;
@@ -122,7 +122,7 @@ fn observer_run(psi: PsiForm, d: Vector2<f64>, seconds: f64) -> Vector2<f64> {
 
 #[test]
 fn sign_corrected_observer_finds_a_constant_disturbance() {
-    // Reading R2 (spec §8): δ̃̇ = −ΛM₀⁻¹δ̃ is stable, so δ̂ → δ = d.
+    // Reading R2 (docs/equations.md §8): δ̃̇ = −ΛM₀⁻¹δ̃ is stable, so δ̂ → δ = d.
     let d = Vector2::new(0.8, -1.5);
     for psi in [PsiForm::P1, PsiForm::P3] {
         let est = observer_run(psi, d, 3.0);

@@ -1,4 +1,4 @@
-//! The plant's M, C, G against model.md §5/§7 and against an independent Lagrangian built from
+//! The plant's M, C, G against docs/model.md §5, §7 and against an independent Lagrangian built from
 //! the kinematics (positions and disk rotations) by finite differences.
 
 use crf::robot::faults::FaultParams;
@@ -29,7 +29,7 @@ fn states(n: usize) -> Vec<(Vector2<f64>, Vector2<f64>)> {
 
 #[test]
 fn matches_the_table_of_model_md() {
-    // model.md §5, force-equivalent, printed to 3-4 digits.
+    // docs/model.md §5, force-equivalent, printed to 3-4 digits.
     let table = [
         (0.0, 0.0774, 0.0200, 0.0),
         (0.1, 0.0773, 0.0206, 0.255),
@@ -293,7 +293,7 @@ fn unforced_frictionless(q0: [f64; 2], q_dot0: [f64; 2], internal_step: f64) -> 
 
 #[test]
 fn energy_is_conserved_by_the_free_plant() {
-    // model.md §7: 10 s of RK4; drift at round-off level at 0.1 ms and 1 ms internal steps.
+    // docs/model.md §7: 10 s of RK4; drift at round-off level at 0.1 ms and 1 ms internal steps.
     let cases = [
         ([1.0, 0.0], [0.5, 2.0], 1e-4, 1.507),
         ([0.3, 1.0], [-1.0, 3.0], 1e-4, 0.267),
@@ -304,7 +304,7 @@ fn energy_is_conserved_by_the_free_plant() {
         let mut plant = unforced_frictionless(q0, qd0, h);
         let energy = |p: &Plant| p.true_dynamics().energy(&p.q(), &p.q_dot());
         let e0 = energy(&plant);
-        // model.md gives E₀ for the nominal-mass robot; ours is the 1.2× true plant.
+        // docs/model.md §7 gives E₀ for the nominal-mass robot; ours is the 1.2× true plant.
         let e0_nominal = plant.nominal_dynamics().energy(&q0.into(), &qd0.into());
         assert!(
             (e0_nominal - e_expected).abs() < 1e-3 * e_expected.max(1.0),

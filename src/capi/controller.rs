@@ -176,7 +176,7 @@ pub unsafe extern "C" fn crf_controller_sample(
 }
 
 /// Commits the pending sample: integrates the adaptive and observer states over `h` seconds
-/// (forward Euler, spec §13), normally the sample period T, and counts the sample.
+/// (forward Euler, docs/equations.md §13), normally the sample period T, and counts the sample.
 ///
 /// Errors: `CRF_ERR_NOT_SAMPLED` without a pending sample, `CRF_ERR_NON_FINITE` or
 /// `CRF_ERR_INVALID_ARGUMENT` for a NaN/Inf or non-positive `h`. Allocation-free.

@@ -7,7 +7,7 @@ use crate::control::aftc::PsiForm;
 use crate::control::{AfftcParams, AftcParams, PidParams};
 use crate::params::{ParamError, path};
 
-/// Reading of the observer's printed Psi(e2) = 3 e2^2 + 2 e2 (spec §8); `CrfAftcParams::psi`.
+/// Reading of the observer's printed Psi(e2) = 3 e2^2 + 2 e2 (docs/equations.md §8); `CrfAftcParams::psi`.
 #[allow(non_camel_case_types)]
 #[repr(i32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,7 +18,7 @@ pub enum CrfPsiForm {
     CRF_PSI_P3 = 3,
 }
 
-/// AFFTC barrier variable (spec §12); `CrfAfftcParams::barrier`.
+/// AFFTC barrier variable (docs/equations.md §12); `CrfAfftcParams::barrier`.
 #[allow(non_camel_case_types)]
 #[repr(i32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,7 +57,7 @@ pub struct CrfAftcParams {
     pub limit: [f64; 2],
 }
 
-/// PID baseline (spec §11): u_F = -Kp e - Kd de/dt - Ki integral(e).
+/// PID baseline (docs/equations.md §11): u_F = -Kp e - Kd de/dt - Ki integral(e).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrfPidParams {
@@ -75,7 +75,7 @@ pub struct CrfPidParams {
     pub anti_windup: i32,
 }
 
-/// AFFTC baseline (spec §12).
+/// AFFTC baseline (docs/equations.md §12).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CrfAfftcParams {

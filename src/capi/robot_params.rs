@@ -3,7 +3,7 @@
 
 use crate::robot::RobotParams;
 
-/// Physical parameters of the multi-backbone continuum robot (model.md §5). The defaults are the
+/// Physical parameters of the multi-backbone continuum robot (docs/model.md §5). The defaults are the
 /// paper scenario's; everything except `length` and `pitch_radius` is an assumption.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]

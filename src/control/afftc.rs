@@ -1,4 +1,4 @@
-//! AFFTC baseline (paper ref. [14]) in the completion of spec §12:
+//! AFFTC baseline (paper ref. [14]) in the completion of docs/equations.md §12:
 //! u_F = M₀(q)(−k_c s − λ_b ė + q̈_d − c_a φ_m η_b − f̂), s = λ_b e + ė,
 //! φ_mᵢ = 1/(bᵢ cos²(π zᵢ/(2bᵢ))), η_bᵢ = tan(π zᵢ/(2bᵢ)), f̂ᵢ = θ̂ᵢᵀ ξ(sᵢ),
 //! θ̂̇ᵢ = Γ_f (ξ(sᵢ) sᵢ − σ_f θ̂ᵢ). The barrier variable is z = s (executable reading) or the
@@ -40,9 +40,9 @@ pub struct AfftcParams {
     pub b: [f64; 2],
     /// ϖᵢ: admissible |s(0)|, rad/s.
     pub varpi: [f64; 2],
-    /// Γ_f, fuzzy adaptation gain (not printed; spec §12).
+    /// Γ_f, fuzzy adaptation gain (not printed; docs/equations.md §12).
     pub gamma_f: f64,
-    /// σ_f, σ-modification (not printed; spec §12).
+    /// σ_f, σ-modification (not printed; docs/equations.md §12).
     pub sigma_f: f64,
     pub barrier: BarrierForm,
 }

@@ -1,6 +1,6 @@
 //! The paper's AFTC: asymmetric time-varying BLF (15)-(24), FAT (25)-(26), control law (28) and
-//! the nonlinear disturbance observer (30)-(33) in the sign-corrected reading R2 (spec §8), as the
-//! discrete-time algorithm of spec §13.
+//! the nonlinear disturbance observer (30)-(33) in the sign-corrected reading R2 (docs/equations.md §8), as the
+//! discrete-time algorithm of docs/equations.md §13.
 
 use nalgebra::{SMatrix, Vector2};
 use serde::{Deserialize, Serialize};
@@ -24,7 +24,7 @@ use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 pub const PSI_SLOPE_MIN_FRACTION: f64 = 0.25;
 pub const PSI_SLOPE_MAX: f64 = 25.0;
 
-/// Reading of the printed "Ψ(e₂) = 3e₂² + 2e₂" (spec §8).
+/// Reading of the printed "Ψ(e₂) = 3e₂² + 2e₂" (docs/equations.md §8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum PsiForm {
@@ -155,7 +155,7 @@ impl AftcParams {
 }
 
 /// η₁ = −(K₁ + Λ₁)e₁ + ẋ₁d (21) and its analytic derivative
-/// η̇₁ = −(K₁ + Λ₁)ė₁ − Λ̇₁e₁ + ẍ₁d (spec §5), for e₁ and ė₁ = q̇ − q̇_d (10).
+/// η̇₁ = −(K₁ + Λ₁)ė₁ − Λ̇₁e₁ + ẍ₁d (docs/equations.md §5), for e₁ and ė₁ = q̇ − q̇_d (10).
 #[inline]
 pub fn virtual_control(
     f: &FunnelPoint,
@@ -279,7 +279,7 @@ impl Controller for Aftc {
 
     fn advance(&mut self, h: f64) -> Result<(), NotSampled> {
         let smp = self.last.take().ok_or(NotSampled)?;
-        self.e3_hat = smp.e3_hat + smp.e3_hat_rate * h; // spec §13 step 5
+        self.e3_hat = smp.e3_hat + smp.e3_hat_rate * h; // docs/equations.md §13 step 5
         self.started = true;
         for i in 0..2 {
             // (26): ŵ̇ᵢ = −Γᵢ [φ e₂ᵢ + γᵢ |e₂ᵢ| ŵᵢ]

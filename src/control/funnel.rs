@@ -9,7 +9,7 @@ use crate::params::{self, ParamResult, fail, path};
 /// Largest |μ| used inside λ; beyond it (15) is undefined and the sample counts as a violation.
 pub const MU_CLAMP: f64 = 0.999;
 
-/// k(t) = amplitude · e^(−rate·t) + offset per joint (spec §3).
+/// k(t) = amplitude · e^(−rate·t) + offset per joint (docs/equations.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Bound {
@@ -240,7 +240,7 @@ mod tests {
         let f = FunnelParams::default();
         for t in [0.0, 0.5, 3.0] {
             let p = f.at(t);
-            // spec §3: r = −a e^(−t)/(a e^(−t) + c), ṙ = a c e^(−t)/(a e^(−t) + c)².
+            // docs/equations.md §3: r = −a e^(−t)/(a e^(−t) + c), ṙ = a c e^(−t)/(a e^(−t) + c)².
             let (a, c) = (0.12_f64, 0.03_f64);
             let e = (-t).exp();
             assert!((p.b.r[0] - (-a * e / (a * e + c))).abs() < 1e-14);
@@ -255,7 +255,7 @@ mod tests {
     fn lambda1_value_at_zero_and_derivative() {
         let f = FunnelParams::default();
         let (l, _) = f.at(0.0).lambda1(0.5);
-        // spec §5: Λ₁₁(0) = 1.396, → √0.5.
+        // docs/equations.md §5: Λ₁₁(0) = 1.396, → √0.5.
         assert!((l[0] - 1.396).abs() < 1e-3, "{l}");
         let (l_inf, _) = f.at(100.0).lambda1(0.5);
         assert!((l_inf[0] - 0.5_f64.sqrt()).abs() < 1e-12);

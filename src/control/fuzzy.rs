@@ -1,4 +1,4 @@
-//! Single-input Gaussian fuzzy system for the AFFTC baseline (spec §12, proposed completion):
+//! Single-input Gaussian fuzzy system for the AFFTC baseline (docs/equations.md §12, proposed completion):
 //! 7 rules with centres spread over (−b, b), normalised firing strengths ξ(s).
 
 use nalgebra::SVector;

@@ -63,7 +63,7 @@ pub struct Counters {
     pub outside_bounds: u64,
     /// Samples where a barrier (BLF μ, or AFFTC's |z| < b) had to be clamped.
     pub barrier_clamps: u64,
-    /// AFTC samples with Λᵢ = Ψ′(e₂ᵢ) ≤ 0, where the observer loses its stabilising sign (spec §8).
+    /// AFTC samples with Λᵢ = Ψ′(e₂ᵢ) ≤ 0, where the observer loses its stabilising sign (docs/equations.md §8).
     pub observer_unstable: u64,
 }
 
@@ -96,7 +96,7 @@ pub struct NotSampled;
 /// One control law. A sample maps (t, q, q̇) and the reference to u_F without changing the
 /// adaptive state, so it may be repeated (an FMI master may set new inputs at the same
 /// communication point); `advance` then commits the last sample and integrates the internal
-/// states over the sample period (forward Euler, spec §13).
+/// states over the sample period (forward Euler, docs/equations.md §13).
 pub trait Controller {
     fn sample(
         &mut self,

@@ -1,4 +1,4 @@
-//! PID baseline (spec §11): u_F = −K_p e − K_d ė − K_i ∫e, rectangle-rule integral, no model
+//! PID baseline (docs/equations.md §11): u_F = −K_p e − K_d ė − K_i ∫e, rectangle-rule integral, no model
 //! compensation. Output saturation and anti-windup (conditional integration) are options, off by
 //! default as in the paper.
 

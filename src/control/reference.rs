@@ -1,4 +1,4 @@
-//! Desired trajectory x₁d with analytic first and second derivatives (spec §10):
+//! Desired trajectory x₁d with analytic first and second derivatives (docs/equations.md §10):
 //! θ_d = 1 − cos(πt/35), φ_d = (2π/3) sin(πt/40) by default.
 
 use nalgebra::Vector2;

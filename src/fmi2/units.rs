@@ -1,5 +1,5 @@
 //! Units of the variables, with their SI base-unit exponents for `UnitDefinitions`.
-//! Forces are force-equivalent generalised forces (model.md §3), hence plain N.
+//! Forces are force-equivalent generalised forces (docs/model.md §3), hence plain N.
 
 /// Exponents of kg, m, s and rad.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,4 +1,4 @@
-//! `AftcController.fmu`: the paper's AFTC and its PID and AFFTC baselines (spec §§2-13) as a
+//! `AftcController.fmu`: the paper's AFTC and its PID and AFFTC baselines (docs/equations.md §2-§13) as a
 //! co-simulation slave. Inputs: the measured joint state. The control u_F for the inputs set at a
 //! communication point is available at that same point (direct feedthrough, declared in
 //! `ModelStructure`), and `fmi2DoStep` then advances the adaptive states over the step.
@@ -51,18 +51,18 @@ pub static ALGORITHM: EnumType = EnumType {
             1,
             "The paper's adaptive fault-tolerant control (BLF + FAT + disturbance observer)",
         ),
-        ("PID", 2, "PID baseline (spec §11)"),
+        ("PID", 2, "PID baseline (docs/equations.md §11)"),
         (
             "AFFTC",
             3,
-            "Adaptive fuzzy fault-tolerant baseline, completion of spec §12",
+            "Adaptive fuzzy fault-tolerant baseline, completion of docs/equations.md §12",
         ),
     ],
 };
 
 pub static PSI_FORM: EnumType = EnumType {
     name: "PsiForm",
-    description: "Reading of the observer function Psi(e2) (spec §8)",
+    description: "Reading of the observer function Psi(e2) (docs/equations.md §8)",
     items: &[
         ("P1", 1, "Psi = a e2^2 + b e2, as printed"),
         ("P3", 3, "Psi = a e2 |e2| + b e2, odd and monotone"),
@@ -71,7 +71,7 @@ pub static PSI_FORM: EnumType = EnumType {
 
 pub static BARRIER_FORM: EnumType = EnumType {
     name: "BarrierForm",
-    description: "AFFTC barrier variable z (spec §12)",
+    description: "AFFTC barrier variable z (docs/equations.md §12)",
     items: &[
         ("Symmetric", 1, "z = s, |s| < b (executable completion)"),
         (
@@ -114,9 +114,9 @@ pub static VARIABLES: &[Variable] = &numbered([
     output("fuzzy1", "rad/s2", X1, "AFFTC: fuzzy-system output on theta"),
     output("fuzzy2", "rad/s2", X2, "AFFTC: fuzzy-system output on phi"),
     output("samples_outside", "", NONE, "Committed samples with e1 on or outside the bounds").discrete(VarType::Integer),
-    output("barrier_clamps", "", NONE, "Committed samples whose barrier had to be clamped (spec §13)").discrete(VarType::Integer),
+    output("barrier_clamps", "", NONE, "Committed samples whose barrier had to be clamped (docs/equations.md §13)").discrete(VarType::Integer),
     choice("algorithm", "algorithm", &ALGORITHM, 1, "Control law: AFTC = 1, PID = 2, AFFTC = 3"),
-    // Reference trajectory q_d = offset + a cos(w t) + b sin(w t) (spec §10).
+    // Reference trajectory q_d = offset + a cos(w t) + b sin(w t) (docs/equations.md §10).
     param("theta_d_offset", "reference.theta.offset", 1.0, "rad", "theta_d offset"),
     param("theta_d_cos_amplitude", "reference.theta.cos_amplitude", -1.0, "rad", "theta_d cosine amplitude"),
     param("theta_d_sin_amplitude", "reference.theta.sin_amplitude", 0.0, "rad", "theta_d sine amplitude"),
@@ -125,7 +125,7 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("phi_d_cos_amplitude", "reference.phi.cos_amplitude", 0.0, "rad", "phi_d cosine amplitude"),
     param("phi_d_sin_amplitude", "reference.phi.sin_amplitude", 2.0 * std::f64::consts::PI / 3.0, "rad", "phi_d sine amplitude (2 pi/3)"),
     param("phi_d_omega", "reference.phi.omega", std::f64::consts::PI / 40.0, "rad/s", "phi_d angular frequency (pi/40)"),
-    // Bounds k(t) = amplitude e^(-rate t) + offset (spec §3).
+    // Bounds k(t) = amplitude e^(-rate t) + offset (docs/equations.md §3).
     param("k_b_amplitude1", "bounds.k_b.amplitude[0]", -0.12, "rad", "k_b on theta: amplitude").max(0.0),
     param("k_b_amplitude2", "bounds.k_b.amplitude[1]", -0.13, "rad", "k_b on phi: amplitude").max(0.0),
     param("k_b_offset1", "bounds.k_b.offset[0]", -0.03, "rad", "k_b on theta: final value k_b(inf) < 0").max(0.0),
@@ -164,7 +164,7 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("pid_limit1", "pid.limit[0]", 50.0, "N", "PID: output limit, theta").min(0.0),
     param("pid_limit2", "pid.limit[1]", 50.0, "N", "PID: output limit, phi").min(0.0),
     flag("pid_anti_windup", "pid.anti_windup", false, "PID: freeze the integral while saturated"),
-    // AFFTC gains (Table 1; Gamma_f and sigma_f from spec §12).
+    // AFFTC gains (Table 1; Gamma_f and sigma_f from docs/equations.md §12).
     param("afftc_k_c", "afftc.k_c", 8.0, "1/s", "AFFTC: sliding gain k_c").min(0.0),
     param("lambda_b", "afftc.lambda_b", 6.0, "1/s", "AFFTC: lambda_b of s = lambda_b e + e_dot").min(0.0),
     param("c_a", "afftc.c_a", 3.0, "rad2/s3", "AFFTC: barrier gain c_a").min(0.0),
@@ -175,7 +175,7 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("Gamma_f", "afftc.gamma_f", 50.0, "1/s2", "AFFTC: fuzzy adaptation gain").min(0.0),
     param("sigma_f", "afftc.sigma_f", 0.1, "s", "AFFTC: sigma-modification").min(0.0),
     choice("afftc_barrier", "afftc.barrier", &BARRIER_FORM, 1, "AFFTC: barrier variable: Symmetric = 1, Shifted = 2"),
-    // Nominal model M0, C0, G0 (mass factor 1; model.md §5).
+    // Nominal model M0, C0, G0 (mass factor 1; docs/model.md §5).
     param("nominal_length", "nominal.length", 0.210, "m", "Nominal model: backbone length").min(1e-6),
     param("nominal_pitch_radius", "nominal.pitch_radius", 0.005, "m", "Nominal model: pitch radius").min(0.0),
     param("nominal_r_norm", "nominal.r_norm", 0.005, "m", "Nominal model: force-equivalent lever arm").min(1e-9),

@@ -1,4 +1,4 @@
-//! `ContinuumRobot.fmu`: the true plant (model.md, spec §1, §10) as a co-simulation slave.
+//! `ContinuumRobot.fmu`: the true plant (docs/model.md, docs/equations.md §1, §10) as a co-simulation slave.
 //! Input: the commanded force u_F. Outputs: the joint state and diagnostics, all evaluated at
 //! the communication point with the force held over the step that ended there, so that no
 //! output depends on the input set for the next step (`dependencies=""`).
@@ -31,8 +31,8 @@ const NONE: &[u32] = &[];
 
 #[rustfmt::skip]
 pub static VARIABLES: &[Variable] = &numbered([
-    input("u_F1", "N", "Commanded driving force of the theta actuator (force-equivalent, model.md §3)"),
-    input("u_F2", "N", "Commanded driving force of the phi actuator (force-equivalent, model.md §3)"),
+    input("u_F1", "N", "Commanded driving force of the theta actuator (force-equivalent, docs/model.md §3)"),
+    input("u_F2", "N", "Commanded driving force of the phi actuator (force-equivalent, docs/model.md §3)"),
     output("theta", "rad", NONE, "Bending angle theta"),
     output("phi", "rad", NONE, "Bending-plane angle phi"),
     output("theta_dot", "rad/s", NONE, "Bending angle rate"),
@@ -45,10 +45,10 @@ pub static VARIABLES: &[Variable] = &numbered([
     output("xi2", "N", NONE, "True lumped unknown term Delta xi of (7) on phi, for the force of the last step"),
     output("F_b1", "N", NONE, "Friction on theta"),
     output("F_b2", "N", NONE, "Friction on phi"),
-    // Robot geometry and materials (model.md §5).
+    // Robot geometry and materials (docs/model.md §5).
     param("length", "robot.length", 0.210, "m", "Backbone length L (paper)").min(1e-6),
     param("pitch_radius", "robot.pitch_radius", 0.005, "m", "Pitch radius r of the secondary backbones (paper)").min(0.0),
-    param("r_norm", "robot.r_norm", 0.005, "m", "Lever arm of the force-equivalent units (model.md §3); 1 gives N.m").min(1e-9),
+    param("r_norm", "robot.r_norm", 0.005, "m", "Lever arm of the force-equivalent units (docs/model.md §3); 1 gives N.m").min(1e-9),
     integer("disks", "robot.disks", 10, 1, 32, "Moving disks (spacers plus end disk), equally spaced"),
     param("disk_diameter", "robot.disk_diameter", 0.016, "m", "Disk diameter").min(0.0),
     param("spacer_thickness", "robot.spacer_thickness", 0.003, "m", "Spacer disk thickness").min(0.0),
@@ -62,10 +62,10 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("gravity_x", "robot.gravity[0]", 0.0, "m/s2", "Gravity, base-frame x component"),
     param("gravity_y", "robot.gravity[1]", 0.0, "m/s2", "Gravity, base-frame y component"),
     param("gravity_z", "robot.gravity[2]", -9.81, "m/s2", "Gravity, base-frame z component (robot upright)"),
-    param("epsilon_gen", "robot.epsilon_gen", 1e-4, "kg.m2", "Regularising inertia added to M (model.md §4)").min(1e-12),
+    param("epsilon_gen", "robot.epsilon_gen", 1e-4, "kg.m2", "Regularising inertia added to M (docs/model.md §4)").min(1e-12),
     // Uncertainty of the true plant against the nominal model.
-    param("mass_factor", "mass_factor", 1.2, "", "True masses and inertias = nominal x mass_factor (model.md §5)").min(1e-6),
-    // Friction F_b (spec §10).
+    param("mass_factor", "mass_factor", 1.2, "", "True masses and inertias = nominal x mass_factor (docs/model.md §5)").min(1e-6),
+    // Friction F_b (docs/equations.md §10).
     flag("friction_enabled", "friction.enabled", true, "Apply the friction F_b"),
     param("friction_viscous1", "friction.viscous[0]", 0.2, "N.s/rad", "Viscous friction on theta"),
     param("friction_viscous2", "friction.viscous[1]", 1.3, "N.s/rad", "Viscous friction on phi"),
@@ -73,7 +73,7 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("friction_theta_sin_frequency", "friction.theta_sin_frequency", 5.0, "1/rad", "w1 of a1 sin(w1 theta)"),
     param("friction_phi_cos_amplitude", "friction.phi_cos_amplitude", 1.6, "N", "a2 of a2 cos(w2 theta_dot) on phi"),
     param("friction_phi_cos_frequency", "friction.phi_cos_frequency", 3.0, "s/rad", "w2 of a2 cos(w2 theta_dot)"),
-    // Disturbance d: two harmonics a sin(w t) + b cos(w t) per joint (spec §10, reading (a)).
+    // Disturbance d: two harmonics a sin(w t) + b cos(w t) per joint (docs/equations.md §10, reading (a)).
     flag("disturbance_enabled", "disturbance.enabled", true, "Apply the disturbance d"),
     param("d1_omega1", "disturbance.theta[0].omega", 1.0, "rad/s", "d1, first harmonic: angular frequency"),
     param("d1_sin1", "disturbance.theta[0].sin", 2.0, "N", "d1, first harmonic: sine amplitude"),
@@ -87,7 +87,7 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("d2_omega2", "disturbance.phi[1].omega", 2.0, "rad/s", "d2, second harmonic: angular frequency"),
     param("d2_sin2", "disturbance.phi[1].sin", 1.0, "N", "d2, second harmonic: sine amplitude"),
     param("d2_cos2", "disturbance.phi[1].cos", 0.0, "N", "d2, second harmonic: cosine amplitude"),
-    // Actuator faults (5)-(6), healthy before the onset (spec §10).
+    // Actuator faults (5)-(6), healthy before the onset (docs/equations.md §10).
     flag("fault_enabled", "faults.enabled", true, "Apply the actuator faults"),
     param("fault_onset", "faults.onset", 10.0, "s", "Fault onset time; the integrator lands on it"),
     param("rho_mean1", "faults.rho_mean[0]", 0.7, "", "rho1 = rho_mean1 + rho_sin1 sin(w t) + rho_cos1 cos(w t) after the onset"),

@@ -1,5 +1,5 @@
 //! Map from the pulling forces of secondary backbones 1 and 2 to the force-equivalent generalised
-//! force (model.md §3): F = B(q) f, B = [[cos(β₁−φ), cos(β₂−φ)], [θ sin(β₁−φ), θ sin(β₂−φ)]].
+//! force (docs/model.md §3): F = B(q) f, B = [[cos(β₁−φ), cos(β₂−φ)], [θ sin(β₁−φ), θ sin(β₂−φ)]].
 //! A post-processing helper only: det B = θ sin(2π/3) vanishes for the straight robot.
 
 use nalgebra::{Matrix2, Vector2};

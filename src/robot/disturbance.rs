@@ -1,4 +1,4 @@
-//! External disturbance d(t) of (1), a sum of harmonics per joint (spec §10, reading (a)):
+//! External disturbance d(t) of (1), a sum of harmonics per joint (docs/equations.md §10, reading (a)):
 //! d = [2 sin t − cos t, sin 2t + 5 sin t] by default.
 
 use nalgebra::Vector2;

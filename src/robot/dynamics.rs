@@ -1,6 +1,6 @@
-//! Lumped-mass Lagrange dynamics of the constant-curvature robot (model.md §2):
+//! Lumped-mass Lagrange dynamics of the constant-curvature robot (docs/model.md §2):
 //! M(q) = diag(m₁₁(θ), m₂₂(θ)) + εI, C(q, q̇) from Christoffel symbols, G(q) = ∂U/∂q,
-//! all in force-equivalent units (divided by `r_norm`, model.md §3).
+//! all in force-equivalent units (divided by `r_norm`, docs/model.md §3).
 
 use nalgebra::{Matrix2, Vector2};
 
@@ -109,7 +109,7 @@ impl Terms {
         Matrix2::new(self.m[0], 0.0, 0.0, self.m[1])
     }
 
-    /// C(q, q̇) from the Christoffel symbols of M = diag(m₁(θ), m₂(θ)) (model.md §2).
+    /// C(q, q̇) from the Christoffel symbols of M = diag(m₁(θ), m₂(θ)) (docs/model.md §2).
     pub fn coriolis(&self, q_dot: &Vector2<f64>) -> Matrix2<f64> {
         let (td, pd) = (q_dot[0], q_dot[1]);
         let (d1, d2) = (self.dm[0], self.dm[1]);
@@ -158,7 +158,7 @@ pub struct Dynamics {
 
 impl Dynamics {
     /// Builds the lumped model. `mass_factor` scales every mass and inertia (ε too), not K_e:
-    /// 1 is the nominal model M₀, C₀, G₀; the default true plant uses 1.2 (model.md §5).
+    /// 1 is the nominal model M₀, C₀, G₀; the default true plant uses 1.2 (docs/model.md §5).
     pub fn new(p: &RobotParams, mass_factor: f64) -> Self {
         let n = (p.disks as usize).clamp(1, MAX_DISKS);
         let radius = 0.5 * p.disk_diameter;
@@ -221,7 +221,7 @@ impl Dynamics {
         }
     }
 
-    /// M, M′ and G at (θ, φ): one pass over the disks (model.md §2, §8).
+    /// M, M′ and G at (θ, φ): one pass over the disks (docs/model.md §2, §8).
     #[inline]
     pub fn terms(&self, theta: f64, phi: f64) -> Terms {
         // The kernel always evaluates two configurations; the second is spare here.
@@ -257,7 +257,7 @@ impl Dynamics {
         self.kernel::<Avx>([theta0, theta1], [phi0, phi1])
     }
 
-    /// The node loop of model.md §8 for two configurations. Lanes are (node j of configuration
+    /// The node loop of docs/model.md §8 for two configurations. Lanes are (node j of configuration
     /// 0, of configuration 1, node j + 1 of 0, of 1): the per-node formulas run on all four
     /// at once, while the half-angle recurrence and every running sum keep the scalar loop's
     /// order, node after node, so no result changes in the last bit.

@@ -1,5 +1,5 @@
 //! Actuator faults (5)-(6): u = ρ(t) u_F + ς(t), healthy (ρ = I, ς = 0) before the onset.
-//! Default schedule (spec §10): ρ = diag(0.7 + 0.1 sin t, 0.5 + 0.2 cos t), ς = [0.6, 0.8] from 10 s.
+//! Default schedule (docs/equations.md §10): ρ = diag(0.7 + 0.1 sin t, 0.5 + 0.2 cos t), ς = [0.6, 0.8] from 10 s.
 //! Two extensions beyond the paper, both off by default (the paper scenario is unchanged bit for
 //! bit): a fault that recovers (healthy again from `end`), and a stuck actuator (ρⱼ = 0 on one
 //! joint over a window), used by the robustness campaign.

@@ -1,4 +1,4 @@
-//! Friction F_b(q, q̇) of the paper's simulation (spec §10), part of ΔH in (2):
+//! Friction F_b(q, q̇) of the paper's simulation (docs/equations.md §10), part of ΔH in (2):
 //! F_b = [c₁ θ̇ + a₁ sin(w₁ θ), c₂ φ̇ + a₂ cos(w₂ θ̇)], by default [0.2θ̇ − 0.7 sin 5θ, 1.3φ̇ + 1.6 cos 3θ̇].
 
 use nalgebra::Vector2;

@@ -1,4 +1,4 @@
-//! Physical parameters of the multi-backbone continuum robot (model.md §5).
+//! Physical parameters of the multi-backbone continuum robot (docs/model.md §5).
 //!
 //! Everything except `length` and `pitch_radius` is an assumption of ours: the paper prints no
 //! masses or stiffnesses. The same struct describes the "true" plant (scaled by a mass factor) and
@@ -18,7 +18,7 @@ pub struct RobotParams {
     pub length: f64,
     /// Pitch radius r of the secondary backbones, m (paper).
     pub pitch_radius: f64,
-    /// Lever arm that turns generalised torques into force-equivalent N (model.md §3), m.
+    /// Lever arm that turns generalised torques into force-equivalent N (docs/model.md §3), m.
     /// 1 gives the N·m form.
     pub r_norm: f64,
     /// Moving disks, equally spaced: spacers plus the end disk.
@@ -43,7 +43,7 @@ pub struct RobotParams {
     pub backbone_density: f64,
     /// Gravity vector in the base frame, m/s² (default: robot upright).
     pub gravity: [f64; 3],
-    /// Regularising inertia added to both diagonal entries of M (model.md §4), kg·m².
+    /// Regularising inertia added to both diagonal entries of M (docs/model.md §4), kg·m².
     pub epsilon_gen: f64,
 }
 
@@ -107,7 +107,7 @@ impl RobotParams {
         params::non_negative(prefix, "secondary_diameter", self.secondary_diameter)?;
         params::non_negative(prefix, "backbone_density", self.backbone_density)?;
         params::each(prefix, "gravity", &self.gravity, params::finite)?;
-        // Property 2 needs λ_min(M) > 0, which only ε guarantees at θ = 0 (model.md §4).
+        // Property 2 needs λ_min(M) > 0, which only ε guarantees at θ = 0 (docs/model.md §4).
         params::positive(prefix, "epsilon_gen", self.epsilon_gen)
     }
 }

@@ -38,7 +38,7 @@ impl std::fmt::Display for StepTooLong {
 #[serde(deny_unknown_fields, default)]
 pub struct PlantParams {
     pub robot: RobotParams,
-    /// True masses and inertias = nominal × this factor (model.md §5); K_e is not scaled.
+    /// True masses and inertias = nominal × this factor (docs/model.md §5); K_e is not scaled.
     pub mass_factor: f64,
     pub friction: FrictionParams,
     pub disturbance: DisturbanceParams,

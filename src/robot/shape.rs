@@ -1,4 +1,4 @@
-//! Constant-curvature shape functions (model.md §1): A(β) = (1 − cos β)/β, B(β) = sin β/β and
+//! Constant-curvature shape functions (docs/model.md §1): A(β) = (1 − cos β)/β, B(β) = sin β/β and
 //! their first two derivatives, with a Taylor branch near β = 0 where the closed forms cancel.
 
 use super::lanes::Lane;

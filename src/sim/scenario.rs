@@ -11,7 +11,7 @@ use crate::robot::PlantParams;
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
     pub name: String,
-    /// Run length, s (spec §10: 60 s chosen; the paper does not print it).
+    /// Run length, s (docs/equations.md §10: 60 s chosen; the paper does not print it).
     pub t_end: f64,
     /// Controller sampling period T, s (paper: 1 ms).
     pub sample_period: f64,

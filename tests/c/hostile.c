@@ -1,7 +1,7 @@
 /* A hostile FMI 2.0 host: loads ContinuumRobot.so and AftcController.so from the built FMUs with
  * dlopen and feeds every export what careless or malicious masters pass. Each check prints
  * "FAIL ..." when the FMU misbehaves; the exit code is the number of failures. The policy each
- * check holds the FMU to is in README "Reliability". tests/python/test_hostile.py compiles this
+ * check holds the FMU to is in docs/reliability.md §1. tests/python/test_hostile.py compiles this
  * with -Wall -Wextra -Werror and runs it under valgrind ("all") and natively ("long").
  *
  *   hostile all|long ROBOT.so ROBOT_GUID CONTROLLER.so CONTROLLER_GUID name=vr...

@@ -67,7 +67,7 @@ def check_against_native(master, run, native, tolerance, first=0):
 
 
 def report(master, stats, seconds):
-    """One line per master for the README's interoperability matrix (pytest -rP shows it)."""
+    """One line per master for the interoperability matrix of docs/interoperability.md §2 (pytest -rP shows it)."""
     cells = ", ".join(
         f"{k}: max|diff| {v['max_diff']:.2e} (tol {v['tol']:.2e}), RMSE {v['rmse']:.6f} "
         f"(native {v['rmse_native']:.6f})" for k, v in stats.items())

@@ -110,7 +110,7 @@ def test_every_parameter_is_bound_to_its_start_value_the_paper_scenario(ssp):
         params = {n: start_value(v) for n, v in variables(md).items() if v.causality == "parameter"}
         assert bound == params, name
         bindings[name] = bound
-    # Spot checks against the paper (Table 1, spec §10), independent of the variable tables.
+    # Spot checks against the paper (Table 1, docs/equations.md §10), independent of the variable tables.
     assert bindings["controller"]["algorithm"] == 1  # AFTC
     assert bindings["controller"]["K2_1"] == 10.0 and bindings["robot"]["mass_factor"] == 1.2
     assert bindings["robot"]["fault_onset"] == 10.0 and bindings["robot"]["fault_enabled"] is True

@@ -6,7 +6,7 @@
 //! may be used, not whether the call is legal in that state.
 //!
 //! Also one call per function with valid arguments, and the statuses this FMU documents for a
-//! legal call (README *Reliability*).
+//! legal call (docs/reliability.md §1).
 #![allow(dead_code)]
 
 use std::ptr::{null, null_mut};

@@ -122,7 +122,9 @@ pub fn index_html(desc: &ModelDescription, intro: &str) -> String {
          Prescribed Performance of a Continuum Robot\", <i>Actuators</i> 2024, 13(7), 267, \
          <a href=\"https://doi.org/10.3390/act13070267\">doi:10.3390/act13070267</a>. The paper \
          does not print its robot model; this FMU uses the model derived in the project's \
-         model.md, so numbers differ from the paper's Table 2.</p>\n",
+         docs/model.md, so numbers differ from the paper's Table 2. References such as \
+         \"docs/equations.md §12\" in the descriptions below are to the pages and numbered \
+         sections of the crf repository's docs/ folder.</p>\n",
     );
     let _ = write!(
         h,
