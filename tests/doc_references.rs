@@ -300,9 +300,10 @@ fn root() -> PathBuf {
 }
 
 /// The tracked files and the new ones git does not ignore (git ls-files), each with its text
-/// when it is UTF-8.
+/// when it is UTF-8. Outside a git checkout (a source tarball), the files below the root minus
+/// the build and tool folders.
 fn tracked() -> Vec<(String, Option<String>)> {
-    let out = Command::new("git")
+    let listed = Command::new("git")
         .args([
             "ls-files",
             "-z",
@@ -312,20 +313,57 @@ fn tracked() -> Vec<(String, Option<String>)> {
         ])
         .current_dir(root())
         .output()
-        .expect("git ls-files runs");
-    assert!(out.status.success(), "git ls-files failed");
-    String::from_utf8(out.stdout)
-        .expect("UTF-8 file names")
-        .split('\0')
-        .filter(|p| !p.is_empty())
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| {
+            String::from_utf8(o.stdout)
+                .expect("UTF-8 file names")
+                .split('\0')
+                .filter(|p| !p.is_empty())
+                .map(str::to_string)
+                .collect::<Vec<_>>()
+        });
+    let paths = listed.unwrap_or_else(|| {
+        let mut out = Vec::new();
+        walk(&root(), "", &mut out);
+        out
+    });
+    paths
+        .into_iter()
         .filter(|p| root().join(p).is_file()) // deleted in the work tree
         .map(|p| {
-            let text = std::fs::read(root().join(p))
+            let text = std::fs::read(root().join(&p))
                 .ok()
                 .and_then(|b| String::from_utf8(b).ok());
-            (p.to_string(), text)
+            (p, text)
         })
         .collect()
+}
+
+fn walk(dir: &Path, prefix: &str, out: &mut Vec<String>) {
+    const SKIP: [&str; 6] = [
+        ".git",
+        "target",
+        ".venv",
+        ".tools",
+        "results",
+        "__pycache__",
+    ];
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let rel = format!("{prefix}{name}");
+        let path = e.path();
+        if path.is_dir() {
+            if !SKIP.contains(&name.as_str()) {
+                walk(&path, &format!("{rel}/"), out);
+            }
+        } else if !name.ends_with(".fmu") && !name.ends_with(".ssp") {
+            out.push(rel);
+        }
+    }
 }
 
 #[test]
