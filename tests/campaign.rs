@@ -361,7 +361,9 @@ fn cli_campaign_rejects_bad_arguments() {
     let out = tmp("bad");
     let o = out.to_str().unwrap();
     assert!(err(&["--n", "3", "--out", o]).contains("--seed"));
-    assert!(err(&["--n", "x", "--seed", "1", "--out", o]).contains("--n x"));
+    // clap's wording: "invalid value 'x' for '--n <N>'": the flag and the value.
+    let e = err(&["--n", "x", "--seed", "1", "--out", o]);
+    assert!(e.contains("'--n <N>'") && e.contains("'x'"), "{e}");
     assert!(err(&["--n", "3", "--seed", "1", "--out", o, "--jobs", "0"]).contains("--jobs 0"));
     assert!(
         err(&[

@@ -1,6 +1,9 @@
-//! The command-line program: `crf simulate` writes the CSV and prints the summary.
+//! The command-line program: `crf simulate` writes the CSV and prints the summary; the clap
+//! front end: --version, per-subcommand --help, errors naming the bad argument, completions,
+//! and every flag of the hand parser it replaced still accepted.
 
-use std::process::Command;
+use std::path::PathBuf;
+use std::process::{Command, Output};
 
 fn crf() -> Command {
     Command::new(env!("CARGO_BIN_EXE_crf"))
@@ -62,4 +65,271 @@ fn bad_input_is_an_error_with_the_reason() {
     let out = crf().args(["simulate", "--t-end", "-1"]).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("t_end = -1"));
+}
+
+fn run(args: &[&str]) -> Output {
+    crf().args(args).output().unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("crf-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn version_is_the_cargo_version() {
+    let v = env!("CARGO_PKG_VERSION");
+    // clap names a subcommand's version after the subcommand.
+    for (args, expected) in [
+        (&["--version"][..], format!("crf {v}\n")),
+        (&["-V"], format!("crf {v}\n")),
+        (&["campaign", "--version"], format!("crf-campaign {v}\n")),
+    ] {
+        let o = run(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        assert_eq!(stdout(&o), expected, "{args:?}");
+    }
+}
+
+#[test]
+fn every_subcommand_has_its_own_help_listing_its_flags() {
+    let cases: [(&str, &[&str]); 4] = [
+        (
+            "simulate",
+            &[
+                "--scenario",
+                "--controller",
+                "--t-end",
+                "--out",
+                "--summary",
+            ],
+        ),
+        ("scenario", &[]),
+        (
+            "campaign",
+            &[
+                "--n",
+                "--seed",
+                "--out",
+                "--jobs",
+                "--duration",
+                "--controllers",
+                "--only",
+            ],
+        ),
+        ("completions", &["bash", "zsh", "fish"]),
+    ];
+    for (sub, flags) in cases {
+        let o = run(&[sub, "--help"]);
+        assert!(o.status.success(), "{sub}: {}", stderr(&o));
+        let help = stdout(&o);
+        assert!(
+            help.contains(&format!("Usage: crf {sub}")),
+            "{sub}:\n{help}"
+        );
+        for flag in flags {
+            assert!(help.contains(flag), "{sub} --help lacks {flag}:\n{help}");
+        }
+        // `crf help SUB` is the same page.
+        assert_eq!(stdout(&run(&["help", sub])), help, "crf help {sub}");
+    }
+    let top = stdout(&run(&["--help"]));
+    for sub in ["simulate", "scenario", "campaign", "completions"] {
+        assert!(top.contains(sub), "crf --help lacks {sub}:\n{top}");
+    }
+    // The possible controllers are listed where they are accepted.
+    assert!(stdout(&run(&["simulate", "--help"])).contains("aftc, pid, afftc"));
+}
+
+#[test]
+fn a_bad_command_line_names_the_argument_and_exits_2() {
+    let cases: [(&[&str], &[&str]); 7] = [
+        (&["simulate", "--bogus"], &["'--bogus'"]),
+        (
+            &["simulate", "--controler", "pid"],
+            &["'--controler'", "--controller"],
+        ),
+        (
+            &["simulate", "--t-end", "soon"],
+            &["'--t-end <SECONDS>'", "'soon'"],
+        ),
+        (&["simulate", "--out"], &["'--out <RUN.csv>'"]),
+        (&["frobnicate"], &["'frobnicate'"]),
+        (&["completions", "tcsh"], &["'tcsh'", "bash"]),
+        (
+            &[
+                "campaign", "--n", "3", "--seed", "1", "--out", "x", "--jobs", "many",
+            ],
+            &["'--jobs <J>'", "'many'"],
+        ),
+    ];
+    for (args, needles) in cases {
+        let o = run(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        for needle in needles {
+            assert!(e.contains(needle), "{args:?}: no {needle} in\n{e}");
+        }
+    }
+    // No command at all: the help, on stderr, and a failure.
+    let o = run(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("campaign") && stdout(&o).is_empty());
+    // The range checks clap cannot express read the same and exit the same.
+    let o = run(&[
+        "campaign",
+        "--n",
+        "3",
+        "--seed",
+        "1",
+        "--out",
+        "x",
+        "--duration",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--duration 0"), "{}", stderr(&o));
+    // A run that fails (here the scenario validation) is status 1, not a usage error.
+    let o = run(&["simulate", "--t-end", "-1"]);
+    assert_eq!(o.status.code(), Some(1));
+}
+
+#[test]
+fn completions_cover_the_subcommands_and_flags() {
+    let o = run(&["completions", "bash"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let script = stdout(&o);
+    assert!(
+        script.contains("complete -F _crf"),
+        "not a bash completion:\n{script}"
+    );
+    for word in [
+        "simulate",
+        "scenario",
+        "campaign",
+        "completions",
+        "--controllers",
+        "--t-end",
+        "afftc",
+    ] {
+        assert!(script.contains(word), "bash completion lacks {word}");
+    }
+    for shell in ["zsh", "fish", "elvish", "powershell"] {
+        let o = run(&["completions", shell]);
+        assert!(o.status.success(), "{shell}: {}", stderr(&o));
+        assert!(stdout(&o).contains("campaign"), "{shell}");
+    }
+}
+
+#[test]
+fn scenario_prints_the_default_scenario() {
+    let o = run(&["scenario"]);
+    assert!(o.status.success());
+    assert_eq!(stdout(&o), crf::sim::Scenario::default().to_toml());
+}
+
+#[test]
+fn every_simulate_flag_is_accepted() {
+    let dir = tmp("flags");
+    let scenario = dir.join("s.toml");
+    let text = crf::sim::Scenario::default()
+        .to_toml()
+        .replace("t_end = 60.0", "t_end = 7.0");
+    assert!(text.contains("t_end = 7.0"));
+    std::fs::write(&scenario, text).unwrap();
+    let (csv, summary) = (dir.join("run.csv"), dir.join("summary.toml"));
+    // Overrides win over the file whatever their order; the last of a repeated flag wins;
+    // controller names are case-insensitive, as with the hand parser.
+    let o = crf()
+        .args([
+            "simulate",
+            "--t-end",
+            "9",
+            "--controller",
+            "PID",
+            "--scenario",
+        ])
+        .arg(&scenario)
+        .args(["--t-end", "0.05", "--out"])
+        .arg(&csv)
+        .arg("--summary")
+        .arg(&summary)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table: toml::Table = stdout(&o).parse().unwrap();
+    assert_eq!(table["scenario"]["t_end"].as_float(), Some(0.05));
+    assert_eq!(table["results"]["algorithm"].as_str(), Some("pid"));
+    assert_eq!(table["results"]["samples"].as_integer(), Some(51));
+    assert_eq!(std::fs::read_to_string(&summary).unwrap(), stdout(&o));
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 52);
+    // Without the overrides the file's own t_end is used.
+    let o = crf()
+        .arg("simulate")
+        .arg("--scenario")
+        .arg(&scenario)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table: toml::Table = stdout(&o).parse().unwrap();
+    assert_eq!(table["scenario"]["t_end"].as_float(), Some(7.0));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn every_campaign_flag_is_accepted() {
+    let dir = tmp("campaign");
+    let o = crf()
+        .args([
+            "campaign",
+            "--n",
+            "2",
+            "--seed",
+            "5",
+            "--jobs",
+            "1",
+            "--duration",
+            "0.2",
+        ])
+        .args(["--controllers", "aftc,PID", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.join("campaign.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2 * 2, "{csv}");
+    assert!(csv.contains(",pid,") && !csv.contains(",afftc,"), "{csv}");
+    assert_eq!(
+        stdout(&o),
+        std::fs::read_to_string(dir.join("summary.md")).unwrap()
+    );
+    // --only needs no --n.
+    let o = crf()
+        .args([
+            "campaign",
+            "--seed",
+            "5",
+            "--duration",
+            "0.2",
+            "--only",
+            "1",
+        ])
+        .args(["--controllers", "afftc", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("scenario-1-afftc.toml").exists());
+    assert!(!dir.join("scenario-1-aftc.toml").exists());
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,46 +1,131 @@
-//! Command-line front end of the native core:
+//! Command-line front end of the native core (`crf --help`; docs/cli.md):
 //!   crf simulate [--scenario FILE] [--controller aftc|pid|afftc] [--t-end S] [--out RUN.csv]
 //!                [--summary SUMMARY.toml]
 //!   crf scenario            print the default (paper) scenario as TOML
 //!   crf campaign --n N --seed S --out DIR [--jobs J] [--duration S] [--controllers LIST]
 //!                [--only K]     robustness campaign over random fault scenarios
+//!   crf completions <SHELL> print a shell completion script
+//!
+//! Exit status: 0 on success, 2 for a bad command line (clap's convention, also used for the
+//! range checks below so every argument error looks alike), 1 when the run itself fails.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+use clap::builder::{PossibleValuesParser, TypedValueParser};
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser, Subcommand};
+use clap_complete::Shell;
 
 use crf::control::Algorithm;
 use crf::sim::campaign::{self, Config, Draw, report};
 use crf::sim::{self, Scenario, csv};
 
-const USAGE: &str = "usage:
-  crf simulate [--scenario FILE.toml] [--controller aftc|pid|afftc] [--t-end SECONDS]
-               [--out RUN.csv] [--summary SUMMARY.toml]
-      Runs the closed loop natively and prints the summary (TOML) on stdout.
-  crf scenario
-      Prints the default scenario (the paper's) as TOML, a template for --scenario.
-  crf campaign --n N --seed SEED --out DIR [--jobs J] [--duration SECONDS]
-               [--controllers aftc,pid,afftc] [--only INDEX]
-      Runs N random fault / disturbance / mass scenarios with every controller on J threads
-      (default: all cores), prints the summary table and writes DIR/campaign.csv (one row per
-      scenario and controller), DIR/summary.csv, DIR/summary.md and, for every scenario AFTC
-      fails, DIR/failures/aftc-INDEX.toml (re-run it with crf simulate --scenario). --only K
-      runs scenario K alone and writes DIR/scenario-K-CONTROLLER.toml for each controller.";
+/// Fault-tolerant prescribed-performance control of a continuum robot (Xu 2024): the native
+/// closed loop behind the ContinuumRobot and AftcController FMUs.
+#[derive(Parser)]
+#[command(name = "crf", version, propagate_version = true)]
+// Last occurrence wins for a repeated flag, as with the hand parser this replaced, so a script
+// can append an override to a fixed command line.
+#[command(args_override_self = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Runs the closed loop natively and prints the summary (TOML) on stdout.
+    Simulate(SimulateArgs),
+    /// Prints the default scenario (the paper's) as TOML, a template for --scenario.
+    Scenario,
+    /// Runs N random fault / disturbance / mass scenarios with every controller.
+    ///
+    /// Runs on J threads (default: all cores), prints the summary table and writes
+    /// DIR/campaign.csv (one row per scenario and controller), DIR/summary.csv, DIR/summary.md
+    /// and, for every scenario AFTC fails, DIR/failures/aftc-INDEX.toml (re-run it with
+    /// `crf simulate --scenario`). --only K runs scenario K alone and writes
+    /// DIR/scenario-K-CONTROLLER.toml for each controller. The files depend on --seed,
+    /// --n, --duration and --controllers only, not on --jobs.
+    // Verbatim: without clap's wrap_help feature (a terminal-size dependency) the long text
+    // would print as one line; kept as written it fits 100 columns.
+    #[command(verbatim_doc_comment)]
+    Campaign(CampaignArgs),
+    /// Prints a completion script for SHELL on stdout (see docs/cli.md to install it).
+    Completions {
+        #[arg(value_enum)]
+        shell: Shell,
+    },
+}
+
+/// `aftc`, `pid` or `afftc` (any case), as `Algorithm::from_name` accepts them; listing them as
+/// possible values puts them in --help, in the error message and in the completions.
+fn algorithm() -> impl TypedValueParser<Value = Algorithm> {
+    PossibleValuesParser::new(Algorithm::ALL.map(Algorithm::name))
+        .map(|name| Algorithm::from_name(&name).expect("one of the possible values"))
+}
+
+#[derive(clap::Args)]
+struct SimulateArgs {
+    /// Scenario file (TOML, as `crf scenario` prints); default: the paper scenario.
+    #[arg(long, value_name = "FILE.toml")]
+    scenario: Option<PathBuf>,
+    /// Controller, overriding the scenario's (whatever the order on the command line).
+    #[arg(long, value_parser = algorithm(), ignore_case = true)]
+    controller: Option<Algorithm>,
+    /// End time in seconds, overriding the scenario's. Checked by the scenario validation,
+    /// so a negative value reaches it and is reported by field name.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    t_end: Option<f64>,
+    /// Writes every sample of the run to this CSV file.
+    #[arg(long, value_name = "RUN.csv")]
+    out: Option<PathBuf>,
+    /// Also writes the printed summary to this file.
+    #[arg(long, value_name = "SUMMARY.toml")]
+    summary: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct CampaignArgs {
+    /// Number of random scenarios (not needed with --only).
+    #[arg(long, required_unless_present = "only")]
+    n: Option<u64>,
+    /// Seed of the scenario draws: the whole run is reproducible from it.
+    #[arg(long)]
+    seed: u64,
+    /// Output directory (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Worker threads [default: all cores].
+    #[arg(long, value_name = "J")]
+    jobs: Option<usize>,
+    /// Length of each scenario in seconds [default: the paper scenario's t_end].
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    duration: Option<f64>,
+    /// Controllers to compare, comma-separated [default: all three].
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = algorithm(),
+          ignore_case = true)]
+    controllers: Option<Vec<Algorithm>>,
+    /// Runs scenario INDEX alone and writes its scenario file for each controller.
+    #[arg(long, value_name = "INDEX")]
+    only: Option<u64>,
+}
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.first().map(String::as_str) {
-        Some("simulate") => simulate(&args[1..]),
-        Some("campaign") => campaign(&args[1..]),
-        Some("scenario") => {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate(args) => simulate(args),
+        Command::Campaign(args) => campaign(args),
+        Command::Scenario => {
             print!("{}", Scenario::default().to_toml());
             Ok(())
         }
-        Some("help" | "--help" | "-h") => {
-            println!("{USAGE}");
+        Command::Completions { shell } => {
+            clap_complete::generate(shell, &mut Cli::command(), "crf", &mut std::io::stdout());
             Ok(())
         }
-        _ => Err(format!("expected a command\n{USAGE}")),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -51,55 +136,37 @@ fn main() -> ExitCode {
     }
 }
 
-fn simulate(args: &[String]) -> Result<(), String> {
-    let mut scenario = Scenario::default();
-    let mut out = None;
-    let mut summary_path = None;
-    let mut it = args.iter();
-    // Overrides apply after the file, whatever the order on the command line.
-    let mut controller = None;
-    let mut t_end = None;
-    while let Some(flag) = it.next() {
-        let mut value = || {
-            it.next()
-                .cloned()
-                .ok_or_else(|| format!("{flag} needs a value"))
-        };
-        match flag.as_str() {
-            "--scenario" => {
-                let path = value()?;
-                let text = std::fs::read_to_string(&path).map_err(|e| format!("{path}: {e}"))?;
-                scenario = Scenario::from_toml(&text).map_err(|e| format!("{path}: {e}"))?;
-            }
-            "--controller" => {
-                let name = value()?;
-                controller =
-                    Some(Algorithm::from_name(&name).ok_or_else(|| {
-                        format!("--controller {name}: expected aftc, pid or afftc")
-                    })?);
-            }
-            "--t-end" => {
-                let v = value()?;
-                t_end = Some(
-                    v.parse::<f64>()
-                        .map_err(|_| format!("--t-end {v}: not a number"))?,
-                );
-            }
-            "--out" => out = Some(value()?),
-            "--summary" => summary_path = Some(value()?),
-            other => return Err(format!("unknown option {other}\n{USAGE}")),
+/// A value clap parsed but the program rejects: reported like clap's own errors (the usage of
+/// the subcommand, exit status 2), with a message that names the flag and the value.
+fn invalid(subcommand: &str, message: String) -> ! {
+    let mut cmd = Cli::command();
+    cmd.build();
+    let sub = cmd
+        .find_subcommand_mut(subcommand)
+        .expect("a subcommand of crf");
+    sub.error(ErrorKind::ValueValidation, message).exit()
+}
+
+fn simulate(args: SimulateArgs) -> Result<(), String> {
+    let mut scenario = match &args.scenario {
+        Some(path) => {
+            let p = path.display();
+            let text = std::fs::read_to_string(path).map_err(|e| format!("{p}: {e}"))?;
+            Scenario::from_toml(&text).map_err(|e| format!("{p}: {e}"))?
         }
-    }
-    if let Some(a) = controller {
+        None => Scenario::default(),
+    };
+    if let Some(a) = args.controller {
         scenario.controller.algorithm = a;
     }
-    if let Some(t) = t_end {
+    if let Some(t) = args.t_end {
         scenario.t_end = t;
     }
 
-    let summary = match &out {
+    let summary = match &args.out {
         Some(path) => {
-            let file = File::create(path).map_err(|e| format!("{path}: {e}"))?;
+            let p = path.display();
+            let file = File::create(path).map_err(|e| format!("{p}: {e}"))?;
             let mut w = BufWriter::new(file);
             csv::write_header(&mut w).map_err(|e| e.to_string())?;
             let mut io_error = None;
@@ -109,9 +176,9 @@ fn simulate(args: &[String]) -> Result<(), String> {
                 }
             });
             if let Some(e) = io_error {
-                return Err(format!("{path}: {e}"));
+                return Err(format!("{p}: {e}"));
             }
-            w.flush().map_err(|e| format!("{path}: {e}"))?;
+            w.flush().map_err(|e| format!("{p}: {e}"))?;
             summary
         }
         None => sim::run(&scenario, |_| {}),
@@ -119,69 +186,36 @@ fn simulate(args: &[String]) -> Result<(), String> {
     .map_err(|e| format!("scenario: {e}"))?;
 
     let text = summary.to_toml();
-    if let Some(path) = summary_path {
-        std::fs::write(&path, &text).map_err(|e| format!("{path}: {e}"))?;
+    if let Some(path) = args.summary {
+        std::fs::write(&path, &text).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     print!("{text}");
     Ok(())
 }
 
-fn number<T: std::str::FromStr>(flag: &str, v: &str) -> Result<T, String> {
-    v.parse::<T>()
-        .map_err(|_| format!("{flag} {v}: not a valid number"))
-}
-
-fn campaign(args: &[String]) -> Result<(), String> {
-    let (mut n, mut seed, mut out, mut only) = (None, None, None, None);
-    let mut jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut t_end = Scenario::default().t_end;
-    let mut algorithms = Algorithm::ALL.to_vec();
-    let mut it = args.iter();
-    while let Some(flag) = it.next() {
-        if matches!(flag.as_str(), "--help" | "-h") {
-            println!("{USAGE}");
-            return Ok(());
-        }
-        let value = it
-            .next()
-            .ok_or_else(|| format!("{flag} needs a value"))?
-            .as_str();
-        match flag.as_str() {
-            "--n" => n = Some(number::<u64>(flag, value)?),
-            "--seed" => seed = Some(number::<u64>(flag, value)?),
-            "--out" => out = Some(std::path::PathBuf::from(value)),
-            "--jobs" => jobs = number::<usize>(flag, value)?,
-            "--duration" => t_end = number::<f64>(flag, value)?,
-            "--only" => only = Some(number::<u64>(flag, value)?),
-            "--controllers" => {
-                algorithms = value
-                    .split(',')
-                    .map(|name| {
-                        Algorithm::from_name(name).ok_or_else(|| {
-                            format!("--controllers {name}: expected aftc, pid or afftc")
-                        })
-                    })
-                    .collect::<Result<_, _>>()?;
-            }
-            other => return Err(format!("unknown option {other}\n{USAGE}")),
-        }
-    }
-    let seed = seed.ok_or("campaign needs --seed (the run is reproducible from it)")?;
-    let out = out.ok_or("campaign needs --out DIR")?;
+fn campaign(args: CampaignArgs) -> Result<(), String> {
+    let seed = args.seed;
+    let out = args.out;
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let t_end = args.duration.unwrap_or(Scenario::default().t_end);
+    let algorithms = args.controllers.unwrap_or_else(|| Algorithm::ALL.to_vec());
     if jobs == 0 {
-        return Err("--jobs 0: need at least one thread".into());
+        invalid("campaign", "--jobs 0: need at least one thread".into());
     }
     if !(t_end.is_finite() && t_end > 0.0) {
-        return Err(format!(
-            "--duration {t_end}: must be a positive number of seconds"
-        ));
+        invalid(
+            "campaign",
+            format!("--duration {t_end}: must be a positive number of seconds"),
+        );
     }
     let write = |path: &std::path::Path, text: &str| {
         std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
 
-    if let Some(k) = only {
+    if let Some(k) = args.only {
         let draw = Draw::new(seed, k, t_end);
         for &a in &algorithms {
             let s = draw.scenario(seed, t_end, a);
@@ -205,7 +239,7 @@ fn campaign(args: &[String]) -> Result<(), String> {
         return Ok(());
     }
 
-    let n = n.ok_or("campaign needs --n (number of scenarios)")?;
+    let n = args.n.expect("clap requires --n unless --only");
     let config = Config {
         n,
         seed,
