@@ -32,6 +32,22 @@ fn checked_in_model_descriptions_match_the_tables() {
 }
 
 #[test]
+fn generation_tool_names_the_crate_version() {
+    // The version `crf --version` prints (CHANGELOG.md), so an FMU says which release made it.
+    let tool = format!(
+        "generationTool=\"crf {} (generated from the variable table)\"",
+        env!("CARGO_PKG_VERSION")
+    );
+    for m in MODELS {
+        let xml = model_description(m);
+        assert!(xml.contains(&tool), "{}: no {tool}", m.model_identifier);
+        // The guid is ModelDescription::guid, a hash of the interface without the version, so
+        // a release that changes no variable keeps it.
+        assert!(xml.contains(&format!("guid=\"{}\"", m.guid())));
+    }
+}
+
+#[test]
 fn value_references_are_positions_and_names_are_unique() {
     for m in MODELS {
         let mut names = BTreeSet::new();

@@ -1,5 +1,6 @@
-//! `documentation/index.html` of each FMU: what it is, the paper, a plot from a native run of the
-//! paper scenario, and the variables with units (from the variable table).
+//! `documentation/` of each FMU: index.html (what it is, the paper, a plot from a native run of
+//! the paper scenario, the variables with units from the variable table, links to the rest),
+//! the Markdown pages rendered to HTML (markdown.rs) and the licence texts.
 
 use std::fmt::Write;
 
@@ -7,9 +8,51 @@ use crf::fmi2::model::ModelDescription;
 use crf::fmi2::variables::{Causality, VarType};
 use crf::sim::{self, Scenario};
 
+use super::markdown;
 use super::plot::{Series, svg};
 
-fn escape(s: &str) -> String {
+/// The licences the crate is published under (Cargo.toml: MIT OR Apache-2.0), shipped inside
+/// every FMU because the FMU carries the compiled code. Embedded at build time so the packer
+/// does not depend on the directory it runs from.
+const LICENCES: [(&str, &str, &str); 2] = [
+    (
+        "LICENSE-MIT.txt",
+        "MIT",
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/LICENSE-MIT")),
+    ),
+    (
+        "LICENSE-APACHE.txt",
+        "Apache-2.0",
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/LICENSE-APACHE")),
+    ),
+];
+
+/// The page style of index.html, shared by the rendered Markdown pages.
+pub const STYLE: &str = "body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}\
+    table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #ccc;padding:2px 6px;text-align:left}\
+    svg{display:block;margin:1em 0}pre{background:#f6f6f6;padding:.5em;overflow-x:auto}";
+
+/// Every file of documentation/ for one FMU: (name inside documentation/, contents). `pages`
+/// are the Markdown pages of markdown::PAGES as read by markdown::read_pages.
+pub fn documentation(
+    desc: &ModelDescription,
+    intro: &str,
+    pages: &[(&str, String)],
+) -> Vec<(String, String)> {
+    let mut files = vec![("index.html".to_string(), index_html(desc, intro))];
+    for (stem, text) in pages {
+        files.push((
+            format!("{stem}.html"),
+            markdown::page(desc.model_identifier, stem, text),
+        ));
+    }
+    for (name, _, text) in LICENCES {
+        files.push((name.to_string(), text.to_string()));
+    }
+    files
+}
+
+pub fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -111,9 +154,7 @@ pub fn index_html(desc: &ModelDescription, intro: &str) -> String {
     let _ = write!(
         h,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{id}</title>\
-         <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}}\
-         table{{border-collapse:collapse;font-size:90%}}td,th{{border:1px solid #ccc;padding:2px 6px;text-align:left}}\
-         svg{{display:block;margin:1em 0}}</style></head><body>\n<h1>{id}</h1>\n<p>{desc}</p>\n{intro}\n",
+         <style>{STYLE}</style></head><body>\n<h1>{id}</h1>\n<p>{desc}</p>\n{intro}\n",
         id = desc.model_identifier,
         desc = escape(desc.description),
     );
@@ -121,9 +162,19 @@ pub fn index_html(desc: &ModelDescription, intro: &str) -> String {
         "<p>Source: S. Xu, \"Disturbance Observer-Based Adaptive Fault Tolerant Control with \
          Prescribed Performance of a Continuum Robot\", <i>Actuators</i> 2024, 13(7), 267, \
          <a href=\"https://doi.org/10.3390/act13070267\">doi:10.3390/act13070267</a>. The paper \
-         does not print its robot model; this FMU uses the model derived in the project's \
-         model.md, so numbers differ from the paper's Table 2.</p>\n",
+         does not print its robot model; this FMU uses the model derived on the \
+         <a href=\"model.html\">model page</a>, so numbers differ from the paper's Table 2.</p>\n",
     );
+    h.push_str("<h2>Documentation</h2>\n<ul>\n");
+    for (stem, title) in markdown::PAGES {
+        let _ = writeln!(h, "<li><a href=\"{stem}.html\">{}</a></li>", escape(title));
+    }
+    h.push_str("</ul>\n<p>Licence: MIT OR Apache-2.0, at your option:");
+    for (i, (file, name, _)) in LICENCES.iter().enumerate() {
+        let sep = if i == 0 { "" } else { "," };
+        let _ = write!(h, "{sep} <a href=\"{file}\">{name}</a>");
+    }
+    h.push_str(".</p>\n");
     let _ = write!(
         h,
         "<h2>Paper scenario (60 s, 1 ms), computed when this FMU was built</h2>\n{}\n",

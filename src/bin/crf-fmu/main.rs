@@ -1,12 +1,14 @@
 //! FMU packer and model-description generator:
-//!   crf-fmu package [--lib target/release/libcrf.so] [--out fmu]
+//!   crf-fmu package [--lib target/release/libcrf.so] [--out fmu] [--docs docs]
 //!       zips fmu/ContinuumRobot.fmu and fmu/AftcController.fmu (modelDescription.xml,
-//!       binaries/linux64/<modelIdentifier>.so, documentation/index.html) and fmu/ClosedLoop.ssp
+//!       binaries/linux64/<modelIdentifier>.so, documentation/: index.html, the pages of
+//!       --docs (model.md, equations.md) as HTML, the licences) and fmu/ClosedLoop.ssp
 //!       (both FMUs wired into the closed loop of the paper scenario, SSP 1.0)
 //!   crf-fmu model-description <ContinuumRobot|AftcController>
 //!       prints the model description generated from the variable table
 
 mod doc;
+mod markdown;
 mod plot;
 mod ssp;
 
@@ -32,7 +34,8 @@ fn main() -> ExitCode {
             None => Err("model-description needs ContinuumRobot or AftcController".into()),
         },
         _ => Err(
-            "usage: crf-fmu package [--lib PATH] [--out DIR] | crf-fmu model-description ID".into(),
+            "usage: crf-fmu package [--lib PATH] [--out DIR] [--docs DIR] | crf-fmu model-description ID"
+                .into(),
         ),
     };
     match result {
@@ -51,12 +54,15 @@ fn find(id: &str) -> Option<&'static ModelDescription> {
 fn package(args: &[String]) -> Result<(), String> {
     let mut lib = PathBuf::from("target/release/libcrf.so");
     let mut out = PathBuf::from("fmu");
+    // Relative to the current directory, like --lib and --out: `make fmu` runs at the top.
+    let mut docs_src = PathBuf::from("docs");
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         let value = it.next().ok_or_else(|| format!("{flag} needs a value"))?;
         match flag.as_str() {
             "--lib" => lib = value.into(),
             "--out" => out = value.into(),
+            "--docs" => docs_src = value.into(),
             other => return Err(format!("unknown option {other}")),
         }
     }
@@ -66,6 +72,7 @@ fn package(args: &[String]) -> Result<(), String> {
             lib.display()
         )
     })?;
+    let pages = markdown::read_pages(&docs_src)?;
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/docs");
     for m in MODELS {
@@ -73,7 +80,7 @@ fn package(args: &[String]) -> Result<(), String> {
         let intro = std::fs::read_to_string(&intro_path)
             .map_err(|e| format!("{}: {e}", intro_path.display()))?;
         let path = out.join(format!("{}.fmu", m.model_identifier));
-        write_fmu(&path, m, &binary, &doc::index_html(m, &intro))
+        write_fmu(&path, m, &binary, &doc::documentation(m, &intro, &pages))
             .map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {} ({})", path.display(), m.guid());
     }
@@ -97,7 +104,7 @@ fn write_fmu(
     path: &Path,
     m: &ModelDescription,
     binary: &[u8],
-    html: &str,
+    documentation: &[(String, String)],
 ) -> zip::result::ZipResult<()> {
     let mut z = zip::ZipWriter::new(File::create(path)?);
     let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
@@ -106,8 +113,10 @@ fn write_fmu(
     let exe = opts.unix_permissions(0o755);
     z.start_file(format!("binaries/linux64/{}.so", m.model_identifier), exe)?;
     z.write_all(binary)?;
-    z.start_file("documentation/index.html", opts)?;
-    z.write_all(html.as_bytes())?;
+    for (name, text) in documentation {
+        z.start_file(format!("documentation/{name}"), opts)?;
+        z.write_all(text.as_bytes())?;
+    }
     z.finish()?;
     Ok(())
 }
