@@ -231,6 +231,50 @@ fn completions_cover_the_subcommands_and_flags() {
     }
 }
 
+/// What bash offers after `words` (the last one being completed), from the script
+/// `crf completions bash` prints; None where there is no bash.
+fn bash_completes(words: &[&str]) -> Option<Vec<String>> {
+    let quoted: Vec<String> = words.iter().map(|w| format!("'{w}'")).collect();
+    let n = words.len();
+    // bash calls the function with the command name, the word being completed and the one
+    // before it, with COMP_WORDS / COMP_CWORD set; the same here.
+    let script = format!(
+        "source <(\"$CRF\" completions bash) || exit 3\n\
+         COMP_WORDS=({}); COMP_CWORD={}\n\
+         _crf crf {} {}\n\
+         printf '%s\\n' \"${{COMPREPLY[@]}}\"",
+        quoted.join(" "),
+        n - 1,
+        quoted[n - 1],
+        quoted[n - 2],
+    );
+    let o = Command::new("bash")
+        .arg("-c")
+        .arg(script)
+        .env("CRF", env!("CARGO_BIN_EXE_crf"))
+        .output()
+        .ok()?;
+    assert!(o.status.success(), "{}", stderr(&o));
+    Some(stdout(&o).lines().map(String::from).collect())
+}
+
+#[test]
+fn bash_completion_completes_commands_flags_and_controllers() {
+    let Some(commands) = bash_completes(&["crf", "camp"]) else {
+        eprintln!("no bash: skipped");
+        return;
+    };
+    assert_eq!(commands, ["campaign"]);
+    assert_eq!(
+        bash_completes(&["crf", "campaign", "--contr"]).unwrap(),
+        ["--controllers"]
+    );
+    assert_eq!(
+        bash_completes(&["crf", "simulate", "--controller", ""]).unwrap(),
+        ["aftc", "pid", "afftc"]
+    );
+}
+
 #[test]
 fn scenario_prints_the_default_scenario() {
     let o = run(&["scenario"]);
