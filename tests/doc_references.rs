@@ -177,8 +177,10 @@ impl Repo {
                         "{at}: old citation `{old_spec}`; cite docs/equations.md §N"
                     ));
                 }
+                // The old form is a section of a bare `model.md`; links to `model.md` in
+                // Markdown fixtures and file names are not citations.
                 if !is_markdown_doc && !own {
-                    for (i, _) in line.match_indices("model.md") {
+                    for (i, _) in line.match_indices("model.md §") {
                         if !line[..i].ends_with("docs/") {
                             out.push(format!("{at}: bare model.md; cite docs/model.md §N"));
                         }

@@ -8,8 +8,8 @@ use std::path::Path;
 
 use pulldown_cmark::{CowStr, Event, Options, Parser, Tag, TagEnd, html};
 
-/// The pages rendered into documentation/: source file stem (docs/STEM.md → STEM.html), and
-/// the title of the link from index.html.
+/// The pages rendered into documentation/: source file stem (`<stem>.md` in the docs folder
+/// becomes `<stem>.html`), and the title of the link from index.html.
 pub const PAGES: [(&str, &str); 2] = [
     ("model", "Model: the robot's dynamics and the controllers"),
     ("equations", "Equations"),
