@@ -16,7 +16,7 @@ pub mod kind {
     pub const CAPI_PLANT: u16 = u16::from_le_bytes(*b"C2");
 }
 /// Bumped whenever any saved layout changes.
-pub const FORMAT_VERSION: u16 = 1;
+pub const FORMAT_VERSION: u16 = 2;
 const HEADER: usize = 4 + 2 + 2 + 8;
 const TRAILER: usize = 4;
 

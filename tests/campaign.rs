@@ -86,7 +86,8 @@ fn without_the_anti_windup_the_same_exit_winds_the_command_up() {
     };
     let off = sim::run(&s, |_| {}).unwrap().results;
     let on = sim::run(&stuck_phi(), |_| {}).unwrap().results;
-    let peak = |r: &sim::Results| r.peak_u_f[0].max(r.peak_u_f[1]);
+    // The law's command: the output limit (on by default) caps what the controller emits.
+    let peak = |r: &sim::Results| r.peak_u_f_raw[0].max(r.peak_u_f_raw[1]);
     assert!(
         off.non_finite_at.is_some()
             || (peak(&off) > 100.0 * peak(&on)

@@ -184,6 +184,7 @@ fn c_layouts_and_constants_equal_rust() {
         CrfAftcParams,
         CrfPidParams,
         CrfAfftcParams,
+        CrfOutputLimit,
         CrfControllerParams,
         CrfFrictionParams,
         CrfHarmonic,

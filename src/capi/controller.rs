@@ -58,12 +58,14 @@ impl Controller {
         let q = unsafe { ffi::read_pair(q, "q")? };
         let q_dot = unsafe { ffi::read_pair(q_dot, "q_dot")? };
         let u = self.unit.sample(t, &q.into(), &q_dot.into());
-        if !u.iter().all(|x| x.is_finite()) {
+        // The raw command too: the output limit would turn an infinite one into the limit.
+        let raw = self.unit.signals().u_f_raw;
+        if !u.iter().chain(raw.iter()).all(|x| x.is_finite()) {
             return Err(fail(
                 CrfStatus::CRF_ERR_DIVERGED,
                 format_args!(
                     "u_F = [{}, {}] at t = {t} is not finite: the controller state diverged; reset it or restore a saved state",
-                    u[0], u[1]
+                    raw[0], raw[1]
                 ),
             ));
         }

@@ -8,8 +8,9 @@ use super::robot_params::CrfRobotParams;
 use super::status::CrfStatus;
 use crate::control::funnel::{Bound, FunnelParams};
 use crate::control::reference::{ReferenceParams, Sinusoid};
-use crate::control::{Algorithm, ControllerParams};
-use crate::params::ParamError;
+use super::convert::{flag, from_flag};
+use crate::control::{Algorithm, ControllerParams, OutputLimit};
+use crate::params::{ParamError, path};
 
 /// The control law in a controller; `CrfControllerParams::algorithm`.
 #[allow(non_camel_case_types)]
@@ -69,6 +70,21 @@ pub struct CrfFunnelParams {
     pub k_c: CrfBound,
 }
 
+/// Range of the u_F the controller outputs, per joint, for every algorithm (default: on,
+/// [-50, 50] N). `crf_controller_step` writes the law's command clamped to [min, max];
+/// `CrfDiagnostics::u_f_raw` keeps the unclamped command and `CrfCounters::output_limited`
+/// counts the clamped samples.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrfOutputLimit {
+    /// 1: clamp u_F to [min, max] (the default); 0: output the law's command as computed.
+    pub enabled: i32,
+    /// Most negative force, N (<= 0; -INFINITY: no lower limit).
+    pub min: [f64; 2],
+    /// Most positive force, N (>= 0 and > min; INFINITY: no upper limit).
+    pub max: [f64; 2],
+}
+
 /// Every controller parameter. Fill with `crf_controller_default_params` (the paper scenario),
 /// then change what you need.
 #[repr(C)]
@@ -85,6 +101,8 @@ pub struct CrfControllerParams {
     pub aftc: CrfAftcParams,
     pub pid: CrfPidParams,
     pub afftc: CrfAfftcParams,
+    /// Range of the output u_F, whatever the algorithm.
+    pub output_limit: CrfOutputLimit,
 }
 
 const ALGORITHMS: [(Algorithm, i32, &str); 3] = [
@@ -155,6 +173,11 @@ impl From<&ControllerParams> for CrfControllerParams {
             aftc: (&p.aftc).into(),
             pid: (&p.pid).into(),
             afftc: (&p.afftc).into(),
+            output_limit: CrfOutputLimit {
+                enabled: from_flag(p.output_limit.enabled),
+                min: p.output_limit.min,
+                max: p.output_limit.max,
+            },
         }
     }
 }
@@ -178,6 +201,15 @@ impl CrfControllerParams {
             aftc: self.aftc.to_core(prefix)?,
             pid: self.pid.to_core(prefix)?,
             afftc: self.afftc.to_core(prefix)?,
+            output_limit: OutputLimit {
+                enabled: flag(
+                    &path(prefix, "output_limit"),
+                    "enabled",
+                    self.output_limit.enabled,
+                )?,
+                min: self.output_limit.min,
+                max: self.output_limit.max,
+            },
         })
     }
 }

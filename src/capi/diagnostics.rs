@@ -35,10 +35,13 @@ pub struct CrfDiagnostics {
     pub s: [f64; 2],
     /// AFFTC: fuzzy output, rad/s^2.
     pub fuzzy: [f64; 2],
-    /// Commanded force u_F (the value also written to the `u_f` argument), N.
+    /// Commanded force u_F (the value also written to the `u_f` argument), within the output
+    /// limit when it is on, N.
     pub u_f: [f64; 2],
     /// 1 if e1 lies strictly inside (k_b, k_c) on both joints, else 0.
     pub bound_ok: i32,
+    /// The law's command before the output limit, N: how hard the law pushes.
+    pub u_f_raw: [f64; 2],
 }
 
 impl From<&Signals> for CrfDiagnostics {
@@ -60,6 +63,7 @@ impl From<&Signals> for CrfDiagnostics {
             fuzzy: pair(s.fuzzy),
             u_f: pair(s.u_f),
             bound_ok: i32::from(s.bound_ok),
+            u_f_raw: pair(s.u_f_raw),
         }
     }
 }
@@ -75,6 +79,8 @@ pub struct CrfCounters {
     pub barrier_clamps: u64,
     /// AFTC samples whose observer gain Psi'(e2) was <= 0.
     pub observer_unstable: u64,
+    /// Samples whose command the output limit clamped on at least one joint.
+    pub output_limited: u64,
 }
 
 impl From<&Counters> for CrfCounters {
@@ -84,6 +90,7 @@ impl From<&Counters> for CrfCounters {
             outside_bounds: c.outside_bounds,
             barrier_clamps: c.barrier_clamps,
             observer_unstable: c.observer_unstable,
+            output_limited: c.output_limited,
         }
     }
 }

@@ -13,7 +13,7 @@ pub mod reference;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use crate::params::{ParamError, path};
+use crate::params::{ParamError, fail, path};
 use crate::robot::RobotParams;
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 pub use afftc::{Afftc, AfftcParams};
@@ -49,8 +49,10 @@ pub struct Signals {
     pub s: Vector2<f64>,
     /// AFFTC: fuzzy output f̂.
     pub fuzzy: Vector2<f64>,
-    /// Commanded force u_F.
+    /// Commanded force u_F: what the controller outputs, within the output limit when it is on.
     pub u_f: Vector2<f64>,
+    /// The law's command before the output limit (equal to `u_f` inside the range).
+    pub u_f_raw: Vector2<f64>,
     /// e₁ strictly inside (k_b, k_c) on both joints at this sample.
     pub bound_ok: bool,
 }
@@ -65,6 +67,9 @@ pub struct Counters {
     pub barrier_clamps: u64,
     /// AFTC samples with Λᵢ = Ψ′(e₂ᵢ) ≤ 0, where the observer loses its stabilising sign (spec §8).
     pub observer_unstable: u64,
+    /// Samples whose command the output limit clamped on at least one joint. Counted by the
+    /// [`ControlUnit`] (the laws leave it 0) and saved with it, not with the law.
+    pub output_limited: u64,
 }
 
 impl Counters {
@@ -85,6 +90,7 @@ impl Counters {
             outside_bounds: r.u64()?,
             barrier_clamps: r.u64()?,
             observer_unstable: r.u64()?,
+            output_limited: 0,
         })
     }
 }
@@ -156,6 +162,8 @@ pub struct ControllerParams {
     pub aftc: AftcParams,
     pub pid: PidParams,
     pub afftc: AfftcParams,
+    /// Range of the u_F the controller outputs, whatever the algorithm.
+    pub output_limit: OutputLimit,
 }
 
 impl Default for ControllerParams {
@@ -168,7 +176,75 @@ impl Default for ControllerParams {
             aftc: AftcParams::default(),
             pid: PidParams::default(),
             afftc: AfftcParams::default(),
+            output_limit: OutputLimit::default(),
         }
+    }
+}
+
+/// The range [min, max] the output u_F is clamped to, per joint, for every algorithm: a
+/// controller that drives hardware must not emit a force the actuator cannot give (AFTC
+/// commands up to 10⁶ N after a bound exit in the campaign). A range, not a symmetric limit:
+/// u_F is a force-equivalent push/pull of the backbones, so both signs are forces, and an
+/// actuator's push and pull ranges need not be equal. The default ±50 N is the range AFTC's
+/// observer anti-windup (`aftc.limit`) and the plant (`actuator_limit`) assume.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputLimit {
+    /// Off: u_F is the law's command as computed.
+    pub enabled: bool,
+    /// Most negative force per joint, N (≤ 0; −inf: no limit on that side).
+    pub min: [f64; 2],
+    /// Most positive force per joint, N (≥ 0; inf: no limit on that side).
+    pub max: [f64; 2],
+}
+
+impl Default for OutputLimit {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            min: [-50.0, -50.0],
+            max: [50.0, 50.0],
+        }
+    }
+}
+
+impl OutputLimit {
+    pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
+        for i in 0..2 {
+            let (lo, hi) = (self.min[i], self.max[i]);
+            let field = |f: &str| path(prefix, &format!("{f}[{i}]"));
+            if lo.is_nan() || lo > 0.0 {
+                return Err(fail(field("min"), lo, "must be <= 0 (-inf: no lower limit)"));
+            }
+            if hi.is_nan() || hi < 0.0 {
+                return Err(fail(field("max"), hi, "must be >= 0 (inf: no upper limit)"));
+            }
+            if lo >= hi {
+                return Err(fail(
+                    field("max"),
+                    hi,
+                    format!("must be above min[{i}] = {lo}: the range would be a single force"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// u_F within the range, and on which joints the command was clamped. Off, or inside the
+    /// range, the command passes unchanged bit for bit.
+    #[inline]
+    pub fn apply(&self, u: &Vector2<f64>) -> (Vector2<f64>, [bool; 2]) {
+        if !self.enabled {
+            return (*u, [false; 2]);
+        }
+        let mut out = *u;
+        let mut hit = [false; 2];
+        for i in 0..2 {
+            // A NaN command stays NaN (clamp would too): the caller's finiteness check reports it.
+            out[i] = u[i].clamp(self.min[i], self.max[i]);
+            hit[i] = out[i] != u[i] && !u[i].is_nan();
+        }
+        (out, hit)
     }
 }
 
@@ -179,7 +255,8 @@ impl ControllerParams {
         self.nominal.validate(&path(prefix, "nominal"))?;
         self.aftc.validate(&path(prefix, "aftc"))?;
         self.pid.validate(&path(prefix, "pid"))?;
-        self.afftc.validate(&path(prefix, "afftc"))
+        self.afftc.validate(&path(prefix, "afftc"))?;
+        self.output_limit.validate(&path(prefix, "output_limit"))
     }
 }
 
@@ -190,12 +267,26 @@ enum Law {
     Afftc(Afftc),
 }
 
-/// A controller slot: the chosen law and where its reference comes from.
+/// A controller slot: the chosen law, where its reference comes from, and the output limit.
+///
+/// The limit is applied here, once, after the law: the laws' states keep seeing their own
+/// command, so the limit adds nothing to their dynamics and a run that never reaches it is the
+/// same bit for bit. Each law already sees the force it should: AFTC's observer (32) its command
+/// clamped at `aftc.limit` (anti-windup), PID its own `pid.saturate` with conditional
+/// integration, and AFFTC's and the FAT adaptation laws use no u_F at all.
 #[derive(Debug, Clone)]
 pub struct ControlUnit {
     law: Law,
     reference: Reference,
     params: ControllerParams,
+    /// The law's signals of the last sample with `u_f` limited and `u_f_raw` the law's command.
+    signals: Signals,
+    /// The law's counters with `output_limited` from here.
+    counters: Counters,
+    /// Joints the limit clamped at the last sample, until `advance` commits it.
+    pending: Option<[bool; 2]>,
+    /// Joints the limit clamped at the last committed sample (episodes for the FMU's events).
+    at_limit: [bool; 2],
 }
 
 impl ControlUnit {
@@ -212,6 +303,10 @@ impl ControlUnit {
             law,
             reference: Reference::Trajectory(params.reference),
             params: *params,
+            signals: Signals::default(),
+            counters: Counters::default(),
+            pending: None,
+            at_limit: [false; 2],
         })
     }
 
@@ -248,26 +343,48 @@ impl ControlUnit {
         &self.reference
     }
 
+    /// The output u_F at t: the law's command within the output limit.
     pub fn sample(&mut self, t: f64, q: &Vector2<f64>, q_dot: &Vector2<f64>) -> Vector2<f64> {
         let r = self.reference.at(t);
-        self.law().sample(t, q, q_dot, &r)
+        let raw = self.law().sample(t, q, q_dot, &r);
+        let (u, hit) = self.params.output_limit.apply(&raw);
+        self.signals = *self.law_ref().signals();
+        self.signals.u_f_raw = raw;
+        self.signals.u_f = u;
+        self.pending = Some(hit);
+        u
     }
 
     pub fn advance(&mut self, h: f64) -> Result<(), NotSampled> {
-        self.law().advance(h)
+        self.law().advance(h)?;
+        let hit = self.pending.take().unwrap_or_default();
+        let limited = self.counters.output_limited + u64::from(hit[0] || hit[1]);
+        self.counters = *self.law_ref().counters();
+        self.counters.output_limited = limited;
+        self.at_limit = hit;
+        Ok(())
     }
 
     pub fn signals(&self) -> &Signals {
-        self.law_ref().signals()
+        &self.signals
     }
 
     pub fn counters(&self) -> &Counters {
-        self.law_ref().counters()
+        &self.counters
+    }
+
+    /// Joints whose command the output limit clamped at the last committed sample.
+    pub fn at_limit(&self) -> [bool; 2] {
+        self.at_limit
     }
 
     pub fn reset(&mut self) {
         self.law().reset();
         self.reference = Reference::Trajectory(self.params.reference);
+        self.signals = Signals::default();
+        self.counters = Counters::default();
+        self.pending = None;
+        self.at_limit = [false; 2];
     }
 }
 
@@ -288,6 +405,9 @@ impl Snapshot for ControlUnit {
                 }
             }
         }
+        w.u64(self.counters.output_limited);
+        w.bool(self.at_limit[0]);
+        w.bool(self.at_limit[1]);
     }
 
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
@@ -310,6 +430,11 @@ impl Snapshot for ControlUnit {
         } else {
             Reference::Trajectory(self.params.reference)
         };
+        let limited = r.u64()?;
+        self.at_limit = [r.bool()?, r.bool()?];
+        self.counters = *self.law_ref().counters();
+        self.counters.output_limited = limited;
+        self.pending = None;
         Ok(())
     }
 }

@@ -74,7 +74,10 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
         "Errors: bad arguments, illegal call sequences, failed steps",
     ),
     ("logStatusWarning", "Warnings"),
-    ("logEvents", "Fault onset and prescribed-bound violations"),
+    (
+        "logEvents",
+        "Fault onset and end, stuck actuator, saturation and output-limit episodes, first bound exit",
+    ),
     ("logCalls", "Every FMI call (debug trace)"),
 ];
 

@@ -5,7 +5,7 @@
 
 use nalgebra::Vector2;
 
-use super::bind;
+use super::{Events, bind, joint_name};
 use crate::control::{ControlUnit, ControllerParams, Signals};
 use crate::fmi2::model::{BuildError, ModelDescription, Slave};
 use crate::fmi2::variables::{
@@ -34,6 +34,15 @@ pub const S1: u32 = 25;
 pub const FUZZY1: u32 = 27;
 pub const SAMPLES_OUTSIDE: u32 = 29;
 pub const BARRIER_CLAMPS: u32 = 30;
+// Output limit (appended, so that the earlier value references stay).
+pub const U_F_RAW1: u32 = 103;
+pub const U_F_RAW2: u32 = 104;
+pub const SAMPLES_LIMITED: u32 = 105;
+pub const OUTPUT_LIMIT_ENABLED: u32 = 106;
+pub const U_F_MIN1: u32 = 107;
+pub const U_F_MIN2: u32 = 108;
+pub const U_F_MAX1: u32 = 109;
+pub const U_F_MAX2: u32 = 110;
 
 const NONE: &[u32] = &[];
 const ALL: &[u32] = &[THETA, PHI, THETA_DOT, PHI_DOT];
@@ -88,8 +97,8 @@ pub static VARIABLES: &[Variable] = &numbered([
     input("phi", "rad", "Measured bending-plane angle phi"),
     input("theta_dot", "rad/s", "Measured bending angle rate"),
     input("phi_dot", "rad/s", "Measured bending-plane angle rate"),
-    output("u_F1", "N", ALL, "Commanded force on theta: control law (28) for AFTC"),
-    output("u_F2", "N", ALL, "Commanded force on phi: control law (28) for AFTC"),
+    output("u_F1", "N", ALL, "Commanded force on theta: control law (28) for AFTC, within [u_F_min1, u_F_max1] when output_limit_enabled"),
+    output("u_F2", "N", ALL, "Commanded force on phi: control law (28) for AFTC, within [u_F_min2, u_F_max2] when output_limit_enabled"),
     output("theta_d", "rad", NONE, "Desired theta_d"),
     output("phi_d", "rad", NONE, "Desired phi_d"),
     output("e1_1", "rad", Q1, "Tracking error e1 = theta - theta_d (8)"),
@@ -193,6 +202,15 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("nominal_gravity_y", "nominal.gravity[1]", 0.0, "m/s2", "Nominal model: gravity y"),
     param("nominal_gravity_z", "nominal.gravity[2]", -9.81, "m/s2", "Nominal model: gravity z"),
     param("nominal_epsilon_gen", "nominal.epsilon_gen", 1e-4, "kg.m2", "Nominal model: regularising inertia").min(1e-12),
+    // Output limit: the range of u_F the controller emits, for every algorithm.
+    output("u_F_raw1", "N", ALL, "The law's command on theta before the output limit"),
+    output("u_F_raw2", "N", ALL, "The law's command on phi before the output limit"),
+    output("samples_limited", "", NONE, "Committed samples whose u_F the output limit clamped on at least one joint").discrete(VarType::Integer),
+    flag("output_limit_enabled", "output_limit.enabled", true, "Clamp the output u_F to [u_F_min, u_F_max] (whatever the algorithm)"),
+    param("u_F_min1", "output_limit.min[0]", -50.0, "N", "Most negative u_F1 the controller emits").max(0.0),
+    param("u_F_min2", "output_limit.min[1]", -50.0, "N", "Most negative u_F2 the controller emits").max(0.0),
+    param("u_F_max1", "output_limit.max[0]", 50.0, "N", "Most positive u_F1 the controller emits (> u_F_min1)").min(0.0),
+    param("u_F_max2", "output_limit.max[1]", 50.0, "N", "Most positive u_F2 the controller emits (> u_F_min2)").min(0.0),
 ]);
 
 pub static DESCRIPTION: ModelDescription = ModelDescription {
@@ -209,18 +227,35 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
     build,
 };
 
+/// What a step can log under logEvents, as data (formatted only if logged).
+#[derive(Debug, Clone, Copy)]
+enum Event {
+    /// The first bound exit: its time and signals.
+    BoundExit(f64, Signals),
+    /// The output limit began to clamp a joint: time, joint, the law's command, the output.
+    LimitStart(f64, usize, f64, f64),
+    /// The command on a joint is back within the output range: time, joint.
+    LimitEnd(f64, usize),
+}
+
+/// A bound exit and a limit change per joint.
+type ControllerEvents = Events<Event, 3>;
+
 #[derive(Clone)]
 struct Controller {
     unit: ControlUnit,
-    /// First bound exit in the last step: its time and signals (formatted only if logged).
-    event: Option<(f64, Signals)>,
+    /// Events of the last step.
+    events: ControllerEvents,
 }
 
 fn build(values: &[f64], _start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
     let params: ControllerParams = bind::params(VARIABLES, values)?;
     let unit =
         ControlUnit::new(&params).map_err(|e| bind::param_error(VARIABLES, "controller", e))?;
-    Ok(Box::new(Controller { unit, event: None }))
+    Ok(Box::new(Controller {
+        unit,
+        events: ControllerEvents::new(),
+    }))
 }
 
 fn measurement(values: &[f64]) -> (Vector2<f64>, Vector2<f64>) {
@@ -258,6 +293,9 @@ impl Slave for Controller {
         values[BOUND_OK as usize] = f64::from(u8::from(s.bound_ok));
         values[SAMPLES_OUTSIDE as usize] = c.outside_bounds.min(i32::MAX as u64) as f64;
         values[BARRIER_CLAMPS as usize] = c.barrier_clamps.min(i32::MAX as u64) as f64;
+        values[U_F_RAW1 as usize] = s.u_f_raw[0];
+        values[U_F_RAW2 as usize] = s.u_f_raw[1];
+        values[SAMPLES_LIMITED as usize] = c.output_limited.min(i32::MAX as u64) as f64;
     }
 
     fn do_step(
@@ -267,7 +305,9 @@ impl Slave for Controller {
         values: &[f64],
         outputs_current: bool,
     ) -> Result<(), String> {
+        self.events.drain(|_| {}); // left by a failed step, never logged
         let before = self.unit.counters().outside_bounds;
+        let limited_before = self.unit.at_limit();
         // The sample behind the outputs the master read is the one to commit; taking it again
         // for the same t and inputs would give the same bits at twice the cost.
         let u = if outputs_current {
@@ -279,26 +319,55 @@ impl Slave for Controller {
         let s = *self.unit.signals();
         let first_outside = !s.bound_ok && before == 0;
         if first_outside {
-            self.event = Some((t, s));
+            self.events.push(Event::BoundExit(t, s));
         }
         self.unit
             .advance(h)
             .map_err(|_| "no sample to commit".to_string())?;
-        if u.iter().all(|x| x.is_finite()) {
+        let limited = self.unit.at_limit();
+        for i in 0..2 {
+            match (limited_before[i], limited[i]) {
+                (false, true) => {
+                    let e = Event::LimitStart(t, i, s.u_f_raw[i], s.u_f[i]);
+                    self.events.push(e);
+                }
+                (true, false) => self.events.push(Event::LimitEnd(t, i)),
+                _ => {}
+            }
+        }
+        // The raw command too: the output limit would turn an infinite one into the limit.
+        if u.iter().chain(s.u_f_raw.iter()).all(|x| x.is_finite()) {
             Ok(())
         } else {
-            Err(format!("the control became non-finite (u_F = {u:?})"))
+            let raw = s.u_f_raw;
+            Err(format!("the control became non-finite (u_F = {raw:?})"))
         }
     }
 
     fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
-        if let Some((t, s)) = self.event.take() {
-            log(format_args!(
+        let limit = self.unit.params().output_limit;
+        self.events.drain(|e| match e {
+            Event::BoundExit(t, s) => log(format_args!(
                 "e1 = [{:.4}, {:.4}] left the prescribed bounds for the first time at t = {t} s \
                  (k_b = [{:.4}, {:.4}], k_c = [{:.4}, {:.4}])",
                 s.e1[0], s.e1[1], s.k_b[0], s.k_b[1], s.k_c[0], s.k_c[1]
-            ));
-        }
+            )),
+            Event::LimitStart(t, j, raw, u) => log(format_args!(
+                "output limit on u_F{} ({}) from t = {t} s: the law commands {raw:.6e} N, the \
+                 controller emits {u} N (range [{}, {}] N)",
+                j + 1,
+                joint_name(j),
+                limit.min[j],
+                limit.max[j]
+            )),
+            Event::LimitEnd(t, j) => log(format_args!(
+                "u_F{} ({}) back within the output range [{}, {}] N from t = {t} s",
+                j + 1,
+                joint_name(j),
+                limit.min[j],
+                limit.max[j]
+            )),
+        });
     }
 
     fn save(&self, w: &mut Writer) {

@@ -5,7 +5,7 @@
 
 use nalgebra::Vector2;
 
-use super::bind;
+use super::{Events, bind, joint_name};
 use crate::fmi2::model::{BuildError, ModelDescription, Slave};
 use crate::fmi2::variables::{Variable, flag, input, integer, numbered, output, param};
 use crate::robot::faults::FaultState;
@@ -131,18 +131,40 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
     build,
 };
 
+/// What a step can log under logEvents, as data (formatted only if logged).
+#[derive(Debug, Clone, Copy)]
+enum Event {
+    /// The gain and bias fault began: onset time and the fault at the end of the step.
+    FaultOnset(f64, FaultState),
+    /// The gain and bias fault ended (`fault_recovers`).
+    FaultEnd(f64),
+    /// The stuck window began on a joint (0 or 1) and lasts until the second time.
+    StuckStart(f64, usize, f64),
+    StuckEnd(f64, usize),
+    /// The command on a joint began to exceed its actuator range: time, joint, u_F, limit.
+    SaturationStart(f64, usize, f64, f64),
+    /// The command on a joint is back within the range: time, joint, limit.
+    SaturationEnd(f64, usize, f64),
+}
+
+/// Four fault switches and a saturation change per joint.
+type RobotEvents = Events<Event, 6>;
+
 #[derive(Clone)]
 struct Robot {
     plant: Plant,
-    /// Fault onset in the last step: onset time and the fault then (formatted only if logged).
-    event: Option<(f64, FaultState)>,
+    /// Events of the last step.
+    events: RobotEvents,
 }
 
 fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
     let params: PlantParams = bind::params(VARIABLES, values)?;
     let mut plant = Plant::new(params).map_err(|e| bind::param_error(VARIABLES, "plant", e))?;
     plant.set_state(start_time, plant.q(), plant.q_dot(), Vector2::zeros());
-    Ok(Box::new(Robot { plant, event: None }))
+    Ok(Box::new(Robot {
+        plant,
+        events: RobotEvents::new(),
+    }))
 }
 
 impl Robot {
@@ -186,10 +208,45 @@ impl Slave for Robot {
 
     fn do_step(&mut self, t: f64, h: f64, values: &[f64], _: bool) -> Result<(), String> {
         let u_f = Vector2::new(values[U_F1 as usize], values[U_F2 as usize]);
+        // The force held over the previous step, restored with the FMU state: saturation
+        // episodes need no state of their own.
+        let before = self.plant.held_input();
+        self.events.drain(|_| {}); // left by a failed step, never logged
         self.plant.step(t, h, u_f);
-        let faults = &self.plant.params().faults;
-        if faults.enabled && !faults.active_at(t) && faults.active_at(t + h) {
-            self.event = Some((faults.onset, self.plant.fault_state()));
+        let p = self.plant.params();
+        let faults = &p.faults;
+        // A switch at s belongs to the step with t < s <= t + h, as the onset always did.
+        let crossed = |s: f64| t < s && s <= t + h;
+        if faults.enabled {
+            if crossed(faults.onset) {
+                let state = self.plant.fault_state();
+                self.events.push(Event::FaultOnset(faults.onset, state));
+            }
+            if faults.recovers && crossed(faults.end) {
+                self.events.push(Event::FaultEnd(faults.end));
+            }
+            let joint = faults.stuck_joint as usize - 1;
+            let stuck_end = faults.stuck_start + faults.stuck_duration;
+            if faults.stuck && crossed(faults.stuck_start) {
+                let e = Event::StuckStart(faults.stuck_start, joint, stuck_end);
+                self.events.push(e);
+            }
+            if faults.stuck && crossed(stuck_end) {
+                self.events.push(Event::StuckEnd(stuck_end, joint));
+            }
+        }
+        if p.actuator_limit_enabled {
+            for i in 0..2 {
+                let limit = p.actuator_limit[i];
+                match (before[i].abs() > limit, u_f[i].abs() > limit) {
+                    (false, true) => {
+                        self.events
+                            .push(Event::SaturationStart(t, i, u_f[i], limit));
+                    }
+                    (true, false) => self.events.push(Event::SaturationEnd(t, i, limit)),
+                    _ => {}
+                }
+            }
         }
         let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
         if q.iter().chain(q_dot.iter()).all(|x| x.is_finite()) {
@@ -202,12 +259,39 @@ impl Slave for Robot {
     }
 
     fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
-        if let Some((onset, f)) = self.event.take() {
-            log(format_args!(
+        self.events.drain(|e| match e {
+            Event::FaultOnset(onset, f) => log(format_args!(
                 "actuator faults active from t = {onset} s: rho = [{:.3}, {:.3}], varsigma = [{}, {}] N",
                 f.rho[0], f.rho[1], f.bias[0], f.bias[1]
-            ));
-        }
+            )),
+            Event::FaultEnd(end) => log(format_args!(
+                "actuator faults ended at t = {end} s: rho = 1 and varsigma = 0 again"
+            )),
+            Event::StuckStart(start, j, end) => log(format_args!(
+                "actuator {} ({}) stuck from t = {start} s to t = {end} s: it delivers none of \
+                 its command (rho{} = 0)",
+                j + 1,
+                joint_name(j),
+                j + 1
+            )),
+            Event::StuckEnd(end, j) => log(format_args!(
+                "actuator {} ({}) no longer stuck from t = {end} s",
+                j + 1,
+                joint_name(j)
+            )),
+            Event::SaturationStart(t, j, u, limit) => log(format_args!(
+                "actuator {} ({}) saturated from t = {t} s: u_F{} = {u:.6e} N is beyond its \
+                 range +/-{limit} N",
+                j + 1,
+                joint_name(j),
+                j + 1
+            )),
+            Event::SaturationEnd(t, j, limit) => log(format_args!(
+                "actuator {} ({}) back within its range +/-{limit} N from t = {t} s",
+                j + 1,
+                joint_name(j)
+            )),
+        });
     }
 
     fn save(&self, w: &mut Writer) {

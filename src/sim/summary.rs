@@ -20,9 +20,14 @@ pub struct Results {
     /// First sample time with e₁ outside, s; absent if the bound always held.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub first_exit_time: Option<f64>,
-    /// Peak commanded |u_Fᵢ|, N.
+    /// Peak |u_Fᵢ| the controller output (within its output limit when that is on), N.
     pub peak_u_f: [f64; 2],
-    /// Samples whose command exceeded the plant's actuator limit.
+    /// Peak |u_Fᵢ| of the law's command before the output limit, N.
+    pub peak_u_f_raw: [f64; 2],
+    /// Samples whose output the output limit clamped on at least one joint.
+    pub samples_output_limited: u64,
+    /// Samples whose output exceeded the plant's actuator limit (none if the output limit is
+    /// on and within the actuator's range).
     pub samples_saturated: u64,
     /// Samples where a barrier had to be clamped.
     pub barrier_clamps: u64,
@@ -57,6 +62,8 @@ pub(crate) struct SummaryBuilder {
     outside: u64,
     first_exit: Option<f64>,
     peak_u: [f64; 2],
+    peak_raw: [f64; 2],
+    limited: u64,
     saturated: u64,
     non_finite_at: Option<f64>,
 }
@@ -71,6 +78,8 @@ impl SummaryBuilder {
             outside: 0,
             first_exit: None,
             peak_u: [0.0; 2],
+            peak_raw: [0.0; 2],
+            limited: 0,
             saturated: 0,
             non_finite_at: None,
         }
@@ -82,6 +91,7 @@ impl SummaryBuilder {
         let finite = row.q.iter().chain(row.q_dot.iter()).all(|x| x.is_finite())
             && c.u_f
                 .iter()
+                .chain(c.u_f_raw.iter())
                 .chain(c.e1.iter())
                 .chain(c.mu.iter())
                 .all(|x| x.is_finite())
@@ -92,10 +102,13 @@ impl SummaryBuilder {
         }
         self.n += 1;
         self.saturated += u64::from(saturated);
+        // Every sample, the last (uncommitted) one too, as the other counts here.
+        self.limited += u64::from(c.u_f != c.u_f_raw);
         for i in 0..2 {
             self.sq[i] += c.e1[i] * c.e1[i];
             self.max_mu[i] = self.max_mu[i].max(c.mu[i]);
             self.peak_u[i] = self.peak_u[i].max(c.u_f[i].abs());
+            self.peak_raw[i] = self.peak_raw[i].max(c.u_f_raw[i].abs());
         }
         if !c.bound_ok {
             self.outside += 1;
@@ -116,6 +129,8 @@ impl SummaryBuilder {
                 samples_outside_bounds: self.outside,
                 first_exit_time: self.first_exit,
                 peak_u_f: self.peak_u,
+                peak_u_f_raw: self.peak_raw,
+                samples_output_limited: self.limited,
                 samples_saturated: self.saturated,
                 barrier_clamps: counters.barrier_clamps,
                 observer_unstable: counters.observer_unstable,

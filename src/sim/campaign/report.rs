@@ -50,8 +50,12 @@ pub struct Stats {
     pub non_finite: Vec<u64>,
     /// Per fault class: runs and runs inside.
     pub by_class: Vec<(FaultClass, usize, usize)>,
-    /// Largest commanded |u_F| over all scenarios, N.
+    /// Largest |u_F| the controller output over all scenarios, N.
     pub peak_u_f: f64,
+    /// Largest |u_F| the law commanded before the output limit, N.
+    pub peak_u_f_raw: f64,
+    /// Runs in which the output limit clamped at least one sample.
+    pub output_limited_runs: usize,
 }
 
 impl Stats {
@@ -103,6 +107,14 @@ pub fn stats(records: &[Record], algorithm: Algorithm) -> Stats {
             .iter()
             .map(|r| r.results.peak_u_f[0].max(r.results.peak_u_f[1]))
             .fold(0.0, f64::max),
+        peak_u_f_raw: mine
+            .iter()
+            .map(|r| r.results.peak_u_f_raw[0].max(r.results.peak_u_f_raw[1]))
+            .fold(0.0, f64::max),
+        output_limited_runs: mine
+            .iter()
+            .filter(|r| r.results.samples_output_limited > 0)
+            .count(),
     }
 }
 
@@ -116,14 +128,14 @@ pub fn records_csv(records: &[Record]) -> String {
     let mut out = String::from(
         "index,seed,class,algorithm,rho1,rho2,bias1,bias2,onset,end,stuck_joint,\
          disturbance_scale,mass_factor,inside,samples,samples_outside,first_exit_time,\
-         max_mu1,max_mu2,rmse_theta,rmse_phi,peak_u_f1,peak_u_f2,samples_saturated,\
-         barrier_clamps,observer_unstable,non_finite_at\n",
+         max_mu1,max_mu2,rmse_theta,rmse_phi,peak_u_f1,peak_u_f2,peak_u_f_raw1,peak_u_f_raw2,\
+         samples_output_limited,samples_saturated,barrier_clamps,observer_unstable,non_finite_at\n",
     );
     for r in records {
         let (d, x) = (&r.draw, &r.results);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             d.index,
             d.seed,
             d.class.name(),
@@ -147,6 +159,9 @@ pub fn records_csv(records: &[Record]) -> String {
             x.rmse_phi,
             x.peak_u_f[0],
             x.peak_u_f[1],
+            x.peak_u_f_raw[0],
+            x.peak_u_f_raw[1],
+            x.samples_output_limited,
             x.samples_saturated,
             x.barrier_clamps,
             x.observer_unstable,
@@ -165,13 +180,13 @@ pub fn summary_csv(stats: &[Stats]) -> String {
     let mut out = String::from(
         "algorithm,runs,inside,fraction_inside,worst_mu,worst_mu_index,\
          rmse_theta_median,rmse_theta_p95,rmse_theta_max,rmse_phi_median,rmse_phi_p95,\
-         rmse_phi_max,peak_u_f,non_finite,failures\n",
+         rmse_phi_max,peak_u_f,peak_u_f_raw,output_limited_runs,non_finite,failures\n",
     );
     for s in stats {
         let [a, b] = &s.rmse;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             s.algorithm.name(),
             s.runs,
             s.inside,
@@ -185,6 +200,8 @@ pub fn summary_csv(stats: &[Stats]) -> String {
             b.p95,
             b.max,
             s.peak_u_f,
+            s.peak_u_f_raw,
+            s.output_limited_runs,
             s.non_finite.len(),
             indices(&s.failures),
         );
@@ -205,14 +222,15 @@ pub fn summary_markdown(config: &Config, stats: &[Stats]) -> String {
     );
     out.push_str(
         "| algorithm | inside the bounds | worst μ (scenario) | RMSE θ median / p95 / max (rad) \
-         | RMSE φ median / p95 / max (rad) | peak \\|u_F\\| (N) | non-finite |\n\
-         |---|---|---|---|---|---|---|\n",
+         | RMSE φ median / p95 / max (rad) | peak output \\|u_F\\| (N) \
+         | peak law command \\|u_F\\| (N) | runs at the output limit | non-finite |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
     );
     for s in stats {
         let [a, b] = &s.rmse;
         let _ = writeln!(
             out,
-            "| {} | {} of {} ({:.1} %) | {:.3} ({}) | {:.3e} / {:.3e} / {:.3e} | {:.3e} / {:.3e} / {:.3e} | {:.1} | {} |",
+            "| {} | {} of {} ({:.1} %) | {:.3} ({}) | {:.3e} / {:.3e} / {:.3e} | {:.3e} / {:.3e} / {:.3e} | {:.1} | {:.3e} | {} | {} |",
             s.algorithm.name().to_uppercase(),
             s.inside,
             s.runs,
@@ -226,6 +244,8 @@ pub fn summary_markdown(config: &Config, stats: &[Stats]) -> String {
             b.p95,
             b.max,
             s.peak_u_f,
+            s.peak_u_f_raw,
+            s.output_limited_runs,
             s.non_finite.len(),
         );
     }
