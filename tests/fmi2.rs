@@ -537,10 +537,12 @@ fn events_are_logged_once_in_their_category() {
         assert_eq!(ctrl.step(t, 1e-3), fmi2OK); // inputs stay 0: e1 = −q_d leaves the bounds
         t += 1e-3;
     }
+    // The command also passes the output limit here (tests/fmi2_safe_output.rs); the bound
+    // exit is logged once.
     let logged: Vec<_> = ctrl
         .messages()
         .into_iter()
-        .filter(|m| m.1 == "logEvents")
+        .filter(|m| m.1 == "logEvents" && !m.2.starts_with("output limit on"))
         .collect();
     assert_eq!(logged.len(), 1, "{logged:?}");
     assert!(

@@ -22,8 +22,24 @@ fn bits(r: &Row, with_command: bool) -> Vec<u64> {
     let c = &r.control;
     let mut v = vec![r.t];
     for x in [
-        r.q, r.q_dot, c.q_d, c.q_d_dot, c.e1, c.k_b, c.k_c, c.mu, c.eta1, c.e2, c.w_hat_phi,
-        c.delta_hat, c.s, c.fuzzy, c.u_f_raw, r.plant.u, r.plant.d, r.plant.friction,
+        r.q,
+        r.q_dot,
+        c.q_d,
+        c.q_d_dot,
+        c.e1,
+        c.k_b,
+        c.k_c,
+        c.mu,
+        c.eta1,
+        c.e2,
+        c.w_hat_phi,
+        c.delta_hat,
+        c.s,
+        c.fuzzy,
+        c.u_f_raw,
+        r.plant.u,
+        r.plant.d,
+        r.plant.friction,
     ] {
         v.extend(x.iter());
     }
@@ -100,7 +116,10 @@ fn afftc_reaches_the_limit_in_the_paper_scenario_but_the_robot_moves_the_same() 
     assert_eq!(on.results.samples_output_limited, limited);
     assert_eq!(on.results.peak_u_f[1], 50.0);
     assert!(on.results.peak_u_f_raw[1] > 1e6);
-    assert_eq!(on.results.samples_saturated, 0, "the plant never saturates now");
+    assert_eq!(
+        on.results.samples_saturated, 0,
+        "the plant never saturates now"
+    );
     assert_eq!(off.results.samples_output_limited, 0);
     assert_eq!(off.results.samples_saturated, limited);
     assert_eq!(off.results.peak_u_f, on.results.peak_u_f_raw);
@@ -126,7 +145,12 @@ fn a_scenario_beyond_the_limit_emits_at_most_the_limit_and_counts_it() {
     let (on, rows) = run(&stuck_phi(Algorithm::Aftc, true));
     for r in &rows {
         let c = &r.control;
-        assert!(c.u_f.iter().all(|u| u.abs() <= 50.0), "u_F = {:?} at t = {}", c.u_f, r.t);
+        assert!(
+            c.u_f.iter().all(|u| u.abs() <= 50.0),
+            "u_F = {:?} at t = {}",
+            c.u_f,
+            r.t
+        );
         for i in 0..2 {
             assert_eq!(c.u_f[i], c.u_f_raw[i].clamp(-50.0, 50.0));
         }
@@ -155,8 +179,16 @@ fn an_asymmetric_range_holds_for_every_algorithm() {
         for r in &rows {
             let c = &r.control;
             for i in 0..2 {
-                let (lo, hi) = (s.controller.output_limit.min[i], s.controller.output_limit.max[i]);
-                assert_eq!(c.u_f[i], c.u_f_raw[i].clamp(lo, hi), "{algorithm:?} t = {}", r.t);
+                let (lo, hi) = (
+                    s.controller.output_limit.min[i],
+                    s.controller.output_limit.max[i],
+                );
+                assert_eq!(
+                    c.u_f[i],
+                    c.u_f_raw[i].clamp(lo, hi),
+                    "{algorithm:?} t = {}",
+                    r.t
+                );
             }
         }
         assert!(summary.results.samples_output_limited > 0, "{algorithm:?}");
@@ -170,11 +202,31 @@ fn error_of(text: &str) -> String {
 #[test]
 fn the_range_is_validated_and_named_in_scenario_files() {
     for (text, field, why) in [
-        ("min = [nan, -50.0]", "controller.output_limit.min[0]", "<= 0"),
-        ("min = [-50.0, 1.0]", "controller.output_limit.min[1]", "<= 0"),
-        ("max = [nan, 50.0]", "controller.output_limit.max[0]", ">= 0"),
-        ("max = [50.0, -1.0]", "controller.output_limit.max[1]", ">= 0"),
-        ("min = [0.0, -50.0]\nmax = [0.0, 50.0]", "controller.output_limit.max[0]", "above min[0]"),
+        (
+            "min = [nan, -50.0]",
+            "controller.output_limit.min[0]",
+            "<= 0",
+        ),
+        (
+            "min = [-50.0, 1.0]",
+            "controller.output_limit.min[1]",
+            "<= 0",
+        ),
+        (
+            "max = [nan, 50.0]",
+            "controller.output_limit.max[0]",
+            ">= 0",
+        ),
+        (
+            "max = [50.0, -1.0]",
+            "controller.output_limit.max[1]",
+            ">= 0",
+        ),
+        (
+            "min = [0.0, -50.0]\nmax = [0.0, 50.0]",
+            "controller.output_limit.max[0]",
+            "above min[0]",
+        ),
         ("maximum = [1.0, 1.0]", "maximum", "unknown field"),
     ] {
         let e = error_of(&format!("[controller.output_limit]\n{text}\n"));

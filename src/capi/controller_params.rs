@@ -2,13 +2,13 @@
 //! every law. Mirrors `crf::control::ControllerParams`.
 
 use super::convert::choice;
+use super::convert::{flag, from_flag};
 use super::ffi::{self, Error};
 use super::law_params::{CrfAfftcParams, CrfAftcParams, CrfPidParams};
 use super::robot_params::CrfRobotParams;
 use super::status::CrfStatus;
 use crate::control::funnel::{Bound, FunnelParams};
 use crate::control::reference::{ReferenceParams, Sinusoid};
-use super::convert::{flag, from_flag};
 use crate::control::{Algorithm, ControllerParams, OutputLimit};
 use crate::params::{ParamError, path};
 

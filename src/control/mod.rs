@@ -214,7 +214,11 @@ impl OutputLimit {
             let (lo, hi) = (self.min[i], self.max[i]);
             let field = |f: &str| path(prefix, &format!("{f}[{i}]"));
             if lo.is_nan() || lo > 0.0 {
-                return Err(fail(field("min"), lo, "must be <= 0 (-inf: no lower limit)"));
+                return Err(fail(
+                    field("min"),
+                    lo,
+                    "must be <= 0 (-inf: no lower limit)",
+                ));
             }
             if hi.is_nan() || hi < 0.0 {
                 return Err(fail(field("max"), hi, "must be >= 0 (inf: no upper limit)"));

@@ -6,7 +6,7 @@
 use nalgebra::Vector2;
 
 use super::{Events, bind, joint_name};
-use crate::control::{ControlUnit, ControllerParams, Signals};
+use crate::control::{ControlUnit, ControllerParams};
 use crate::fmi2::model::{BuildError, ModelDescription, Slave};
 use crate::fmi2::variables::{
     EnumType, VarType, Variable, choice, flag, input, integer, numbered, output, param,
@@ -230,8 +230,8 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
 /// What a step can log under logEvents, as data (formatted only if logged).
 #[derive(Debug, Clone, Copy)]
 enum Event {
-    /// The first bound exit: its time and signals.
-    BoundExit(f64, Signals),
+    /// The first bound exit: its time, e₁, k_b and k_c.
+    BoundExit(f64, [Vector2<f64>; 3]),
     /// The output limit began to clamp a joint: time, joint, the law's command, the output.
     LimitStart(f64, usize, f64, f64),
     /// The command on a joint is back within the output range: time, joint.
@@ -319,7 +319,7 @@ impl Slave for Controller {
         let s = *self.unit.signals();
         let first_outside = !s.bound_ok && before == 0;
         if first_outside {
-            self.events.push(Event::BoundExit(t, s));
+            self.events.push(Event::BoundExit(t, [s.e1, s.k_b, s.k_c]));
         }
         self.unit
             .advance(h)
@@ -347,10 +347,10 @@ impl Slave for Controller {
     fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
         let limit = self.unit.params().output_limit;
         self.events.drain(|e| match e {
-            Event::BoundExit(t, s) => log(format_args!(
+            Event::BoundExit(t, [e1, k_b, k_c]) => log(format_args!(
                 "e1 = [{:.4}, {:.4}] left the prescribed bounds for the first time at t = {t} s \
                  (k_b = [{:.4}, {:.4}], k_c = [{:.4}, {:.4}])",
-                s.e1[0], s.e1[1], s.k_b[0], s.k_b[1], s.k_c[0], s.k_c[1]
+                e1[0], e1[1], k_b[0], k_b[1], k_c[0], k_c[1]
             )),
             Event::LimitStart(t, j, raw, u) => log(format_args!(
                 "output limit on u_F{} ({}) from t = {t} s: the law commands {raw:.6e} N, the \
