@@ -42,7 +42,7 @@
  * Version of the C API this header describes; bumped on every incompatible change of a
  * function, struct or constant. Compare with `crf_api_version()` at start-up.
  */
-#define CRF_API_VERSION 1
+#define CRF_API_VERSION 2
 
 /**
  * Result of a `crf_*` call: `CRF_OK` (0) or a negative error code. The message of the failure is
@@ -450,6 +450,27 @@ typedef struct CrfAfftcParams {
 } CrfAfftcParams;
 
 /**
+ * Range of the u_F the controller outputs, per joint, for every algorithm (default: on,
+ * [-50, 50] N). `crf_controller_step` writes the law's command clamped to [min, max];
+ * `CrfDiagnostics::u_f_raw` keeps the unclamped command and `CrfCounters::output_limited`
+ * counts the clamped samples.
+ */
+typedef struct CrfOutputLimit {
+    /**
+     * 1: clamp u_F to [min, max] (the default); 0: output the law's command as computed.
+     */
+    int32_t enabled;
+    /**
+     * Most negative force, N (<= 0; -INFINITY: no lower limit).
+     */
+    double min[2];
+    /**
+     * Most positive force, N (>= 0 and > min; INFINITY: no upper limit).
+     */
+    double max[2];
+} CrfOutputLimit;
+
+/**
  * Every controller parameter. Fill with `crf_controller_default_params` (the paper scenario),
  * then change what you need.
  */
@@ -473,6 +494,10 @@ typedef struct CrfControllerParams {
     struct CrfAftcParams aftc;
     struct CrfPidParams pid;
     struct CrfAfftcParams afftc;
+    /**
+     * Range of the output u_F, whatever the algorithm.
+     */
+    struct CrfOutputLimit output_limit;
 } CrfControllerParams;
 
 /**
@@ -533,13 +558,18 @@ typedef struct CrfDiagnostics {
      */
     double fuzzy[2];
     /**
-     * Commanded force u_F (the value also written to the `u_f` argument), N.
+     * Commanded force u_F (the value also written to the `u_f` argument), within the output
+     * limit when it is on, N.
      */
     double u_f[2];
     /**
      * 1 if e1 lies strictly inside (k_b, k_c) on both joints, else 0.
      */
     int32_t bound_ok;
+    /**
+     * The law's command before the output limit, N: how hard the law pushes.
+     */
+    double u_f_raw[2];
 } CrfDiagnostics;
 
 /**
@@ -577,6 +607,10 @@ typedef struct CrfCounters {
      * AFTC samples whose observer gain Psi'(e2) was <= 0.
      */
     uint64_t observer_unstable;
+    /**
+     * Samples whose command the output limit clamped on at least one joint.
+     */
+    uint64_t output_limited;
 } CrfCounters;
 
 /**

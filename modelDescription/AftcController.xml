@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{36ed829f-2dab-3536-c350-486a226eb2f5}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{5fab4376-5693-b1bc-b625-383c992ad71b}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="AftcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/N"><BaseUnit kg="-1" m="-1" s="2"/></Unit>
@@ -46,7 +46,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: bad arguments, illegal call sequences, failed steps"/>
     <Category name="logStatusWarning" description="Warnings"/>
-    <Category name="logEvents" description="Fault onset and prescribed-bound violations"/>
+    <Category name="logEvents" description="Fault onset and end, stuck actuator, saturation and output-limit episodes, first bound exit"/>
     <Category name="logCalls" description="Every FMI call (debug trace)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.001"/>
@@ -68,11 +68,11 @@
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 5 -->
-    <ScalarVariable name="u_F1" valueReference="4" description="Commanded force on theta: control law (28) for AFTC" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u_F1" valueReference="4" description="Commanded force on theta: control law (28) for AFTC, within [u_F_min1, u_F_max1] when output_limit_enabled" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 6 -->
-    <ScalarVariable name="u_F2" valueReference="5" description="Commanded force on phi: control law (28) for AFTC" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u_F2" valueReference="5" description="Commanded force on phi: control law (28) for AFTC, within [u_F_min2, u_F_max2] when output_limit_enabled" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 7 -->
@@ -463,6 +463,38 @@
     <ScalarVariable name="nominal_epsilon_gen" valueReference="102" description="Nominal model: regularising inertia" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" min="1e-12" start="0.0001"/>
     </ScalarVariable>
+    <!-- index 104 -->
+    <ScalarVariable name="u_F_raw1" valueReference="103" description="The law&apos;s command on theta before the output limit" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 105 -->
+    <ScalarVariable name="u_F_raw2" valueReference="104" description="The law&apos;s command on phi before the output limit" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="samples_limited" valueReference="105" description="Committed samples whose u_F the output limit clamped on at least one joint" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="output_limit_enabled" valueReference="106" description="Clamp the output u_F to [u_F_min, u_F_max] (whatever the algorithm)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="u_F_min1" valueReference="107" description="Most negative u_F1 the controller emits" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" max="0.0" start="-50.0"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="u_F_min2" valueReference="108" description="Most negative u_F2 the controller emits" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" max="0.0" start="-50.0"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="u_F_max1" valueReference="109" description="Most positive u_F1 the controller emits (&gt; u_F_min1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" start="50.0"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="u_F_max2" valueReference="110" description="Most positive u_F2 the controller emits (&gt; u_F_min2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0.0" start="50.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -493,6 +525,9 @@
       <Unknown index="29" dependencies="2 4" dependenciesKind="dependent dependent"/>
       <Unknown index="30" dependencies=""/>
       <Unknown index="31" dependencies=""/>
+      <Unknown index="104" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="105" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="106" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -522,6 +557,9 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

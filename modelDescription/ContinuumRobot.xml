@@ -19,7 +19,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: bad arguments, illegal call sequences, failed steps"/>
     <Category name="logStatusWarning" description="Warnings"/>
-    <Category name="logEvents" description="Fault onset and prescribed-bound violations"/>
+    <Category name="logEvents" description="Fault onset and end, stuck actuator, saturation and output-limit episodes, first bound exit"/>
     <Category name="logCalls" description="Every FMI call (debug trace)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="60.0" stepSize="0.001"/>
