@@ -93,7 +93,8 @@ fn pid_leaves_the_funnel_before_the_fault() {
 fn afftc_leaves_the_funnel_within_a_second_and_stays_finite() {
     // Measured: the proposed completion (Γ_f = 50, σ_f = 0.1) cannot cancel gravity and the
     // 1.6 N friction bias at acceleration level on this light plant; its tangent barrier then
-    // becomes sampled-data unstable and the command saturates at the 50 N actuator limit.
+    // becomes sampled-data unstable and the command reaches the 50 N output limit (which keeps
+    // it from the plant's actuator limit).
     let (afftc, rows) = run(Algorithm::Afftc);
     assert!(all_finite(&rows), "no NaN or Inf anywhere");
     let res = &afftc.results;
@@ -101,6 +102,7 @@ fn afftc_leaves_the_funnel_within_a_second_and_stays_finite() {
     let exit = res.first_exit_time.expect("AFFTC leaves the bounds");
     assert!(exit < 5.0, "paper: 'before 5 s'; ours {exit}");
     assert!(res.samples_outside_bounds > 50_000);
-    assert!(res.barrier_clamps > 0 && res.samples_saturated > 0);
+    assert!(res.barrier_clamps > 0 && res.samples_output_limited > 0);
+    assert_eq!(res.samples_saturated, 0);
     assert!(res.rmse_theta > 0.1, "{res:?}");
 }

@@ -260,6 +260,12 @@ fn a_restored_state_with_nan_is_rejected() {
         w.u64(0);
     }
     w.bool(false);
+    // The unit's own output-limit count and which joints were at the limit.
+    w.u64(7);
+    w.bool(false);
+    w.bool(true);
     let blob = w.finish();
     unit.load(&mut Reader::open(&blob, 9).unwrap()).unwrap();
+    assert_eq!(unit.counters().output_limited, 7);
+    assert_eq!(unit.at_limit(), [false, true]);
 }

@@ -59,7 +59,10 @@ pub struct AftcParams {
     /// robustness campaign) and e₁ never returns into the funnel. Below the limit nothing
     /// changes, bit for bit (the paper scenario peaks at 11.7 N).
     pub anti_windup: bool,
-    /// Actuator force range the anti-windup assumes, N (the plant's default 50 N).
+    /// Actuator force range the anti-windup assumes, N (the plant's default 50 N). The
+    /// observer should see the force that reaches the robot: keep it equal to the narrower of
+    /// the controller's output limit (`output_limit`, default ±50 N, applied after the law) and
+    /// the actuator's range; a wider one lets δ̂ wind up by the difference.
     pub limit: [f64; 2],
 }
 
