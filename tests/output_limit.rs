@@ -240,3 +240,89 @@ fn the_range_is_validated_and_named_in_scenario_files() {
     let round = Scenario::from_toml(&s.to_toml()).unwrap();
     assert_eq!(round, s);
 }
+
+mod capi {
+    use crf::capi::CrfStatus::{self, *};
+    use crf::capi::*;
+
+    fn params() -> CrfControllerParams {
+        let mut p = std::mem::MaybeUninit::uninit();
+        assert_eq!(
+            unsafe { crf_controller_default_params(p.as_mut_ptr()) },
+            CRF_OK
+        );
+        unsafe { p.assume_init() }
+    }
+
+    fn create(p: &CrfControllerParams) -> Result<*mut CrfController, (CrfStatus, String)> {
+        let mut c = std::ptr::null_mut();
+        match unsafe { crf_controller_create(p, &mut c) } {
+            CRF_OK => Ok(c),
+            s => {
+                let m = unsafe { std::ffi::CStr::from_ptr(crf_last_error()) };
+                Err((s, m.to_str().unwrap().to_owned()))
+            }
+        }
+    }
+
+    #[test]
+    fn the_c_api_limits_counts_and_validates() {
+        let p = params();
+        assert_eq!(p.output_limit.enabled, 1);
+        assert_eq!(
+            (p.output_limit.min, p.output_limit.max),
+            ([-50.0; 2], [50.0; 2])
+        );
+        for (edit, field) in [
+            (
+                (|p: &mut CrfControllerParams| p.output_limit.min[0] = f64::NAN)
+                    as fn(&mut CrfControllerParams),
+                "controller.output_limit.min[0] = NaN",
+            ),
+            (
+                |p| p.output_limit.max[1] = -1.0,
+                "controller.output_limit.max[1] = -1",
+            ),
+            (
+                |p| p.output_limit.enabled = 2,
+                "controller.output_limit.enabled = 2",
+            ),
+        ] {
+            let mut bad = params();
+            edit(&mut bad);
+            let (status, message) = create(&bad).unwrap_err();
+            assert_eq!(status, CRF_ERR_INVALID_PARAMETER);
+            assert!(message.contains(field), "{message}");
+        }
+
+        // PID at θ = 10 rad: −K_p θ = −100 N, emitted as −50 N.
+        let mut pid = params();
+        pid.algorithm = CrfAlgorithm::CRF_ALGORITHM_PID as i32;
+        for (enabled, emitted) in [(1, -50.0), (0, -100.0)] {
+            pid.output_limit.enabled = enabled;
+            let c = create(&pid).unwrap();
+            let (q, q_dot) = ([10.0, 0.0], [0.0; 2]);
+            let mut u = [0.0; 2];
+            let mut d = CrfDiagnostics::default();
+            let s = unsafe {
+                crf_controller_step(
+                    c,
+                    0.0,
+                    q.as_ptr(),
+                    q_dot.as_ptr(),
+                    1e-3,
+                    u.as_mut_ptr(),
+                    &mut d,
+                )
+            };
+            assert_eq!(s, CRF_OK);
+            assert_eq!(u[0], emitted);
+            assert_eq!(d.u_f, u);
+            assert_eq!(d.u_f_raw[0], -100.0);
+            let mut n = CrfCounters::default();
+            assert_eq!(unsafe { crf_controller_counters(c, &mut n) }, CRF_OK);
+            assert_eq!(n.output_limited, u64::from(enabled == 1));
+            unsafe { crf_controller_free(c) };
+        }
+    }
+}
