@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{5fab4376-5693-b1bc-b625-383c992ad71b}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{41cdab96-faed-7e4f-106d-d8b4b49fe954}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="AftcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/N"><BaseUnit kg="-1" m="-1" s="2"/></Unit>
@@ -26,17 +26,17 @@
     <SimpleType name="Algorithm" description="Control law in the controller slot">
       <Enumeration>
         <Item name="AFTC" value="1" description="The paper&apos;s adaptive fault-tolerant control (BLF + FAT + disturbance observer)"/>
-        <Item name="PID" value="2" description="PID baseline (spec §11)"/>
-        <Item name="AFFTC" value="3" description="Adaptive fuzzy fault-tolerant baseline, completion of spec §12"/>
+        <Item name="PID" value="2" description="PID baseline (docs/equations.md §11)"/>
+        <Item name="AFFTC" value="3" description="Adaptive fuzzy fault-tolerant baseline, completion of docs/equations.md §12"/>
       </Enumeration>
     </SimpleType>
-    <SimpleType name="PsiForm" description="Reading of the observer function Psi(e2) (spec §8)">
+    <SimpleType name="PsiForm" description="Reading of the observer function Psi(e2) (docs/equations.md §8)">
       <Enumeration>
         <Item name="P1" value="1" description="Psi = a e2^2 + b e2, as printed"/>
         <Item name="P3" value="3" description="Psi = a e2 |e2| + b e2, odd and monotone"/>
       </Enumeration>
     </SimpleType>
-    <SimpleType name="BarrierForm" description="AFFTC barrier variable z (spec §12)">
+    <SimpleType name="BarrierForm" description="AFFTC barrier variable z (docs/equations.md §12)">
       <Enumeration>
         <Item name="Symmetric" value="1" description="z = s, |s| &lt; b (executable completion)"/>
         <Item name="Shifted" value="2" description="z = s -/+ b as printed (not executable from the paper&apos;s initial state)"/>
@@ -172,7 +172,7 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="barrier_clamps" valueReference="30" description="Committed samples whose barrier had to be clamped (spec §13)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="barrier_clamps" valueReference="30" description="Committed samples whose barrier had to be clamped (docs/equations.md §13)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
     </ScalarVariable>
     <!-- index 32 -->
