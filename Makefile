@@ -1,6 +1,7 @@
 # Quick start: `make demo` (build both FMUs, run the paper scenario through fmpy, print the
 # result table, write the plots to results/) and `make test` (every test). `make fmu` builds
-# fmu/ContinuumRobot.fmu, fmu/AftcController.fmu and fmu/ClosedLoop.ssp from source.
+# fmu/ContinuumRobot.fmu, fmu/AftcController.fmu and fmu/ClosedLoop.ssp from source, with the
+# linux64, win64 and darwin64 binaries (docs/platforms.md); `make dist` the C/C++ archives.
 
 CARGO ?= cargo
 PYTHON ?= python3
@@ -8,16 +9,31 @@ VENV := .venv
 PY := $(VENV)/bin/python
 FMUS := fmu/ContinuumRobot.fmu fmu/AftcController.fmu
 
-.PHONY: all build fmu venv test lint rust-test py-test demo bench generate clean sysdeps interop
+.PHONY: all build fmu dist venv test lint rust-test py-test demo bench generate clean sysdeps interop
 
 all: fmu
 
 build:
 	$(CARGO) build --release --lib --bins
 
-# Always rebuilt: cargo decides what is stale, the packer is quick.
+# Tools built from crates.io once per machine (fmi-sim), outside the clone and keyed by
+# version, so a second CI run on the same machine does not rebuild them (CRF_TOOLS moves it).
+TOOLS := $(or $(CRF_TOOLS),$(HOME)/.cache/crf-tools)
+export CRF_TOOLS := $(TOOLS)
+
+# Always rebuilt: cargo decides what is stale, the packer is quick. The script cross-builds
+# win64 and darwin64 (installing the toolchains when missing, or saying which one it left
+# out and why) into a stage it empties first, so only this run's binaries are packed.
+LIB_STAGE := target/fmu-libs
 fmu: build
-	./target/release/crf-fmu package --lib target/release/libcrf.so --out fmu
+	@libs=$$(CARGO=$(CARGO) scripts/platform-libs.sh $(LIB_STAGE)) && \
+	    ./target/release/crf-fmu package $$libs --out fmu
+	@ls -l $(FMUS) | awk '{ print "fmu: " $$NF ", " $$5 " bytes" }'
+
+# One archive per platform for C/C++ users: include/crf.h, include/crf_fmi2.h and the library
+# (Windows: crf.dll, its MinGW import library and a .def for MSVC's lib.exe); dist/.
+dist: fmu
+	PY=$(PYTHON) scripts/dist.sh $(LIB_STAGE) dist
 
 # The Python packages the tests and the demo need, pinned, in a local virtual environment.
 $(VENV)/.installed: tests/python/requirements.txt
@@ -41,11 +57,13 @@ py-test: fmu venv interop
 test: lint rust-test py-test
 
 # What the interoperability tests (tests/python/test_masters_*.py) need beyond the venv: the
-# Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), installed when
+# Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), and for
+# tests/python/test_platforms.py and test_wine.py wine64, mingw-w64 and llvm, installed when
 # missing and we are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
-# and fmi-sim 0.7.0 in .tools (built once, about 7 min on 2 cores).
-SYSDEPS := libtbb12 libclang-dev
-FMI_SIM := .tools/bin/fmi-sim
+# and fmi-sim 0.7.0 in the tool cache (built once per machine, about 7 min on 2 cores).
+SYSDEPS := libtbb12 libclang-dev wine64 gcc-mingw-w64-x86-64 llvm
+FMI_SIM_ROOT := $(TOOLS)/fmi-sim-0.7.0
+FMI_SIM := $(FMI_SIM_ROOT)/bin/fmi-sim
 
 sysdeps: venv
 	@missing=$$(for p in $(SYSDEPS); do dpkg-query -W -f='$${Status}' $$p 2>/dev/null \
@@ -62,7 +80,7 @@ sysdeps: venv
 
 $(FMI_SIM): | sysdeps
 	@if dpkg-query -W -f='$${Status}' libclang-dev 2>/dev/null | grep -q 'ok installed'; then \
-	    nice $(CARGO) install fmi-sim --version 0.7.0 --locked --root .tools; \
+	    nice $(CARGO) install fmi-sim --version 0.7.0 --locked --root $(FMI_SIM_ROOT); \
 	else echo "fmi-sim: libclang-dev is missing, not building it (its test will skip)"; fi
 
 interop: sysdeps $(FMI_SIM)
@@ -93,7 +111,7 @@ generate:
 
 clean:
 	$(CARGO) clean
-	rm -rf $(FMUS) fmu/ClosedLoop.ssp results $(VENV)
+	rm -rf $(FMUS) fmu/ClosedLoop.ssp results dist $(VENV)
 
 # The controller robustness campaign of the README (1000 random fault scenarios x 3
 # controllers, 60 s each, on all cores); `crf campaign --help` for the options.

@@ -2,7 +2,8 @@
  * master does, for valgrind's thread checkers (helgrind, DRD): each thread instantiates its own
  * plant + controller, runs a closed loop with a state save/restore in the middle, logs one
  * deliberate error through its own logger environment, and frees. Threads 0 and 2 (and 1 and
- * 3) do the same work and must end with the same bits.
+ * 3) do the same work and must end with the same bits. The same source builds with mingw
+ * (LoadLibrary through tests/c/dl.h, winpthreads) for tests/python/test_wine.py.
  *
  *   cc -std=c99 -pthread -I<fmi2 headers> fmi2_threads.c -ldl -o fmi2_threads
  *   ./fmi2_threads libcrf.so '<robot guid>' '<controller guid>' [steps [warm]]
@@ -13,13 +14,13 @@
  * not model) is filled before the threads start; see tests/python/test_threads_valgrind.py.
  */
 #define _POSIX_C_SOURCE 200809L
-#include <dlfcn.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "dl.h"
 #include "fmi2Functions.h"
 
 #define THREADS 4
@@ -35,7 +36,7 @@ static fmi2GetFMUstateTYPE *GetFMUstate;
 static fmi2SetFMUstateTYPE *SetFMUstate;
 static fmi2FreeFMUstateTYPE *FreeFMUstate;
 static fmi2FreeInstanceTYPE *FreeInstance;
-static fmi2GetVersionTYPE *GetVersion;
+static fmi2GetVersionTYPE *FmiVersion; /* not GetVersion: windows.h has one */
 
 static const char *robot_guid, *controller_guid;
 static int steps = 200;
@@ -71,7 +72,7 @@ static void *run(void *arg) {
     snprintf(cname, sizeof cname, "controller %d", job->index);
     fmi2Component p = Instantiate(pname, fmi2CoSimulation, robot_guid, "", &cb, fmi2False, fmi2False);
     fmi2Component c = Instantiate(cname, fmi2CoSimulation, controller_guid, "", &cb, fmi2False, fmi2False);
-    if (!p || !c || strcmp(GetVersion(), "2.0") != 0) { job->failed = __LINE__; return NULL; }
+    if (!p || !c || strcmp(FmiVersion(), "2.0") != 0) { job->failed = __LINE__; return NULL; }
 
     const fmi2ValueReference nowhere = 99999;
     const double dummy = 0.0;
@@ -115,7 +116,7 @@ static void *run(void *arg) {
 }
 
 #define LOAD(var, name)                                                       \
-    var = (name##TYPE *)(size_t)dlsym(lib, #name);                            \
+    var = (name##TYPE *)dl_sym(lib, #name);                                   \
     if (!var) { fprintf(stderr, "missing %s\n", #name); return 2; }
 
 int main(int argc, char **argv) {
@@ -126,14 +127,14 @@ int main(int argc, char **argv) {
     robot_guid = argv[2];
     controller_guid = argv[3];
     if (argc > 4) steps = atoi(argv[4]);
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 2; }
+    dl_lib lib = dl_open(argv[1]);
+    if (!lib) { fprintf(stderr, "%s\n", dl_error()); return 2; }
     LOAD(Instantiate, fmi2Instantiate) LOAD(SetupExperiment, fmi2SetupExperiment)
     LOAD(EnterInit, fmi2EnterInitializationMode) LOAD(ExitInit, fmi2ExitInitializationMode)
     LOAD(SetReal, fmi2SetReal) LOAD(GetReal, fmi2GetReal) LOAD(DoStep, fmi2DoStep)
     LOAD(GetFMUstate, fmi2GetFMUstate) LOAD(SetFMUstate, fmi2SetFMUstate)
     LOAD(FreeFMUstate, fmi2FreeFMUstate) LOAD(FreeInstance, fmi2FreeInstance)
-    LOAD(GetVersion, fmi2GetVersion)
+    LOAD(FmiVersion, fmi2GetVersion)
 
     if (argc > 5 && strcmp(argv[5], "warm") == 0) {
         struct job warm = { 0 };
@@ -168,6 +169,6 @@ int main(int argc, char **argv) {
         return 5;
     }
     printf("%d threads x %d steps: phi = %.9f / %.9f\n", THREADS, steps, jobs[0].x[1], jobs[1].x[1]);
-    dlclose(lib);
+    dl_close(lib);
     return 0;
 }

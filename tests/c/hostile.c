@@ -1,13 +1,14 @@
 /* A hostile FMI 2.0 host: loads ContinuumRobot.so and AftcController.so from the built FMUs with
- * dlopen and feeds every export what careless or malicious masters pass. Each check prints
- * "FAIL ..." when the FMU misbehaves; the exit code is the number of failures. The policy each
- * check holds the FMU to is in README "Reliability". tests/python/test_hostile.py compiles this
- * with -Wall -Wextra -Werror and runs it under valgrind ("all") and natively ("long").
+ * dlopen (LoadLibrary on Windows, tests/c/dl.h) and feeds every export what careless or
+ * malicious masters pass. Each check prints "FAIL ..." when the FMU misbehaves; the exit code
+ * is the number of failures. The policy each check holds the FMU to is in README
+ * "Reliability". tests/python/test_hostile.py compiles this
+ * with -Wall -Wextra -Werror and runs it under valgrind ("all") and natively ("long");
+ * tests/python/test_wine.py builds it with mingw and runs "all" on the win64 DLLs under wine.
  *
  *   hostile all|long ROBOT.so ROBOT_GUID CONTROLLER.so CONTROLLER_GUID name=vr...
  */
 #define _POSIX_C_SOURCE 200809L
-#include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -16,6 +17,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "dl.h"
 #include "fmi2Functions.h"
 
 #define FN(name) name##TYPE *name;
@@ -30,7 +32,7 @@ typedef struct {
     FN(fmi2SetRealInputDerivatives) FN(fmi2GetRealOutputDerivatives) FN(fmi2DoStep)
     FN(fmi2CancelStep) FN(fmi2GetStatus) FN(fmi2GetRealStatus) FN(fmi2GetIntegerStatus)
     FN(fmi2GetBooleanStatus) FN(fmi2GetStringStatus)
-    void *lib;
+    dl_lib lib;
     const char *guid;
     const char *model; /* "robot" or "ctrl": the prefix of its name=vr arguments */
 } Fmu;
@@ -107,12 +109,12 @@ static size_t outputs(const Fmu *f, fmi2ValueReference *out, size_t cap) {
 }
 
 #define LOAD(name)                                                                \
-    f->name = (name##TYPE *)(size_t)dlsym(f->lib, #name);                         \
+    f->name = (name##TYPE *)dl_sym(f->lib, #name);                                \
     if (!f->name) { fprintf(stderr, "missing %s in %s\n", #name, path); exit(101); }
 
 static void load(Fmu *f, const char *path, const char *guid, const char *model) {
-    f->lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!f->lib) { fprintf(stderr, "%s\n", dlerror()); exit(101); }
+    f->lib = dl_open(path);
+    if (!f->lib) { fprintf(stderr, "%s\n", dl_error()); exit(101); }
     f->guid = guid;
     f->model = model;
     LOAD(fmi2GetTypesPlatform) LOAD(fmi2GetVersion) LOAD(fmi2SetDebugLogging)
@@ -557,7 +559,7 @@ int main(int argc, char **argv) {
         state_objects(&robot, &ctrl);
     }
     printf("hostile %s: %d failures, %d messages logged\n", argv[1], failures, n_logged);
-    dlclose(robot.lib);
-    dlclose(ctrl.lib);
+    dl_close(robot.lib);
+    dl_close(ctrl.lib);
     return failures;
 }

@@ -12,7 +12,7 @@ import pytest
 from fmpy import extract, read_model_description
 
 from conftest import ROOT
-from test_c_abi import FMI_HEADERS, STRICT, run
+from test_c_abi import FMI_HEADERS, LIB, STRICT, run
 
 NAMES = {
     "robot": ["u_F1", "u_F2", "theta", "phi", "theta_dot", "phi_dot", "mass_factor", "disks",
@@ -71,5 +71,7 @@ def test_shipped_binaries_have_no_fault_injection(host):
     for so in (args[0], args[2]):
         blob = open(so, "rb").read()
         assert b"crf fault injection" not in blob, so
-        symbols = subprocess.run(["nm", "-C", so], capture_output=True, text=True).stdout
-        assert "fmi2::fault" not in symbols, so
+    # The FMUs carry the stripped copy of this build (scripts/platform-libs.sh): its symbols.
+    symbols = subprocess.run(["nm", "-C", LIB], capture_output=True, text=True).stdout
+    assert "crf::fmi2" in symbols, "no symbol table to search"
+    assert "fmi2::fault" not in symbols, LIB

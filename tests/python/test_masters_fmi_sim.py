@@ -1,5 +1,5 @@
-"""fmi-sim 0.7.0 (the Rust crate, `make interop` installs it into .tools/) as the master of one
-FMU: ContinuumRobot.fmu alone for 60 s at h = 1 ms under a constant commanded force, against the
+"""fmi-sim 0.7.0 (the Rust crate, `make interop` installs it into the tool cache) as the master
+of one FMU: ContinuumRobot.fmu alone for 60 s at h = 1 ms under a constant commanded force, against the
 native plant through the C API (tests/c/plant_constant_input.c) on the same clock t_k = k h.
 Same code, same times, one master and no coupling: the trajectories must agree to 1e-12."""
 
@@ -13,7 +13,9 @@ import pytest
 from conftest import ROBOT, ROOT
 from interop import H, T_END, Stopwatch
 
-FMI_SIM = os.path.join(ROOT, ".tools", "bin", "fmi-sim")
+# Where the Makefile's $(TOOLS) puts it: the cache outside the clone, keyed by version.
+TOOLS = os.environ.get("CRF_TOOLS") or os.path.join(os.path.expanduser("~"), ".cache", "crf-tools")
+FMI_SIM = os.path.join(TOOLS, "fmi-sim-0.7.0", "bin", "fmi-sim")
 LIB_DIR = os.path.join(ROOT, "target", "release")
 FORCE = (3.0, 1.0)  # N; the paper scenario's faults act on it from 10 s
 STATE = ["theta", "phi", "theta_dot", "phi_dot"]

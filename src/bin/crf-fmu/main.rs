@@ -1,12 +1,15 @@
 //! FMU packer and model-description generator:
-//!   crf-fmu package [--lib target/release/libcrf.so] [--out fmu]
+//!   crf-fmu package [--lib [PLATFORM=]PATH]... [--out fmu]
 //!       zips fmu/ContinuumRobot.fmu and fmu/AftcController.fmu (modelDescription.xml,
-//!       binaries/linux64/<modelIdentifier>.so, documentation/index.html) and fmu/ClosedLoop.ssp
+//!       binaries/<platform>/<modelIdentifier>.<so|dll|dylib> for each --lib given, linux64,
+//!       win64 or darwin64, default linux64=target/release/libcrf.so;
+//!       documentation/index.html) and fmu/ClosedLoop.ssp
 //!       (both FMUs wired into the closed loop of the paper scenario, SSP 1.0)
 //!   crf-fmu model-description <ContinuumRobot|AftcController>
 //!       prints the model description generated from the variable table
 
 mod doc;
+mod platforms;
 mod plot;
 mod ssp;
 
@@ -18,6 +21,7 @@ use std::process::ExitCode;
 use crf::fmi2::model::ModelDescription;
 use crf::fmi2::xml::model_description;
 use crf::fmus::{MODELS, controller, robot};
+use platforms::Platform;
 use zip::write::SimpleFileOptions;
 
 fn main() -> ExitCode {
@@ -32,7 +36,7 @@ fn main() -> ExitCode {
             None => Err("model-description needs ContinuumRobot or AftcController".into()),
         },
         _ => Err(
-            "usage: crf-fmu package [--lib PATH] [--out DIR] | crf-fmu model-description ID".into(),
+            "usage: crf-fmu package [--lib [PLATFORM=]PATH]... [--out DIR] | crf-fmu model-description ID".into(),
         ),
     };
     match result {
@@ -49,23 +53,31 @@ fn find(id: &str) -> Option<&'static ModelDescription> {
 }
 
 fn package(args: &[String]) -> Result<(), String> {
-    let mut lib = PathBuf::from("target/release/libcrf.so");
+    let mut libs: Vec<(Platform, PathBuf)> = Vec::new();
     let mut out = PathBuf::from("fmu");
     let mut it = args.iter();
     while let Some(flag) = it.next() {
         let value = it.next().ok_or_else(|| format!("{flag} needs a value"))?;
         match flag.as_str() {
-            "--lib" => lib = value.into(),
+            "--lib" => {
+                let (platform, path) = platforms::parse_lib(value)?;
+                if libs.iter().any(|(p, _)| *p == platform) {
+                    return Err(format!("--lib {}: given twice", platform.name()));
+                }
+                libs.push((platform, path));
+            }
             "--out" => out = value.into(),
             other => return Err(format!("unknown option {other}")),
         }
     }
-    let binary = std::fs::read(&lib).map_err(|e| {
-        format!(
-            "{}: {e} (build it with `cargo build --release`)",
-            lib.display()
-        )
-    })?;
+    if libs.is_empty() {
+        libs.push((Platform::Linux64, "target/release/libcrf.so".into()));
+    }
+    let sources = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut binaries = Vec::new();
+    for (platform, path) in &libs {
+        binaries.push((*platform, platforms::load(*platform, path, &sources)?));
+    }
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/docs");
     for m in MODELS {
@@ -73,9 +85,15 @@ fn package(args: &[String]) -> Result<(), String> {
         let intro = std::fs::read_to_string(&intro_path)
             .map_err(|e| format!("{}: {e}", intro_path.display()))?;
         let path = out.join(format!("{}.fmu", m.model_identifier));
-        write_fmu(&path, m, &binary, &doc::index_html(m, &intro))
+        write_fmu(&path, m, &binaries, &doc::index_html(m, &intro))
             .map_err(|e| format!("{}: {e}", path.display()))?;
-        println!("wrote {} ({})", path.display(), m.guid());
+        let names: Vec<&str> = binaries.iter().map(|(p, _)| p.name()).collect();
+        println!(
+            "wrote {} ({}; {})",
+            path.display(),
+            m.guid(),
+            names.join(", ")
+        );
     }
     let system = [
         ssp::Component {
@@ -96,7 +114,7 @@ fn package(args: &[String]) -> Result<(), String> {
 fn write_fmu(
     path: &Path,
     m: &ModelDescription,
-    binary: &[u8],
+    binaries: &[(Platform, Vec<u8>)],
     html: &str,
 ) -> zip::result::ZipResult<()> {
     let mut z = zip::ZipWriter::new(File::create(path)?);
@@ -104,8 +122,16 @@ fn write_fmu(
     z.start_file("modelDescription.xml", opts)?;
     z.write_all(model_description(m).as_bytes())?;
     let exe = opts.unix_permissions(0o755);
-    z.start_file(format!("binaries/linux64/{}.so", m.model_identifier), exe)?;
-    z.write_all(binary)?;
+    for (platform, binary) in binaries {
+        let name = format!(
+            "binaries/{}/{}.{}",
+            platform.name(),
+            m.model_identifier,
+            platform.extension()
+        );
+        z.start_file(name, exe)?;
+        z.write_all(binary)?;
+    }
     z.start_file("documentation/index.html", opts)?;
     z.write_all(html.as_bytes())?;
     z.finish()?;

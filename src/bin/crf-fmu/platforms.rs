@@ -1,0 +1,272 @@
+//! The libraries an FMU carries, one per FMI 2.0 platform (`--lib linux64=PATH`, `--lib
+//! win64=PATH`, `--lib darwin64=PATH`). Each file is refused unless it exists, is the kind of
+//! binary that platform loads, and is not older than the library's sources: a missing or stale
+//! binary must stop the packer, not end up in an FMU.
+
+use std::path::{Path, PathBuf};
+use std::time::SystemTime;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Platform {
+    Linux64,
+    Win64,
+    Darwin64,
+}
+
+impl Platform {
+    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
+
+    /// The folder name under `binaries/` (FMI 2.0 standard, section 2.1).
+    pub fn name(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "linux64",
+            Platform::Win64 => "win64",
+            Platform::Darwin64 => "darwin64",
+        }
+    }
+
+    pub fn extension(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "so",
+            Platform::Win64 => "dll",
+            Platform::Darwin64 => "dylib",
+        }
+    }
+
+    /// What a host of this platform can load: an x86-64 ELF, an x86-64 PE, or a universal
+    /// Mach-O with both Mac architectures (an Intel-only file would fail on Apple silicon).
+    fn check_format(self, b: &[u8]) -> Result<(), &'static str> {
+        let u16le = |at: usize| b.get(at..at + 2).map(|s| u16::from_le_bytes([s[0], s[1]]));
+        let u32le = |at: usize| {
+            b.get(at..at + 4)
+                .map(|s| u32::from_le_bytes(s.try_into().unwrap()))
+        };
+        let u32be = |at: usize| {
+            b.get(at..at + 4)
+                .map(|s| u32::from_be_bytes(s.try_into().unwrap()))
+        };
+        match self {
+            Platform::Linux64 => {
+                if b.starts_with(b"\x7fELF\x02\x01") && u16le(18) == Some(0x3e) {
+                    return Ok(());
+                }
+                Err("not a 64-bit little-endian x86-64 ELF file")
+            }
+            Platform::Win64 => {
+                let pe = u32le(0x3c).map(|o| o as usize);
+                let ok = b.starts_with(b"MZ")
+                    && pe.is_some_and(|o| {
+                        b.get(o..o + 4) == Some(b"PE\0\0") && u16le(o + 4) == Some(0x8664)
+                    });
+                if ok {
+                    return Ok(());
+                }
+                Err("not an x86-64 PE (Windows) file")
+            }
+            Platform::Darwin64 => {
+                const FAT_MAGIC: u32 = 0xcafe_babe;
+                const X86_64: u32 = 0x0100_0007;
+                const ARM64: u32 = 0x0100_000c;
+                if u32be(0) != Some(FAT_MAGIC) {
+                    return Err("not a universal Mach-O file (llvm-lipo -create makes one)");
+                }
+                let n = u32be(4).unwrap_or(0) as usize;
+                let cpus: Vec<u32> = (0..n.min(16)).filter_map(|i| u32be(8 + 20 * i)).collect();
+                if cpus.contains(&X86_64) && cpus.contains(&ARM64) {
+                    return Ok(());
+                }
+                Err("a universal Mach-O file without both x86_64 and arm64")
+            }
+        }
+    }
+}
+
+/// `linux64=PATH`; a bare `PATH` is the Linux library (the packer's one option before there
+/// were other platforms).
+pub fn parse_lib(arg: &str) -> Result<(Platform, PathBuf), String> {
+    match arg.split_once('=') {
+        Some((name, path)) => Platform::ALL
+            .into_iter()
+            .find(|p| p.name() == name)
+            .map(|p| (p, PathBuf::from(path)))
+            .ok_or_else(|| {
+                format!("--lib {arg}: unknown platform {name} (linux64, win64, darwin64)")
+            }),
+        None => Ok((Platform::Linux64, PathBuf::from(arg))),
+    }
+}
+
+/// The library's bytes, if the file is there, of the right kind, and not stale.
+pub fn load(platform: Platform, path: &Path, sources: &Path) -> Result<Vec<u8>, String> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        format!(
+            "{} library {}: {e} (build it with `make fmu`)",
+            platform.name(),
+            path.display()
+        )
+    })?;
+    platform
+        .check_format(&bytes)
+        .map_err(|e| format!("{} library {}: {e}", platform.name(), path.display()))?;
+    let built = modified(path)?;
+    if let Some((newest, when)) = newest_source(sources)?
+        && when > built
+    {
+        return Err(format!(
+            "{} library {} is stale: {} changed after it was built (rebuild: `make fmu`)",
+            platform.name(),
+            path.display(),
+            newest.display()
+        ));
+    }
+    Ok(bytes)
+}
+
+fn modified(path: &Path) -> Result<SystemTime, String> {
+    std::fs::metadata(path)
+        .and_then(|m| m.modified())
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The most recently modified file of the library's sources: `src/` without `src/bin/` (the
+/// tools are not in the library, and editing them must not make every library look stale).
+/// None when the sources are not there, as for a packer run outside the repository.
+fn newest_source(src: &Path) -> Result<Option<(PathBuf, SystemTime)>, String> {
+    let mut newest: Option<(PathBuf, SystemTime)> = None;
+    let mut dirs = vec![src.to_path_buf()];
+    while let Some(dir) = dirs.pop() {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for entry in entries {
+            let path = entry.map_err(|e| format!("{}: {e}", dir.display()))?.path();
+            if path.is_dir() {
+                if path != src.join("bin") {
+                    dirs.push(path);
+                }
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                let when = modified(&path)?;
+                if newest.as_ref().is_none_or(|(_, t)| when > *t) {
+                    newest = Some((path, when));
+                }
+            }
+        }
+    }
+    Ok(newest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn elf() -> Vec<u8> {
+        let mut b = b"\x7fELF\x02\x01\x01".to_vec();
+        b.resize(64, 0);
+        b[18] = 0x3e;
+        b
+    }
+
+    fn pe(machine: u16) -> Vec<u8> {
+        let mut b = b"MZ".to_vec();
+        b.resize(0x80, 0);
+        b[0x3c] = 0x40;
+        b[0x40..0x44].copy_from_slice(b"PE\0\0");
+        b[0x44..0x46].copy_from_slice(&machine.to_le_bytes());
+        b
+    }
+
+    fn fat(cpus: &[u32]) -> Vec<u8> {
+        let mut b = 0xcafe_babe_u32.to_be_bytes().to_vec();
+        b.extend((cpus.len() as u32).to_be_bytes());
+        for c in cpus {
+            b.extend(c.to_be_bytes());
+            b.extend([0; 16]);
+        }
+        b
+    }
+
+    #[test]
+    fn each_platform_takes_only_its_own_kind_of_binary() {
+        let files = [elf(), pe(0x8664), fat(&[0x0100_0007, 0x0100_000c])];
+        for (i, p) in Platform::ALL.into_iter().enumerate() {
+            for (j, f) in files.iter().enumerate() {
+                assert_eq!(
+                    p.check_format(f).is_ok(),
+                    i == j,
+                    "{} vs file {j}",
+                    p.name()
+                );
+            }
+        }
+        assert!(
+            Platform::Win64.check_format(&pe(0xaa64)).is_err(),
+            "arm64 PE"
+        );
+        assert!(
+            Platform::Darwin64
+                .check_format(&fat(&[0x0100_0007]))
+                .is_err(),
+            "Intel only"
+        );
+        assert!(
+            Platform::Linux64.check_format(b"\x7fEL").is_err(),
+            "truncated"
+        );
+    }
+
+    #[test]
+    fn lib_arguments() {
+        assert_eq!(
+            parse_lib("win64=a.dll").unwrap(),
+            (Platform::Win64, "a.dll".into())
+        );
+        assert_eq!(
+            parse_lib("x/libcrf.so").unwrap(),
+            (Platform::Linux64, "x/libcrf.so".into())
+        );
+        assert!(
+            parse_lib("win32=a.dll")
+                .unwrap_err()
+                .contains("unknown platform win32")
+        );
+    }
+
+    #[test]
+    fn a_missing_or_stale_library_is_refused() {
+        let dir = std::env::temp_dir().join(format!("crf-fmu-platforms-{}", std::process::id()));
+        let src = dir.join("src");
+        std::fs::create_dir_all(src.join("bin")).unwrap();
+        let lib = dir.join("libcrf.so");
+        assert!(
+            load(Platform::Linux64, &lib, &src)
+                .unwrap_err()
+                .contains("make fmu")
+        );
+        std::fs::write(&lib, elf()).unwrap();
+        assert!(
+            load(Platform::Linux64, &lib, &src).is_ok(),
+            "no sources: nothing to be stale"
+        );
+        let later = SystemTime::now() + std::time::Duration::from_secs(60);
+        let touch = |p: &Path| {
+            std::fs::write(p, "").unwrap();
+            File::options()
+                .write(true)
+                .open(p)
+                .unwrap()
+                .set_modified(later)
+                .unwrap();
+        };
+        touch(&src.join("bin/tool.rs"));
+        assert!(
+            load(Platform::Linux64, &lib, &src).is_ok(),
+            "a tool's source is not the library's"
+        );
+        touch(&src.join("lib.rs"));
+        let e = load(Platform::Linux64, &lib, &src).unwrap_err();
+        assert!(e.contains("is stale") && e.contains("lib.rs"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    use std::fs::File;
+}
