@@ -51,7 +51,7 @@ rust-test:
 	$(CARGO) test
 	$(CARGO) test --features fault-injection --test fmi2_panic
 
-py-test: fmu venv interop
+py-test: fmu dist venv interop
 	$(PY) -m pytest -q tests/python
 
 test: lint rust-test py-test
