@@ -42,10 +42,14 @@ fn tmp(name: &str) -> PathBuf {
     dir
 }
 
-/// Runs the packer in `cwd` with a stand-in library (the packer only copies its bytes).
+/// Runs the packer in `cwd` with a stand-in library: the packer copies its bytes after checking
+/// that it is an x86-64 ELF file newer than the sources, which a bare ELF header written now is.
 fn package(cwd: &Path, out: &Path, extra: &[&str]) -> Output {
     let lib = cwd.join("libcrf.so");
-    std::fs::write(&lib, b"not a real library").unwrap();
+    let mut elf = b"\x7fELF\x02\x01\x01".to_vec();
+    elf.resize(64, 0);
+    elf[18] = 0x3e; // e_machine = EM_X86_64
+    std::fs::write(&lib, elf).unwrap();
     Command::new(env!("CARGO_BIN_EXE_crf-fmu"))
         .current_dir(cwd)
         .arg("package")
