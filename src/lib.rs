@@ -5,13 +5,16 @@
 //! Layers (dependencies point down only):
 //! - [`robot`], [`control`], [`sim`]: the pure-Rust plant, controllers and closed-loop runner,
 //!   free of FFI.
-//! - [`fmi2`]: the FMI 2.0 co-simulation adapter (34 exports), written once; [`fmus`]: the two
+//! - [`fmi`]: what both FMI adapters share; [`fmi2`], [`fmi3`]: the FMI 2.0 (34 exports) and
+//!   FMI 3.0 co-simulation adapters, thin over it; [`fmus`]: the two
 //!   models' variable tables, bound to the core.
 //! - [`capi`]: the native C API (`crf_*`) over the core.
 
 pub mod capi;
 pub mod control;
+pub mod fmi;
 pub mod fmi2;
+pub mod fmi3;
 pub mod fmus;
 pub mod params;
 pub mod robot;

@@ -1,159 +1,18 @@
 //! The 34 functions of the FMI 2.0 co-simulation API (25 common, 9 co-simulation), written once
-//! for every model. Each checks its pointers, the state machine and catches panics, then hands
-//! safe slices to [`Instance`].
+//! for every model. Each converts its C types and hands over to the shared driver
+//! (`crate::fmi::ffi`: pointer checks, state machine, panic barrier) and [`Instance`].
 #![allow(non_snake_case, non_upper_case_globals)]
 
 use std::ffi::{CStr, c_char};
-use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::panic::catch_unwind;
 
-use super::instance::{Fail, Instance, MAGIC, Outcome, error};
-use super::logger::{Category, Logger};
-use super::state::{Function, State};
+use super::state::Function;
 use super::types::*;
-use super::variables::Access;
-
-/// Marks our FMU-state objects, so a foreign pointer is rejected rather than trusted.
-const STATE_MAGIC: u64 = 0x4352_4631_5354_4154; // "CRF1STAT"
-
-struct SavedState {
-    magic: u64,
-    model: &'static str,
-    blob: Vec<u8>,
-}
-
-/// # Safety
-/// `c` is NULL or a pointer returned by `fmi2Instantiate` and not yet freed.
-unsafe fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
-    let inst = c as *mut Instance;
-    if inst.is_null() || !(inst as usize).is_multiple_of(align_of::<Instance>()) {
-        return None;
-    }
-    // SAFETY: by the contract above the pointer is a live `Instance`; the magic check catches
-    // the common mistakes (a pointer of another kind, a freed instance whose memory is intact).
-    let inst = unsafe { &mut *inst };
-    (inst.magic == MAGIC).then_some(inst)
-}
-
-/// Runs one FMI function: state check, panic barrier, logging of failures.
-fn call(c: fmi2Component, f: Function, body: impl FnOnce(&mut Instance) -> Outcome) -> fmi2Status {
-    // SAFETY: the master passes what fmi2Instantiate returned (FMI 2.0 calling rules).
-    let Some(inst) = (unsafe { instance(c) }) else {
-        return fmi2Error; // nothing to log through
-    };
-    if !f.allowed_in(inst.state) {
-        inst.logger.error(&format!(
-            "{}: illegal call sequence (the instance is in state {:?})",
-            f.name(),
-            inst.state
-        ));
-        // FMI 2.0 §4.2.4: a function that returns fmi2Error puts the instance into Error, where
-        // only Reset, FreeInstance, the FMU-state functions and (for debugging) the getters remain.
-        if inst.state != State::Fatal {
-            inst.state = State::Error;
-        }
-        return fmi2Error;
-    }
-    if inst.logger.enabled(Category::Calls) {
-        // Into the logger's stack buffer: a traced call allocates no more than an untraced one.
-        let name = f.name();
-        inst.logger
-            .log_args(fmi2OK, Category::Calls, format_args!("{name}"));
-    }
-    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(Fail::Error(m))) => {
-            inst.logger.error(&format!("{}: {m}", f.name()));
-            fmi2Error
-        }
-        Ok(Err(Fail::Discard(m))) => {
-            inst.logger
-                .log(fmi2Discard, Category::Error, &format!("{}: {m}", f.name()));
-            fmi2Discard
-        }
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            inst.state = State::Fatal;
-            inst.logger.log(
-                fmi2Fatal,
-                Category::Error,
-                &format!("{}: internal error, instance unusable: {what}", f.name()),
-            );
-            fmi2Fatal
-        }
-    }
-}
-
-/// # Safety
-/// `p` points to `n` readable values or `n` is 0.
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fail> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    check_array(p, n, what)?;
-    // SAFETY: non-null, aligned and sized as checked; validity of the memory is the caller's.
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-/// # Safety
-/// `p` points to `n` writable values or `n` is 0.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fail> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    check_array(p, n, what)?;
-    // SAFETY: as in `slice`.
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-fn check_array<T>(p: *const T, n: usize, what: &str) -> Result<(), Fail> {
-    if p.is_null() {
-        return error(format!("{what} is NULL but its length is {n}"));
-    }
-    if !(p as usize).is_multiple_of(align_of::<T>()) {
-        return error(format!("{what} is not aligned for its type"));
-    }
-    if n > isize::MAX as usize / size_of::<T>().max(1) {
-        return error(format!("{what} has an impossible length {n}"));
-    }
-    Ok(())
-}
-
-/// # Safety
-/// `p` points to a writable `T` or is NULL.
-unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, Fail> {
-    check_array(p, 1, what)?;
-    // SAFETY: non-null and aligned; validity is the caller's.
-    Ok(unsafe { &mut *p })
-}
-
-/// # Safety
-/// `s` is NULL or a NUL-terminated string.
-unsafe fn text(s: fmi2String) -> Option<String> {
-    // SAFETY: by the contract above.
-    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
-}
-
-/// # Safety
-/// `s` is NULL or a pointer returned by `fmi2GetFMUstate` / `fmi2DeSerializeFMUstate`.
-unsafe fn saved<'a>(s: fmi2FMUstate, model: &str) -> Result<&'a mut SavedState, Fail> {
-    let p = s as *mut SavedState;
-    if p.is_null() || !(p as usize).is_multiple_of(align_of::<SavedState>()) {
-        return error("FMUstate is NULL or not an FMU state of this FMU");
-    }
-    // SAFETY: by the contract above; the magic rejects foreign pointers.
-    let st = unsafe { &mut *p };
-    if st.magic != STATE_MAGIC {
-        return error("FMUstate is not an FMU state of this FMU (or was freed)");
-    }
-    if st.model != model {
-        return error(format!("FMUstate belongs to {}, not {model}", st.model));
-    }
-    Ok(st)
-}
+use crate::fmi::Standard;
+use crate::fmi::ffi::{self, call, out, text};
+use crate::fmi::instance::{Fail, Instance, error};
+use crate::fmi::logger::{Callback, Logger};
+use crate::fmi::variables::Access;
 
 // ---------------------------------------------------------------------------------------------
 // Common functions
@@ -199,7 +58,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         // SAFETY: NUL-terminated per FMI; copied, so the master may free it at once.
         let name = (!instanceName.is_null()).then(|| unsafe { CStr::from_ptr(instanceName) });
         let logger = Logger::new(
-            f.logger,
+            Callback::Fmi2(f.logger),
             f.componentEnvironment,
             name.map(CStr::to_owned).unwrap_or_default(),
             loggingOn != fmi2False,
@@ -231,7 +90,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
                 known.join(", ")
             ));
         };
-        Box::into_raw(Box::new(Instance::new(desc, logger))) as fmi2Component
+        ffi::into_handle(Instance::with_standard(desc, logger, Standard::Fmi2))
     });
     made.unwrap_or(std::ptr::null_mut())
 }
@@ -240,14 +99,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
 /// `c` is NULL or an instance from `fmi2Instantiate`, not used afterwards.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    // SAFETY: as documented; freed in any state, so a host can always release memory.
-    if let Some(inst) = unsafe { instance(c) } {
-        inst.magic = 0;
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            // SAFETY: allocated by Box::into_raw in fmi2Instantiate.
-            drop(unsafe { Box::from_raw(c as *mut Instance) });
-        }));
-    }
+    // SAFETY: as documented.
+    unsafe { ffi::free_instance(c) }
 }
 
 /// # Safety
@@ -259,23 +112,16 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    call(c, Function::SetDebugLogging, |inst| {
-        // SAFETY: per the contract.
-        let list = unsafe { slice(categories, nCategories, "categories")? };
-        let mut names = Vec::with_capacity(list.len());
-        for (i, s) in list.iter().enumerate() {
-            // SAFETY: each element NULL or NUL-terminated.
-            match unsafe { text(*s) } {
-                Some(n) => names.push(n),
-                None => return error(format!("categories[{i}] is NULL")),
-            }
-        }
-        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-        inst.logger
-            .set(loggingOn != fmi2False, &refs)
-            .map_err(Fail::Error)?;
-        Ok(fmi2OK)
-    })
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::set_debug_logging(
+            c,
+            Function::SetDebugLogging,
+            loggingOn != fmi2False,
+            nCategories,
+            categories,
+        )
+    }
 }
 
 /// Start time, optional stop time (a step beyond it is an error) and tolerance (unused: the
@@ -328,27 +174,6 @@ pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     call(c, Function::Reset, |i| i.reset())
 }
 
-/// Shared body of the getters: `store(i, value)` writes element i of the caller's array.
-///
-/// # Safety
-/// `vr` points to `nvr` value references.
-unsafe fn get<T>(
-    c: fmi2Component,
-    f: Function,
-    access: Access,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut T,
-    convert: fn(f64) -> T,
-) -> fmi2Status {
-    call(c, f, |inst| {
-        // SAFETY: per the contract of the exported getter.
-        let vrs = unsafe { slice(vr, nvr, "vr")? };
-        let dst = unsafe { slice_mut(value, nvr, "value")? };
-        inst.get(vrs, access, |i, x| dst[i] = convert(x))
-    })
-}
-
 /// # Safety
 /// `vr` and `value` point to `nvr` elements.
 #[unsafe(no_mangle)]
@@ -358,7 +183,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsafe { get(c, Function::GetReal, Access::Real, vr, nvr, value, |x| x) }
+    unsafe { ffi::get(c, Function::GetReal, Access::Real, vr, nvr, value, |x| x) }
 }
 
 /// # Safety
@@ -371,7 +196,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        get(
+        ffi::get(
             c,
             Function::GetInteger,
             Access::Integer,
@@ -393,7 +218,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        get(
+        ffi::get(
             c,
             Function::GetBoolean,
             Access::Boolean,
@@ -417,7 +242,7 @@ pub unsafe extern "C" fn fmi2GetString(
     value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        get(
+        ffi::get(
             c,
             Function::GetString,
             Access::String,
@@ -429,27 +254,6 @@ pub unsafe extern "C" fn fmi2GetString(
     }
 }
 
-/// Shared body of the setters.
-///
-/// # Safety
-/// `vr` and `value` point to `nvr` elements.
-unsafe fn set<T: Copy>(
-    c: fmi2Component,
-    f: Function,
-    access: Access,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    convert: fn(T) -> f64,
-) -> fmi2Status {
-    call(c, f, |inst| {
-        // SAFETY: per the contract of the exported setter.
-        let vrs = unsafe { slice(vr, nvr, "vr")? };
-        let src = unsafe { slice(value, nvr, "value")? };
-        inst.set(vrs, access, |i| convert(src[i]))
-    })
-}
-
 /// # Safety
 /// `vr` and `value` point to `nvr` elements.
 #[unsafe(no_mangle)]
@@ -459,7 +263,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe { set(c, Function::SetReal, Access::Real, vr, nvr, value, |x| x) }
+    unsafe { ffi::set(c, Function::SetReal, Access::Real, vr, nvr, value, |x| x) }
 }
 
 /// # Safety
@@ -472,7 +276,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        set(
+        ffi::set(
             c,
             Function::SetInteger,
             Access::Integer,
@@ -494,7 +298,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        set(
+        ffi::set(
             c,
             Function::SetBoolean,
             Access::Boolean,
@@ -518,7 +322,7 @@ pub unsafe extern "C" fn fmi2SetString(
     value: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        set(
+        ffi::set(
             c,
             Function::SetString,
             Access::String,
@@ -537,34 +341,16 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call(c, Function::GetFMUstate, |inst| {
-        // SAFETY: per the contract.
-        let slot = unsafe { out(FMUstate, "FMUstate")? };
-        let blob = inst.save_state();
-        if slot.is_null() {
-            let st = Box::new(SavedState {
-                magic: STATE_MAGIC,
-                model: inst.desc.model_identifier,
-                blob,
-            });
-            *slot = Box::into_raw(st) as fmi2FMUstate;
-        } else {
-            // SAFETY: a non-NULL *FMUstate is a state to overwrite (FMI 2.0 §2.1.8).
-            unsafe { saved(*slot, inst.desc.model_identifier)? }.blob = blob;
-        }
-        Ok(fmi2OK)
-    })
+    // SAFETY: per the contract.
+    unsafe { ffi::get_fmu_state(c, Function::GetFMUstate, FMUstate) }
 }
 
 /// # Safety
 /// `FMUstate` is a state from `fmi2GetFMUstate` or `fmi2DeSerializeFMUstate`.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    call(c, Function::SetFMUstate, |inst| {
-        // SAFETY: per the contract.
-        let st = unsafe { saved(FMUstate, inst.desc.model_identifier)? };
-        inst.restore_state(&st.blob)
-    })
+    // SAFETY: per the contract.
+    unsafe { ffi::set_fmu_state(c, Function::SetFMUstate, FMUstate) }
 }
 
 /// # Safety
@@ -574,19 +360,8 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call(c, Function::FreeFMUstate, |inst| {
-        // SAFETY: per the contract.
-        let slot = unsafe { out(FMUstate, "FMUstate")? };
-        if slot.is_null() {
-            return Ok(fmi2OK);
-        }
-        // SAFETY: checked to be one of our states, allocated by Box::into_raw.
-        let st = unsafe { saved(*slot, inst.desc.model_identifier)? };
-        st.magic = 0;
-        drop(unsafe { Box::from_raw(*slot as *mut SavedState) });
-        *slot = std::ptr::null_mut();
-        Ok(fmi2OK)
-    })
+    // SAFETY: per the contract.
+    unsafe { ffi::free_fmu_state(c, Function::FreeFMUstate, FMUstate) }
 }
 
 /// # Safety
@@ -597,12 +372,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    call(c, Function::SerializedFMUstateSize, |inst| {
-        // SAFETY: per the contract.
-        let st = unsafe { saved(FMUstate, inst.desc.model_identifier)? };
-        *unsafe { out(size, "size")? } = st.blob.len();
-        Ok(fmi2OK)
-    })
+    // SAFETY: per the contract.
+    unsafe { ffi::serialized_size(c, Function::SerializedFMUstateSize, FMUstate, size) }
 }
 
 /// # Safety
@@ -614,19 +385,16 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    call(c, Function::SerializeFMUstate, |inst| {
-        // SAFETY: per the contract.
-        let st = unsafe { saved(FMUstate, inst.desc.model_identifier)? };
-        if size != st.blob.len() {
-            return error(format!(
-                "size = {size}, but this state serialises to {} bytes (fmi2SerializedFMUstateSize)",
-                st.blob.len()
-            ));
-        }
-        let dst = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState")? };
-        dst.copy_from_slice(&st.blob);
-        Ok(fmi2OK)
-    })
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::serialize(
+            c,
+            Function::SerializeFMUstate,
+            FMUstate,
+            serializedState as *mut u8,
+            size,
+        )
+    }
 }
 
 /// # Safety
@@ -638,19 +406,16 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    call(c, Function::DeSerializeFMUstate, |inst| {
-        // SAFETY: per the contract.
-        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState")? };
-        let slot = unsafe { out(FMUstate, "FMUstate")? };
-        inst.parse_state(bytes)?; // reject garbage now, not at fmi2SetFMUstate
-        let st = Box::new(SavedState {
-            magic: STATE_MAGIC,
-            model: inst.desc.model_identifier,
-            blob: bytes.to_vec(),
-        });
-        *slot = Box::into_raw(st) as fmi2FMUstate;
-        Ok(fmi2OK)
-    })
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::deserialize(
+            c,
+            Function::DeSerializeFMUstate,
+            serializedState as *const u8,
+            size,
+            FMUstate,
+        )
+    }
 }
 
 /// `providesDirectionalDerivative="false"`: always an error, never a wrong number.

@@ -1,53 +1,8 @@
 //! The FMI 2.0 co-simulation state machine (FMI 2.0 §4.2.4): which function may be called in
 //! which state. A call outside its states is an illegal call sequence.
 
-/// Instance states. This FMU steps synchronously, so `StepInProgress` is never entered.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[repr(u8)]
-pub enum State {
-    Instantiated = 1,
-    InitializationMode = 2,
-    StepComplete = 3,
-    StepInProgress = 4,
-    StepFailed = 5,
-    StepCanceled = 6,
-    Terminated = 7,
-    Error = 8,
-    Fatal = 9,
-}
-
-impl State {
-    const fn bit(self) -> u16 {
-        1 << (self as u8)
-    }
-
-    pub fn from_u8(x: u8) -> Option<Self> {
-        use State::*;
-        [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepInProgress,
-            StepFailed,
-            StepCanceled,
-            Terminated,
-            Error,
-            Fatal,
-        ]
-        .into_iter()
-        .find(|s| *s as u8 == x)
-    }
-}
-
-const fn mask(states: &[State]) -> u16 {
-    let mut m = 0;
-    let mut i = 0;
-    while i < states.len() {
-        m |= states[i].bit();
-        i += 1;
-    }
-    m
-}
+pub use crate::fmi::state::State;
+use crate::fmi::state::{Api, mask};
 
 use State::*;
 
@@ -186,6 +141,15 @@ impl Function {
 
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed_mask() & state.bit() != 0
+    }
+}
+
+impl Api for Function {
+    fn name(self) -> &'static str {
+        Function::name(self)
+    }
+    fn allowed_in(self, state: State) -> bool {
+        Function::allowed_in(self, state)
     }
 }
 

@@ -1,55 +1,14 @@
-//! `modelDescription.xml`, written from the variable table (nothing in it is typed by hand).
+//! `modelDescription.xml` for FMI 2.0, written from the variable table (nothing in it is typed
+//! by hand); the pieces both standards share are in `crate::fmi::xml`.
 
 use std::fmt::Write;
 
-use super::model::{LOG_CATEGORIES, ModelDescription};
-use super::units;
-use super::variables::{Causality, VarType, Variable};
-
-/// XML attribute and text escaping (also used by the SSP writer of the packer).
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
-/// One unit with its SI base-unit exponents, `<{ns}Unit name="N"><{ns}BaseUnit kg="1" .../>`:
-/// the FMI `UnitDefinitions` and the SSP `Units` differ only by the namespace prefix `ns`.
-pub fn unit_element(name: &str, ns: &str) -> String {
-    let b = units::lookup(name).unwrap_or_else(|| panic!("unit {name} missing in units.rs"));
-    let mut attrs = String::new();
-    for (sym, e) in [("kg", b.kg), ("m", b.m), ("s", b.s), ("rad", b.rad)] {
-        if e != 0 {
-            let _ = write!(attrs, r#" {sym}="{e}""#);
-        }
-    }
-    format!(
-        r#"<{ns}Unit name="{}"><{ns}BaseUnit{attrs}/></{ns}Unit>"#,
-        escape(name)
-    )
-}
-
-/// Shortest text that reads back as the same f64.
-fn num(x: f64) -> String {
-    format!("{x:?}")
-}
-
-fn value_attr(v: &Variable, x: f64) -> String {
-    match v.ty {
-        VarType::Real => num(x),
-        VarType::Integer | VarType::Enumeration(_) => format!("{}", x as i64),
-        VarType::Boolean => (if x != 0.0 { "true" } else { "false" }).into(),
-    }
-}
+use super::model::ModelDescription;
+use super::variables::{Causality, Variable};
+use crate::fmi::xml::{
+    dependency_attrs, log_categories_and_experiment, unit_definitions, value_attrs, variable_attrs,
+};
+pub use crate::fmi::xml::{escape, unit_element};
 
 pub fn model_description(desc: &ModelDescription) -> String {
     let mut x = String::new();
@@ -70,14 +29,7 @@ pub fn model_description(desc: &ModelDescription) -> String {
         desc.model_identifier
     );
 
-    let mut used: Vec<&str> = desc.variables.iter().filter_map(|v| v.unit).collect();
-    used.sort_unstable();
-    used.dedup();
-    let _ = writeln!(w, "  <UnitDefinitions>");
-    for name in used {
-        let _ = writeln!(w, "    {}", unit_element(name, ""));
-    }
-    let _ = writeln!(w, "  </UnitDefinitions>");
+    unit_definitions(w, desc);
 
     if !desc.enumerations.is_empty() {
         let _ = writeln!(w, "  <TypeDefinitions>");
@@ -103,56 +55,18 @@ pub fn model_description(desc: &ModelDescription) -> String {
         let _ = writeln!(w, "  </TypeDefinitions>");
     }
 
-    let _ = writeln!(w, "  <LogCategories>");
-    for (name, d) in LOG_CATEGORIES {
-        let _ = writeln!(
-            w,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            escape(d)
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    let (start, stop, step) = desc.default_experiment;
-    let _ = writeln!(
-        w,
-        r#"  <DefaultExperiment startTime="{}" stopTime="{}" stepSize="{}"/>"#,
-        num(start),
-        num(stop),
-        num(step)
-    );
+    log_categories_and_experiment(w, desc);
 
     let _ = writeln!(w, "  <ModelVariables>");
     for (i, v) in desc.variables.iter().enumerate() {
         let _ = writeln!(w, "    <!-- index {} -->", i + 1);
-        let _ = write!(
+        let _ = writeln!(
             w,
-            "    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
-            escape(v.name),
-            v.vr,
-            escape(v.description),
-            v.causality.xml_name(),
-            v.variability.xml_name()
+            "    <ScalarVariable {}>\n      <{}{}/>\n    </ScalarVariable>",
+            variable_attrs(v),
+            v.ty.xml_name(),
+            value_attrs(v)
         );
-        if let Some(initial) = v.initial() {
-            let _ = write!(w, r#" initial="{initial}""#);
-        }
-        let _ = write!(w, ">\n      <{}", v.ty.xml_name());
-        if let VarType::Enumeration(e) = v.ty {
-            let _ = write!(w, r#" declaredType="{}""#, escape(e.name));
-        }
-        if let Some(u) = v.unit {
-            let _ = write!(w, r#" unit="{}""#, escape(u));
-        }
-        if let Some(m) = v.min {
-            let _ = write!(w, r#" min="{}""#, value_attr(v, m));
-        }
-        if let Some(m) = v.max {
-            let _ = write!(w, r#" max="{}""#, value_attr(v, m));
-        }
-        if let Some(s) = v.start {
-            let _ = write!(w, r#" start="{}""#, value_attr(v, s));
-        }
-        let _ = writeln!(w, "/>\n    </ScalarVariable>");
     }
     let _ = writeln!(w, "  </ModelVariables>");
 
@@ -166,20 +80,11 @@ pub fn model_description(desc: &ModelDescription) -> String {
         .collect();
     let _ = writeln!(w, "    <Outputs>");
     for v in &outputs {
-        let deps: Vec<String> = v.depends_on.iter().map(|d| index(*d).to_string()).collect();
-        let kinds = if deps.is_empty() {
-            String::new()
-        } else {
-            format!(
-                r#" dependenciesKind="{}""#,
-                vec!["dependent"; deps.len()].join(" ")
-            )
-        };
         let _ = writeln!(
             w,
-            r#"      <Unknown index="{}" dependencies="{}"{kinds}/>"#,
+            r#"      <Unknown index="{}"{}/>"#,
             index(v.vr),
-            deps.join(" ")
+            dependency_attrs(v, index)
         );
     }
     let _ = writeln!(w, "    </Outputs>");

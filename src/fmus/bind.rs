@@ -6,8 +6,8 @@
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 
-use crate::fmi2::model::BuildError;
-use crate::fmi2::variables::{Causality, VarType, Variable};
+use crate::fmi::model::BuildError;
+use crate::fmi::variables::{Causality, VarType, Variable};
 use crate::params::ParamError;
 
 /// One step of a path: a key and, for arrays, an element.

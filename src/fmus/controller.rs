@@ -7,8 +7,8 @@ use nalgebra::Vector2;
 
 use super::{Events, bind, joint_name};
 use crate::control::{ControlUnit, ControllerParams};
-use crate::fmi2::model::{BuildError, ModelDescription, Slave};
-use crate::fmi2::variables::{
+use crate::fmi::model::{BuildError, ModelDescription, Slave};
+use crate::fmi::variables::{
     EnumType, VarType, Variable, choice, flag, input, integer, numbered, output, param,
 };
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};

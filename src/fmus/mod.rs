@@ -6,7 +6,7 @@ pub mod bind;
 pub mod controller;
 pub mod robot;
 
-use crate::fmi2::model::ModelDescription;
+use crate::fmi::model::ModelDescription;
 
 pub static MODELS: [&ModelDescription; 2] = [&robot::DESCRIPTION, &controller::DESCRIPTION];
 

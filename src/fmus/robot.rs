@@ -6,8 +6,8 @@
 use nalgebra::Vector2;
 
 use super::{Events, bind, joint_name};
-use crate::fmi2::model::{BuildError, ModelDescription, Slave};
-use crate::fmi2::variables::{Variable, flag, input, integer, numbered, output, param};
+use crate::fmi::model::{BuildError, ModelDescription, Slave};
+use crate::fmi::variables::{Variable, flag, input, integer, numbered, output, param};
 use crate::robot::faults::FaultState;
 use crate::robot::{Plant, PlantParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};

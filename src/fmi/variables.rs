@@ -1,6 +1,8 @@
 //! The variable table: each model declares its variables once, and `fmi2Get*/fmi2Set*`, the
 //! start values, `modelDescription.xml` and the GUID are all derived from it.
 
+use super::Standard;
+
 /// Variable type. Values of every type are stored as `f64` (exact for fmi2Integer and booleans).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum VarType {
@@ -20,12 +22,30 @@ impl VarType {
         }
     }
 
-    /// The C getter/setter family that serves this type.
+    /// The FMI 2.0 getter/setter family that serves this type.
     pub fn access(&self) -> Access {
-        match self {
-            VarType::Real => Access::Real,
-            VarType::Integer | VarType::Enumeration(_) => Access::Integer,
-            VarType::Boolean => Access::Boolean,
+        self.access_in(Standard::Fmi2)
+    }
+
+    /// The getter/setter family that serves this type: FMI 2.0 reads enumerations through
+    /// fmi2GetInteger, FMI 3.0 through fmi3GetInt64 (FMI 3.0 §2.2.6.2).
+    pub fn access_in(&self, standard: Standard) -> Access {
+        match (self, standard) {
+            (VarType::Real, _) => Access::Real,
+            (VarType::Integer, _) | (VarType::Enumeration(_), Standard::Fmi2) => Access::Integer,
+            (VarType::Enumeration(_), Standard::Fmi3) => Access::Int64,
+            (VarType::Boolean, _) => Access::Boolean,
+        }
+    }
+
+    /// The type's name in the standard's model description (FMI 3.0 names the width).
+    pub fn type_name(&self, standard: Standard) -> &'static str {
+        match (self, standard) {
+            (_, Standard::Fmi2) => self.xml_name(),
+            (VarType::Real, Standard::Fmi3) => "Float64",
+            (VarType::Integer, Standard::Fmi3) => "Int32",
+            (VarType::Boolean, Standard::Fmi3) => "Boolean",
+            (VarType::Enumeration(_), Standard::Fmi3) => "Enumeration",
         }
     }
 }
@@ -37,6 +57,10 @@ pub enum Access {
     Integer,
     Boolean,
     String,
+    /// FMI 3.0's fmi3GetInt64/fmi3SetInt64, which serve enumerations.
+    Int64,
+    /// An FMI 3.0 family no variable of ours has (Float32, UInt8, Binary, ...).
+    None,
 }
 
 impl Access {
@@ -46,6 +70,8 @@ impl Access {
             Access::Integer => "Integer",
             Access::Boolean => "Boolean",
             Access::String => "String",
+            Access::Int64 => "Int64",
+            Access::None => "this type",
         }
     }
 }

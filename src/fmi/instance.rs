@@ -4,8 +4,8 @@
 use super::logger::{Category, Logger};
 use super::model::{ModelDescription, Slave};
 use super::state::State;
-use super::types::*;
 use super::variables::{Access, Causality, SetPhase, VarType, Variable};
+use super::{OK, Standard, Status};
 use crate::snapshot::{Reader, SnapshotError, Writer};
 
 /// How a call failed; the message is logged with the function's name in front.
@@ -15,7 +15,7 @@ pub enum Fail {
     Discard(String),
 }
 
-pub type Outcome = Result<fmi2Status, Fail>;
+pub type Outcome = Result<Status, Fail>;
 
 pub fn error<T>(message: impl Into<String>) -> Result<T, Fail> {
     Err(Fail::Error(message.into()))
@@ -25,6 +25,8 @@ pub struct Instance {
     /// Guards against a pointer that is not (or no longer) an instance of ours.
     pub magic: u64,
     pub desc: &'static ModelDescription,
+    /// The standard the instance was created through.
+    pub standard: Standard,
     pub logger: Logger,
     pub state: State,
     values: Vec<f64>,
@@ -40,7 +42,7 @@ pub struct Instance {
 macro_rules! fault_site {
     ($site:ident) => {
         #[cfg(feature = "fault-injection")]
-        super::fault::trip(super::fault::Site::$site);
+        $crate::fmi::fault::trip($crate::fmi::fault::Site::$site);
     };
 }
 
@@ -54,10 +56,20 @@ pub fn time_tolerance(t: f64, h: f64) -> f64 {
 }
 
 impl Instance {
+    /// An FMI 2.0 instance.
     pub fn new(desc: &'static ModelDescription, logger: Logger) -> Self {
+        Self::with_standard(desc, logger, Standard::Fmi2)
+    }
+
+    pub fn with_standard(
+        desc: &'static ModelDescription,
+        logger: Logger,
+        standard: Standard,
+    ) -> Self {
         Self {
             magic: MAGIC,
             desc,
+            standard,
             logger,
             state: State::Instantiated,
             values: desc.start_values(),
@@ -104,14 +116,14 @@ impl Instance {
         self.start_time = start;
         self.stop_time = stop;
         self.time = start;
-        Ok(fmi2OK)
+        Ok(OK)
     }
 
     pub fn enter_initialization_mode(&mut self) -> Outcome {
         self.time = self.start_time;
         self.state = State::InitializationMode;
         self.outputs_stale = true;
-        Ok(fmi2OK)
+        Ok(OK)
     }
 
     fn build(&self) -> Result<Box<dyn Slave>, Fail> {
@@ -130,12 +142,12 @@ impl Instance {
         self.slave = Some(self.build()?);
         self.state = State::StepComplete;
         self.outputs_stale = true;
-        Ok(fmi2OK)
+        Ok(OK)
     }
 
     pub fn terminate(&mut self) -> Outcome {
         self.state = State::Terminated;
-        Ok(fmi2OK)
+        Ok(OK)
     }
 
     pub fn reset(&mut self) -> Outcome {
@@ -146,15 +158,15 @@ impl Instance {
         self.stop_time = None;
         self.outputs_stale = true;
         self.state = State::Instantiated;
-        Ok(fmi2OK)
+        Ok(OK)
     }
 
     /// The variable behind `vr` if it is served by this getter/setter family. Inlined into the
     /// get/set loops; the messages are built out of line, only on failure.
     #[inline]
-    fn variable(&self, vr: fmi2ValueReference, access: Access) -> Result<&'static Variable, Fail> {
+    fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, Fail> {
         match self.desc.variable(vr) {
-            Some(v) if v.ty.access() == access => Ok(v),
+            Some(v) if v.ty.access_in(self.standard) == access => Ok(v),
             found => Err(self.bad_variable(vr, access, found)),
         }
     }
@@ -171,14 +183,14 @@ impl Instance {
             Some(v) => format!(
                 "vr {vr} ({}) is of type {}, not {}",
                 v.name,
-                v.ty.xml_name(),
+                v.ty.type_name(self.standard),
                 access.name()
             ),
         })
     }
 
     /// Brings at least the outputs among `vrs` up to date.
-    fn refresh_outputs(&mut self, vrs: &[fmi2ValueReference]) -> Result<(), Fail> {
+    fn refresh_outputs(&mut self, vrs: &[u32]) -> Result<(), Fail> {
         if !self.outputs_stale {
             return Ok(());
         }
@@ -201,12 +213,7 @@ impl Instance {
     /// Reads values through one getter family; outputs are brought up to date first. Generic
     /// over `out`, so each exported getter gets its own inlined copy of the loop.
     #[inline]
-    pub fn get(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        access: Access,
-        mut out: impl FnMut(usize, f64),
-    ) -> Outcome {
+    pub fn get(&mut self, vrs: &[u32], access: Access, mut out: impl FnMut(usize, f64)) -> Outcome {
         let mut any_output = false;
         for vr in vrs {
             any_output |= self.variable(*vr, access)?.causality == Causality::Output;
@@ -215,7 +222,7 @@ impl Instance {
             self.refresh_outputs(vrs)?;
         }
         // After a failed step the model's state may be non-finite: say so rather than hand out
-        // a NaN with fmi2OK (set and restore only ever store finite values).
+        // a NaN with OK (set and restore only ever store finite values).
         if let Some(vr) = vrs
             .iter()
             .find(|vr| !self.values[**vr as usize].is_finite())
@@ -229,18 +236,13 @@ impl Instance {
         for (i, vr) in vrs.iter().enumerate() {
             out(i, self.values[*vr as usize]);
         }
-        Ok(fmi2OK)
+        Ok(OK)
     }
 
     /// Writes values through one setter family. Every value is checked before any is applied,
     /// so a rejected call changes nothing. Generic over `value`, as `get`.
     #[inline]
-    pub fn set(
-        &mut self,
-        vrs: &[fmi2ValueReference],
-        access: Access,
-        value: impl Fn(usize) -> f64,
-    ) -> Outcome {
+    pub fn set(&mut self, vrs: &[u32], access: Access, value: impl Fn(usize) -> f64) -> Outcome {
         let phase = self.phase();
         for (i, vr) in vrs.iter().enumerate() {
             let v = self.variable(*vr, access)?;
@@ -252,7 +254,7 @@ impl Instance {
         if !vrs.is_empty() {
             self.outputs_stale = true;
         }
-        Ok(fmi2OK)
+        Ok(OK)
     }
 
     pub fn do_step(&mut self, cp: f64, h: f64) -> Outcome {
@@ -297,15 +299,15 @@ impl Instance {
             return error(format!("step from t = {t} over {h} failed: {e}"));
         }
         let logger = &self.logger;
-        slave.take_event(&mut |event| logger.log_args(fmi2OK, Category::Events, event));
+        slave.take_event(&mut |event| logger.log_args(OK, Category::Events, event));
         self.time = t + h;
         self.outputs_stale = true;
-        Ok(fmi2OK)
+        Ok(OK)
     }
 
     /// The complete instance state as a sealed blob (see `crate::snapshot`).
     pub fn save_state(&self) -> Vec<u8> {
-        let mut w = Writer::new(self.desc.state_kind);
+        let mut w = Writer::new(self.kind());
         w.u64(guid_hash(self.desc));
         w.u64(self.state as u64);
         w.f64(self.time);
@@ -322,11 +324,33 @@ impl Instance {
         w.finish()
     }
 
+    /// The snapshot kind of this model under this instance's standard.
+    fn kind(&self) -> u16 {
+        self.standard.state_kind(self.desc.state_kind)
+    }
+
+    fn other_standard_kind(&self) -> u16 {
+        let other = match self.standard {
+            Standard::Fmi2 => Standard::Fmi3,
+            Standard::Fmi3 => Standard::Fmi2,
+        };
+        other.state_kind(self.desc.state_kind)
+    }
+
     /// Checks a blob from `save_state` completely (frame, GUID, every value, the model's own
     /// state) without touching the instance.
     pub fn parse_state(&self, blob: &[u8]) -> Result<ParsedState, Fail> {
         let bad = |e: SnapshotError| Fail::Error(format!("rejected FMU state: {e}"));
-        let mut r = Reader::open(blob, self.desc.state_kind).map_err(bad)?;
+        let mut r = match Reader::open(blob, self.kind()) {
+            Err(SnapshotError::Kind { found, .. }) if found == self.other_standard_kind() => {
+                return error(format!(
+                    "rejected FMU state: saved by an instance of another FMI standard; this is \
+                     an {} instance",
+                    self.standard.name()
+                ));
+            }
+            r => r.map_err(bad)?,
+        };
         if r.u64().map_err(bad)? != guid_hash(self.desc) {
             return error("rejected FMU state: saved by an FMU with a different GUID");
         }
@@ -392,7 +416,7 @@ impl Instance {
         self.values = p.values;
         self.slave = p.slave;
         self.outputs_stale = true;
-        Ok(fmi2OK)
+        Ok(OK)
     }
 }
 

@@ -1,11 +1,15 @@
-//! The master's logger, always called as `logger(env, instanceName, status, category, "%s", msg)`
-//! so that no message text is ever taken as a format string.
+//! The master's logger, for both standards: the message is built once (category filter, stack
+//! buffer, NUL handling) and handed to the FMI 2.0 callback as
+//! `logger(env, instanceName, status, category, "%s", msg)` (so no message text is ever taken as
+//! a format string) or to the FMI 3.0 `logMessage(env, status, category, msg)`.
 
 use std::ffi::{CStr, CString};
 use std::fmt;
 
 use super::model::LOG_CATEGORIES;
-use super::types::*;
+use super::{ERROR, Status};
+use crate::fmi2::types::{fmi2CallbackLogger, fmi2ComponentEnvironment};
+use crate::fmi3::types::fmi3LogMessageCallback;
 
 /// Index of a category in [`LOG_CATEGORIES`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -22,8 +26,24 @@ impl Category {
     }
 }
 
+/// The master's callback, in the form of its standard.
+#[derive(Clone, Copy)]
+pub enum Callback {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(fmi3LogMessageCallback),
+}
+
+impl Callback {
+    fn is_some(self) -> bool {
+        match self {
+            Callback::Fmi2(c) => c.is_some(),
+            Callback::Fmi3(c) => c.is_some(),
+        }
+    }
+}
+
 pub struct Logger {
-    callback: fmi2CallbackLogger,
+    callback: Callback,
     env: fmi2ComponentEnvironment,
     instance: CString,
     /// Enabled categories, one bit per entry of [`LOG_CATEGORIES`].
@@ -41,7 +61,7 @@ impl Logger {
     /// `instance` is the master's instanceName, kept byte for byte (it need not be UTF-8) so the
     /// master gets back exactly what it passed.
     pub fn new(
-        callback: fmi2CallbackLogger,
+        callback: Callback,
         env: fmi2ComponentEnvironment,
         instance: CString,
         logging_on: bool,
@@ -64,7 +84,7 @@ impl Logger {
         self.instance.to_str().unwrap_or("")
     }
 
-    /// fmi2SetDebugLogging: `names` empty means every category.
+    /// fmi2SetDebugLogging / fmi3SetDebugLogging: `names` empty means every category.
     pub fn set(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
         let mut bits = 0;
         for name in names {
@@ -96,7 +116,7 @@ impl Logger {
 
     /// Errors reach the master whatever the debug-logging setting; other categories only when
     /// enabled.
-    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+    pub fn log(&self, status: Status, category: Category, message: &str) {
         if self.wants(category) {
             self.emit(status, category, &c_string(message));
         }
@@ -105,7 +125,7 @@ impl Logger {
     /// As [`Logger::log`], formatted into a stack buffer (truncated at 1 KiB) instead of a heap
     /// string, so that messages of the step path cost no allocation; nothing is formatted when
     /// the category is off.
-    pub fn log_args(&self, status: fmi2Status, category: Category, message: fmt::Arguments<'_>) {
+    pub fn log_args(&self, status: Status, category: Category, message: fmt::Arguments<'_>) {
         if self.wants(category) {
             let mut text = StackText::default();
             let _ = fmt::Write::write_fmt(&mut text, message);
@@ -117,26 +137,31 @@ impl Logger {
         self.callback.is_some() && (category == Category::Error || self.enabled(category))
     }
 
-    fn emit(&self, status: fmi2Status, category: Category, text: &CStr) {
-        let Some(callback) = self.callback else {
-            return;
-        };
-        // SAFETY: all strings are NUL-terminated and outlive the call; the format "%s" consumes
-        // exactly the one `const char*` passed.
-        unsafe {
-            callback(
-                self.env,
-                self.instance.as_ptr(),
-                status,
-                self.categories[category as usize].as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
+    fn emit(&self, status: Status, category: Category, text: &CStr) {
+        let category = self.categories[category as usize].as_ptr();
+        match self.callback {
+            // SAFETY: all strings are NUL-terminated and outlive the call; the format "%s"
+            // consumes exactly the one `const char*` passed.
+            Callback::Fmi2(Some(callback)) => unsafe {
+                callback(
+                    self.env,
+                    self.instance.as_ptr(),
+                    status,
+                    category,
+                    c"%s".as_ptr(),
+                    text.as_ptr(),
+                );
+            },
+            // SAFETY: as above; FMI 3.0 passes the message itself, never as a format.
+            Callback::Fmi3(Some(callback)) => unsafe {
+                callback(self.env, status, category, text.as_ptr());
+            },
+            _ => {}
         }
     }
 
     pub fn error(&self, message: &str) {
-        self.log(fmi2Error, Category::Error, message);
+        self.log(ERROR, Category::Error, message);
     }
 }
 

@@ -1,0 +1,368 @@
+//! The C boundary, written once for both adapters: pointer checks, the call driver (instance
+//! check, state machine, panic barrier, logging of failures) and the bodies of the functions
+//! whose C signatures agree between FMI 2.0 and FMI 3.0 (getters, setters, debug logging, FMU
+//! states). An adapter's export only names its function and converts its C types.
+
+use std::ffi::{CStr, c_char, c_void};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use super::instance::{Fail, Instance, MAGIC, Outcome, error};
+use super::logger::Category;
+use super::state::{Api, State};
+use super::variables::Access;
+use super::{DISCARD, ERROR, FATAL, OK, Status};
+
+/// Marks our FMU-state objects, so a foreign pointer is rejected rather than trusted.
+const STATE_MAGIC: u64 = 0x4352_4631_5354_4154; // "CRF1STAT"
+
+struct SavedState {
+    magic: u64,
+    model: &'static str,
+    blob: Vec<u8>,
+}
+
+/// # Safety
+/// `c` is NULL or a pointer returned by an instantiate function and not yet freed.
+pub unsafe fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
+    let inst = c as *mut Instance;
+    if inst.is_null() || !(inst as usize).is_multiple_of(align_of::<Instance>()) {
+        return None;
+    }
+    // SAFETY: by the contract above the pointer is a live `Instance`; the magic check catches
+    // the common mistakes (a pointer of another kind, a freed instance whose memory is intact).
+    let inst = unsafe { &mut *inst };
+    (inst.magic == MAGIC).then_some(inst)
+}
+
+/// Runs one FMI function: state check, panic barrier, logging of failures.
+pub(crate) fn call<F: Api>(
+    c: *mut c_void,
+    f: F,
+    body: impl FnOnce(&mut Instance) -> Outcome,
+) -> Status {
+    // SAFETY: the master passes what the instantiate function returned (calling rules of both
+    // standards).
+    let Some(inst) = (unsafe { instance(c) }) else {
+        return ERROR; // nothing to log through
+    };
+    if !f.allowed_in(inst.state) {
+        inst.logger.error(&format!(
+            "{}: illegal call sequence (the instance is in state {:?})",
+            f.name(),
+            inst.state
+        ));
+        // FMI 2.0 §4.2.4 (and FMI 3.0 alike): a function that returns an error puts the
+        // instance into Error, where only Reset, FreeInstance, the FMU-state functions and (for
+        // debugging) the getters remain.
+        if inst.state != State::Fatal {
+            inst.state = State::Error;
+        }
+        return ERROR;
+    }
+    if inst.logger.enabled(Category::Calls) {
+        // Into the logger's stack buffer: a traced call allocates no more than an untraced one.
+        let name = f.name();
+        inst.logger
+            .log_args(OK, Category::Calls, format_args!("{name}"));
+    }
+    match catch_unwind(AssertUnwindSafe(|| body(&mut *inst))) {
+        Ok(Ok(status)) => status,
+        Ok(Err(Fail::Error(m))) => {
+            inst.logger.error(&format!("{}: {m}", f.name()));
+            ERROR
+        }
+        Ok(Err(Fail::Discard(m))) => {
+            inst.logger
+                .log(DISCARD, Category::Error, &format!("{}: {m}", f.name()));
+            DISCARD
+        }
+        Err(panic) => {
+            let what = panic_text(&*panic);
+            inst.state = State::Fatal;
+            inst.logger.log(
+                FATAL,
+                Category::Error,
+                &format!("{}: internal error, instance unusable: {what}", f.name()),
+            );
+            FATAL
+        }
+    }
+}
+
+/// The text of a caught panic.
+pub fn panic_text(panic: &(dyn std::any::Any + Send)) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// # Safety
+/// `c` is NULL or an instance, not used afterwards.
+pub unsafe fn free_instance(c: *mut c_void) {
+    // SAFETY: as documented; freed in any state, so a host can always release memory.
+    if let Some(inst) = unsafe { instance(c) } {
+        inst.magic = 0;
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: allocated by Box::into_raw when instantiated.
+            drop(unsafe { Box::from_raw(c as *mut Instance) });
+        }));
+    }
+}
+
+/// A new instance as the opaque pointer the master keeps.
+pub fn into_handle(inst: Instance) -> *mut c_void {
+    Box::into_raw(Box::new(inst)) as *mut c_void
+}
+
+/// # Safety
+/// `p` points to `n` readable values or `n` is 0.
+pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], Fail> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    check_array(p, n, what)?;
+    // SAFETY: non-null, aligned and sized as checked; validity of the memory is the caller's.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// # Safety
+/// `p` points to `n` writable values or `n` is 0.
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Fail> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    check_array(p, n, what)?;
+    // SAFETY: as in `slice`.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+fn check_array<T>(p: *const T, n: usize, what: &str) -> Result<(), Fail> {
+    if p.is_null() {
+        return error(format!("{what} is NULL but its length is {n}"));
+    }
+    if !(p as usize).is_multiple_of(align_of::<T>()) {
+        return error(format!("{what} is not aligned for its type"));
+    }
+    if n > isize::MAX as usize / size_of::<T>().max(1) {
+        return error(format!("{what} has an impossible length {n}"));
+    }
+    Ok(())
+}
+
+/// # Safety
+/// `p` points to a writable `T` or is NULL.
+pub unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, Fail> {
+    check_array(p, 1, what)?;
+    // SAFETY: non-null and aligned; validity is the caller's.
+    Ok(unsafe { &mut *p })
+}
+
+/// # Safety
+/// `s` is NULL or a NUL-terminated string.
+pub unsafe fn text(s: *const c_char) -> Option<String> {
+    // SAFETY: by the contract above.
+    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+}
+
+/// Shared body of the getters: element i of the caller's array gets `convert(value)`.
+///
+/// # Safety
+/// `vr` and `value` point to `nvr` elements.
+pub unsafe fn get<F: Api, T>(
+    c: *mut c_void,
+    f: F,
+    access: Access,
+    vr: *const u32,
+    nvr: usize,
+    value: *mut T,
+    convert: fn(f64) -> T,
+) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract of the exported getter.
+        let vrs = unsafe { slice(vr, nvr, "vr")? };
+        let dst = unsafe { slice_mut(value, nvr, "value")? };
+        inst.get(vrs, access, |i, x| dst[i] = convert(x))
+    })
+}
+
+/// Shared body of the setters.
+///
+/// # Safety
+/// `vr` and `value` point to `nvr` elements.
+pub unsafe fn set<F: Api, T: Copy>(
+    c: *mut c_void,
+    f: F,
+    access: Access,
+    vr: *const u32,
+    nvr: usize,
+    value: *const T,
+    convert: fn(T) -> f64,
+) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract of the exported setter.
+        let vrs = unsafe { slice(vr, nvr, "vr")? };
+        let src = unsafe { slice(value, nvr, "value")? };
+        inst.set(vrs, access, |i| convert(src[i]))
+    })
+}
+
+/// Shared body of SetDebugLogging.
+///
+/// # Safety
+/// `categories` points to `n` strings (or `n` is 0).
+pub unsafe fn set_debug_logging<F: Api>(
+    c: *mut c_void,
+    f: F,
+    on: bool,
+    n: usize,
+    categories: *const *const c_char,
+) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract.
+        let list = unsafe { slice(categories, n, "categories")? };
+        let mut names = Vec::with_capacity(list.len());
+        for (i, s) in list.iter().enumerate() {
+            // SAFETY: each element NULL or NUL-terminated.
+            match unsafe { text(*s) } {
+                Some(n) => names.push(n),
+                None => return error(format!("categories[{i}] is NULL")),
+            }
+        }
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        inst.logger.set(on, &refs).map_err(Fail::Error)?;
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// `s` is NULL or a pointer returned by a get- or deserialize-FMU-state function.
+unsafe fn saved<'a>(s: *mut c_void, model: &str) -> Result<&'a mut SavedState, Fail> {
+    let p = s as *mut SavedState;
+    if p.is_null() || !(p as usize).is_multiple_of(align_of::<SavedState>()) {
+        return error("FMUstate is NULL or not an FMU state of this FMU");
+    }
+    // SAFETY: by the contract above; the magic rejects foreign pointers.
+    let st = unsafe { &mut *p };
+    if st.magic != STATE_MAGIC {
+        return error("FMUstate is not an FMU state of this FMU (or was freed)");
+    }
+    if st.model != model {
+        return error(format!("FMUstate belongs to {}, not {model}", st.model));
+    }
+    Ok(st)
+}
+
+fn new_saved(inst: &Instance, blob: Vec<u8>) -> *mut c_void {
+    Box::into_raw(Box::new(SavedState {
+        magic: STATE_MAGIC,
+        model: inst.desc.model_identifier,
+        blob,
+    })) as *mut c_void
+}
+
+/// # Safety
+/// `slot` points to NULL or to a state of this instance's FMU.
+pub unsafe fn get_fmu_state<F: Api>(c: *mut c_void, f: F, slot: *mut *mut c_void) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract.
+        let slot = unsafe { out(slot, "FMUstate")? };
+        let blob = inst.save_state();
+        if slot.is_null() {
+            *slot = new_saved(inst, blob);
+        } else {
+            // SAFETY: a non-NULL *FMUstate is a state to overwrite (FMI 2.0 §2.1.8, FMI 3.0
+            // alike).
+            unsafe { saved(*slot, inst.desc.model_identifier)? }.blob = blob;
+        }
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// `state` is a state from the get or deserialize function.
+pub unsafe fn set_fmu_state<F: Api>(c: *mut c_void, f: F, state: *mut c_void) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract.
+        let st = unsafe { saved(state, inst.desc.model_identifier)? };
+        inst.restore_state(&st.blob)
+    })
+}
+
+/// # Safety
+/// `slot` points to NULL or to a state of this FMU; it is NULL afterwards.
+pub unsafe fn free_fmu_state<F: Api>(c: *mut c_void, f: F, slot: *mut *mut c_void) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract.
+        let slot = unsafe { out(slot, "FMUstate")? };
+        if slot.is_null() {
+            return Ok(OK);
+        }
+        // SAFETY: checked to be one of our states, allocated by Box::into_raw.
+        let st = unsafe { saved(*slot, inst.desc.model_identifier)? };
+        st.magic = 0;
+        drop(unsafe { Box::from_raw(*slot as *mut SavedState) });
+        *slot = std::ptr::null_mut();
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// `state` is a state of this FMU, `size` writable.
+pub unsafe fn serialized_size<F: Api>(
+    c: *mut c_void,
+    f: F,
+    state: *mut c_void,
+    size: *mut usize,
+) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract.
+        let st = unsafe { saved(state, inst.desc.model_identifier)? };
+        *unsafe { out(size, "size")? } = st.blob.len();
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// `bytes` points to `size` writable bytes.
+pub unsafe fn serialize<F: Api>(
+    c: *mut c_void,
+    f: F,
+    state: *mut c_void,
+    bytes: *mut u8,
+    size: usize,
+) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract.
+        let st = unsafe { saved(state, inst.desc.model_identifier)? };
+        if size != st.blob.len() {
+            return error(format!(
+                "size = {size}, but this state serialises to {} bytes (the size function)",
+                st.blob.len()
+            ));
+        }
+        let dst = unsafe { slice_mut(bytes, size, "serializedState")? };
+        dst.copy_from_slice(&st.blob);
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// `bytes` points to `size` readable bytes, `slot` is writable.
+pub unsafe fn deserialize<F: Api>(
+    c: *mut c_void,
+    f: F,
+    bytes: *const u8,
+    size: usize,
+    slot: *mut *mut c_void,
+) -> Status {
+    call(c, f, |inst| {
+        // SAFETY: per the contract.
+        let bytes = unsafe { slice(bytes, size, "serializedState")? };
+        let slot = unsafe { out(slot, "FMUstate")? };
+        inst.parse_state(bytes)?; // reject garbage now, not when it is set
+        *slot = new_saved(inst, bytes.to_vec());
+        Ok(OK)
+    })
+}

@@ -1,0 +1,61 @@
+//! The instance states of both standards' co-simulation state machines, and what an adapter's
+//! function table provides to the shared call driver ([`crate::fmi::ffi::call`]).
+//!
+//! The states are FMI 2.0's (§4.2.4); FMI 3.0 co-simulation without event mode, clocks or
+//! structural parameters visits the same ones under other names: Step Mode is `StepComplete`
+//! (between two steps), and Configuration, Event and Intermediate Update Mode are never
+//! entered (their entry functions are refused).
+
+/// Instance states. Steps are synchronous, so `StepInProgress` is never entered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum State {
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepComplete = 3,
+    StepInProgress = 4,
+    StepFailed = 5,
+    StepCanceled = 6,
+    Terminated = 7,
+    Error = 8,
+    Fatal = 9,
+}
+
+impl State {
+    pub const fn bit(self) -> u16 {
+        1 << (self as u8)
+    }
+
+    pub fn from_u8(x: u8) -> Option<Self> {
+        use State::*;
+        [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepInProgress,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+            Fatal,
+        ]
+        .into_iter()
+        .find(|s| *s as u8 == x)
+    }
+}
+
+pub const fn mask(states: &[State]) -> u16 {
+    let mut m = 0;
+    let mut i = 0;
+    while i < states.len() {
+        m |= states[i].bit();
+        i += 1;
+    }
+    m
+}
+
+/// One standard's instance functions: their names and allowed states.
+pub trait Api: Copy {
+    fn name(self) -> &'static str;
+    fn allowed_in(self, state: State) -> bool;
+}
