@@ -166,10 +166,29 @@ pub unsafe fn text(s: *const c_char) -> Option<String> {
     (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
 }
 
+/// Every variable is a scalar, so FMI 3.0's `nValues` must equal `nValueReferences` (FMI 2.0
+/// has no `nValues` and passes `nvr` twice).
+fn check_scalar_count(nvr: usize, nvalues: usize) -> Result<(), Fail> {
+    if nvr == nvalues {
+        Ok(())
+    } else {
+        Err(count_mismatch(nvr, nvalues))
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn count_mismatch(nvr: usize, nvalues: usize) -> Fail {
+    Fail::Error(format!(
+        "nValues = {nvalues}, but the {nvr} value references name {nvr} scalars"
+    ))
+}
+
 /// Shared body of the getters: element i of the caller's array gets `convert(value)`.
 ///
 /// # Safety
 /// `vr` and `value` point to `nvr` elements.
+#[allow(clippy::too_many_arguments)] // the C getter's four plus what the adapter names
 pub unsafe fn get<F: Api, T>(
     c: *mut c_void,
     f: F,
@@ -177,9 +196,11 @@ pub unsafe fn get<F: Api, T>(
     vr: *const u32,
     nvr: usize,
     value: *mut T,
+    nvalues: usize,
     convert: fn(f64) -> T,
 ) -> Status {
     call(c, f, |inst| {
+        check_scalar_count(nvr, nvalues)?;
         // SAFETY: per the contract of the exported getter.
         let vrs = unsafe { slice(vr, nvr, "vr")? };
         let dst = unsafe { slice_mut(value, nvr, "value")? };
@@ -191,6 +212,7 @@ pub unsafe fn get<F: Api, T>(
 ///
 /// # Safety
 /// `vr` and `value` point to `nvr` elements.
+#[allow(clippy::too_many_arguments)] // the C setter's four plus what the adapter names
 pub unsafe fn set<F: Api, T: Copy>(
     c: *mut c_void,
     f: F,
@@ -198,9 +220,11 @@ pub unsafe fn set<F: Api, T: Copy>(
     vr: *const u32,
     nvr: usize,
     value: *const T,
+    nvalues: usize,
     convert: fn(T) -> f64,
 ) -> Status {
     call(c, f, |inst| {
+        check_scalar_count(nvr, nvalues)?;
         // SAFETY: per the contract of the exported setter.
         let vrs = unsafe { slice(vr, nvr, "vr")? };
         let src = unsafe { slice(value, nvr, "value")? };

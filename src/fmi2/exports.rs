@@ -183,7 +183,18 @@ pub unsafe extern "C" fn fmi2GetReal(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    unsafe { ffi::get(c, Function::GetReal, Access::Real, vr, nvr, value, |x| x) }
+    unsafe {
+        ffi::get(
+            c,
+            Function::GetReal,
+            Access::Real,
+            vr,
+            nvr,
+            value,
+            nvr,
+            |x| x,
+        )
+    }
 }
 
 /// # Safety
@@ -203,6 +214,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
             vr,
             nvr,
             value,
+            nvr,
             |x| x as fmi2Integer,
         )
     }
@@ -225,6 +237,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
             vr,
             nvr,
             value,
+            nvr,
             |x| fmi2Boolean::from(x != 0.0),
         )
     }
@@ -249,6 +262,7 @@ pub unsafe extern "C" fn fmi2GetString(
             vr,
             nvr,
             value,
+            nvr,
             |_| std::ptr::null(),
         )
     }
@@ -263,7 +277,18 @@ pub unsafe extern "C" fn fmi2SetReal(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    unsafe { ffi::set(c, Function::SetReal, Access::Real, vr, nvr, value, |x| x) }
+    unsafe {
+        ffi::set(
+            c,
+            Function::SetReal,
+            Access::Real,
+            vr,
+            nvr,
+            value,
+            nvr,
+            |x| x,
+        )
+    }
 }
 
 /// # Safety
@@ -283,6 +308,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
             vr,
             nvr,
             value,
+            nvr,
             f64::from,
         )
     }
@@ -305,6 +331,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
             vr,
             nvr,
             value,
+            nvr,
             |x| f64::from(u8::from(x != fmi2False)),
         )
     }
@@ -329,6 +356,7 @@ pub unsafe extern "C" fn fmi2SetString(
             vr,
             nvr,
             value,
+            nvr,
             |_| 0.0,
         )
     }

@@ -8,6 +8,7 @@
 //!       prints the model description generated from the variable table
 
 mod doc;
+mod fmi3;
 mod markdown;
 mod plot;
 mod ssp;
@@ -84,6 +85,12 @@ fn package(args: &[String]) -> Result<(), String> {
             .map_err(|e| format!("{}: {e}", path.display()))?;
         println!("wrote {} ({})", path.display(), m.guid());
     }
+    fmi3::package(&out, &binary, |m| {
+        let intro_path = docs.join(format!("{}.html", m.model_identifier));
+        let intro = std::fs::read_to_string(&intro_path)
+            .map_err(|e| format!("{}: {e}", intro_path.display()))?;
+        Ok(doc::documentation(m, &intro, &pages))
+    })?;
     let system = [
         ssp::Component {
             name: "robot",

@@ -1,0 +1,104 @@
+//! `modelDescription.xml` for FMI 3.0, from the same variable table as FMI 2.0's: same names,
+//! value references, units, starts, descriptions, causalities, variabilities and dependencies,
+//! in FMI 3.0's layout (typed variable elements, dependencies by value reference). The
+//! capability flags say exactly what `crate::fmi3::exports` implements (docs/fmi3.md §2).
+
+use std::fmt::Write;
+
+use crate::fmi::Standard;
+use crate::fmi::model::ModelDescription;
+use crate::fmi::variables::{Causality, Variable};
+use crate::fmi::xml::{
+    dependency_attrs, escape, log_categories_and_experiment, unit_definitions, value_attrs,
+    variable_attrs,
+};
+
+pub fn model_description(desc: &ModelDescription) -> String {
+    let mut x = String::new();
+    let w = &mut x;
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{}" description="{}" author="crf contributors" version="{}" generationTool="crf {} (generated from the variable table)" variableNamingConvention="flat">"#,
+        escape(desc.model_name),
+        desc.guid(),
+        escape(desc.description),
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        w,
+        r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
+        desc.model_identifier
+    );
+    unit_definitions(w, desc);
+    if !desc.enumerations.is_empty() {
+        let _ = writeln!(w, "  <TypeDefinitions>");
+        for e in desc.enumerations {
+            let _ = writeln!(
+                w,
+                r#"    <EnumerationType name="{}" description="{}">"#,
+                escape(e.name),
+                escape(e.description)
+            );
+            for (name, value, d) in e.items {
+                let _ = writeln!(
+                    w,
+                    r#"      <Item name="{}" value="{value}" description="{}"/>"#,
+                    escape(name),
+                    escape(d)
+                );
+            }
+            let _ = writeln!(w, "    </EnumerationType>");
+        }
+        let _ = writeln!(w, "  </TypeDefinitions>");
+    }
+    log_categories_and_experiment(w, desc);
+
+    let _ = writeln!(w, "  <ModelVariables>");
+    for v in desc.variables {
+        let _ = writeln!(
+            w,
+            "    <{} {}{}/>",
+            v.ty.type_name(Standard::Fmi3),
+            variable_attrs(v),
+            value_attrs(v)
+        );
+    }
+    // FMI 3.0 requires exactly one independent variable; it is not in the table (FMI 2.0 has
+    // none) and takes the next free value reference, [`time_vr`].
+    let _ = writeln!(
+        w,
+        r#"    <Float64 name="time" valueReference="{}" description="Simulation time" causality="independent" variability="continuous" unit="s"/>"#,
+        time_vr(desc)
+    );
+    let _ = writeln!(w, "  </ModelVariables>");
+
+    // FMI 3.0 names dependencies by value reference, not by index.
+    let _ = writeln!(w, "  <ModelStructure>");
+    let outputs: Vec<&Variable> = desc
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    for v in &outputs {
+        let _ = writeln!(
+            w,
+            r#"    <Output valueReference="{}"{}/>"#,
+            v.vr,
+            dependency_attrs(v, |vr| vr)
+        );
+    }
+    // Initial outputs depend on the parameters too: no dependencies attribute means "all".
+    for v in &outputs {
+        let _ = writeln!(w, r#"    <InitialUnknown valueReference="{}"/>"#, v.vr);
+    }
+    let _ = writeln!(w, "  </ModelStructure>");
+    let _ = writeln!(w, "</fmiModelDescription>");
+    x
+}
+
+/// The value reference of the independent variable `time`: the first after the table's.
+pub fn time_vr(desc: &ModelDescription) -> u32 {
+    desc.variables.len() as u32
+}
