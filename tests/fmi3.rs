@@ -1,0 +1,183 @@
+//! The FMI 3.0 exports called directly: FMU-state blobs are refused across standards (the
+//! standard is part of the blob's kind, docs/fmi3.md §2), DoStep's flags, and the variable
+//! dependencies equal the table's declarations.
+
+use std::ffi::{CString, c_char};
+use std::ptr::{null, null_mut};
+
+use crf::fmi2::exports as f2;
+use crf::fmi2::types::*;
+use crf::fmi3::exports::*;
+use crf::fmi3::types::*;
+use crf::fmus::controller;
+
+unsafe extern "C" fn log3(_: *mut std::ffi::c_void, _: fmi3Status, _: fmi3String, _: fmi3String) {}
+
+#[path = "support/fmi.rs"]
+mod support;
+
+static LOG: support::Log = std::sync::Mutex::new(Vec::new());
+
+fn token() -> CString {
+    CString::new(controller::DESCRIPTION.guid()).unwrap()
+}
+
+fn fmi3_instance() -> fmi3Instance {
+    let t = token();
+    let c = unsafe {
+        fmi3InstantiateCoSimulation(
+            c"c3".as_ptr(),
+            t.as_ptr(),
+            null(),
+            false,
+            false,
+            false,
+            false,
+            null(),
+            0,
+            null_mut(),
+            Some(log3),
+            None,
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
+fn fmi2_instance() -> fmi2Component {
+    let t = token();
+    let cb = support::callbacks(&LOG);
+    let c = unsafe {
+        f2::fmi2Instantiate(
+            c"c2".as_ptr(),
+            fmi2CoSimulation,
+            t.as_ptr(),
+            null(),
+            &*cb,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
+fn serialize3(c: fmi3Instance) -> Vec<u8> {
+    let mut s: fmi3FMUState = null_mut();
+    assert_eq!(unsafe { fmi3GetFMUState(c, &mut s) }, fmi3OK);
+    let mut n = 0;
+    assert_eq!(unsafe { fmi3SerializedFMUStateSize(c, s, &mut n) }, fmi3OK);
+    let mut blob = vec![0u8; n];
+    assert_eq!(
+        unsafe { fmi3SerializeFMUState(c, s, blob.as_mut_ptr(), n) },
+        fmi3OK
+    );
+    assert_eq!(unsafe { fmi3FreeFMUState(c, &mut s) }, fmi3OK);
+    blob
+}
+
+fn serialize2(c: fmi2Component) -> Vec<u8> {
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { f2::fmi2GetFMUstate(c, &mut s) }, fmi2OK);
+    let mut n = 0;
+    assert_eq!(
+        unsafe { f2::fmi2SerializedFMUstateSize(c, s, &mut n) },
+        fmi2OK
+    );
+    let mut blob = vec![0u8; n];
+    let p = blob.as_mut_ptr() as *mut c_char;
+    assert_eq!(unsafe { f2::fmi2SerializeFMUstate(c, s, p, n) }, fmi2OK);
+    assert_eq!(unsafe { f2::fmi2FreeFMUstate(c, &mut s) }, fmi2OK);
+    blob
+}
+
+#[test]
+fn state_blobs_are_refused_across_standards_and_accepted_within() {
+    let c3 = fmi3_instance();
+    let c2 = fmi2_instance();
+    let b3 = serialize3(c3);
+    let b2 = serialize2(c2);
+    let mut s: fmi3FMUState = null_mut();
+    // Within a standard: accepted.
+    assert_eq!(
+        unsafe { fmi3DeserializeFMUState(c3, b3.as_ptr(), b3.len(), &mut s) },
+        fmi3OK
+    );
+    assert_eq!(unsafe { fmi3SetFMUState(c3, s) }, fmi3OK);
+    assert_eq!(unsafe { fmi3FreeFMUState(c3, &mut s) }, fmi3OK);
+    // Across: refused both ways, the same model and interface notwithstanding.
+    assert_eq!(
+        unsafe { fmi3DeserializeFMUState(c3, b2.as_ptr(), b2.len(), &mut s) },
+        fmi3Error
+    );
+    let mut s2: fmi2FMUstate = null_mut();
+    let p = b3.as_ptr() as *const c_char;
+    assert_eq!(
+        unsafe { f2::fmi2DeSerializeFMUstate(c2, p, b3.len(), &mut s2) },
+        fmi2Error
+    );
+    unsafe {
+        fmi3FreeInstance(c3);
+        f2::fmi2FreeInstance(c2);
+    }
+}
+
+#[test]
+fn do_step_reports_truthfully_and_dependencies_are_the_tables() {
+    let c = fmi3_instance();
+    assert_eq!(
+        fmi3EnterInitializationMode(c, false, 0.0, 0.0, true, 1.0),
+        fmi3OK
+    );
+    assert_eq!(fmi3ExitInitializationMode(c), fmi3OK);
+    let (mut ev, mut term, mut early, mut last) = (true, true, true, -1.0);
+    let st = unsafe {
+        fmi3DoStep(
+            c, 0.0, 1e-3, true, &mut ev, &mut term, &mut early, &mut last,
+        )
+    };
+    assert_eq!(st, fmi3OK);
+    assert!(!ev && !term && !early);
+    assert_eq!(last, 1e-3);
+    // A step that does not start at the FMU's time fails and leaves lastSuccessfulTime there.
+    let st = unsafe {
+        fmi3DoStep(
+            c, 0.5, 1e-3, true, &mut ev, &mut term, &mut early, &mut last,
+        )
+    };
+    assert_eq!(st, fmi3Error);
+    assert_eq!(last, 1e-3);
+    unsafe { fmi3FreeInstance(c) };
+
+    let c = fmi3_instance();
+    assert_eq!(
+        fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+        fmi3OK
+    );
+    for v in controller::DESCRIPTION.variables {
+        let mut n = usize::MAX;
+        let st = unsafe { fmi3GetNumberOfVariableDependencies(c, v.vr, &mut n) };
+        if v.causality != crf::fmi::variables::Causality::Output {
+            assert_eq!(st, fmi3Error, "{}", v.name);
+            continue;
+        }
+        assert_eq!((st, n), (fmi3OK, v.depends_on.len()), "{}", v.name);
+        let (mut ed, mut ind, mut ei, mut kinds) = (vec![9; n], vec![0; n], vec![9; n], vec![0; n]);
+        let st = unsafe {
+            fmi3GetVariableDependencies(
+                c,
+                v.vr,
+                ed.as_mut_ptr(),
+                ind.as_mut_ptr(),
+                ei.as_mut_ptr(),
+                kinds.as_mut_ptr(),
+                n,
+            )
+        };
+        assert_eq!(st, fmi3OK);
+        assert_eq!(ind, v.depends_on, "{}", v.name);
+        assert!(kinds.iter().all(|k| *k == fmi3Dependent));
+        assert!(ed.iter().chain(&ei).all(|i| *i == 0));
+    }
+    unsafe { fmi3FreeInstance(c) };
+}
