@@ -7,10 +7,10 @@ use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::instance::{Fail, Instance, MAGIC, Outcome, error};
-use super::logger::Category;
+use super::logger::{Callback, Category, Logger};
 use super::state::{Api, State};
 use super::variables::Access;
-use super::{DISCARD, ERROR, FATAL, OK, Status};
+use super::{DISCARD, ERROR, FATAL, OK, Standard, Status};
 
 /// Marks our FMU-state objects, so a foreign pointer is rejected rather than trusted.
 const STATE_MAGIC: u64 = 0x4352_4631_5354_4154; // "CRF1STAT"
@@ -111,9 +111,67 @@ pub unsafe fn free_instance(c: *mut c_void) {
     }
 }
 
-/// A new instance as the opaque pointer the master keeps.
-pub fn into_handle(inst: Instance) -> *mut c_void {
-    Box::into_raw(Box::new(inst)) as *mut c_void
+/// What an instantiate function was given, in both standards' terms: the model is found by
+/// `token` (FMI 2.0's GUID, FMI 3.0's instantiation token: the same table hash).
+pub struct Request {
+    /// The function's name, in front of every message.
+    pub function: &'static str,
+    /// The token's parameter name in the standard ("fmuGUID", "instantiationToken").
+    pub token_name: &'static str,
+    pub instance_name: *const c_char,
+    pub token: *const c_char,
+    pub callback: Callback,
+    pub env: *mut c_void,
+    pub logging_on: bool,
+    pub standard: Standard,
+}
+
+/// The instantiate functions' common body, behind a panic barrier: copies the instance name,
+/// builds the logger, runs the standard's own `check` of its arguments, finds the model by its
+/// token, and returns the new instance, or NULL after logging why.
+///
+/// # Safety
+/// `instance_name` and `token` are NULL or NUL-terminated.
+pub unsafe fn instantiate(r: Request, check: impl FnOnce() -> Result<(), String>) -> *mut c_void {
+    let made = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: NUL-terminated per FMI; copied, so the master may free it at once.
+        let name = (!r.instance_name.is_null()).then(|| unsafe { CStr::from_ptr(r.instance_name) });
+        let logger = Logger::new(
+            r.callback,
+            r.env,
+            name.map(CStr::to_owned).unwrap_or_default(),
+            r.logging_on,
+        );
+        let fail = |m: String| {
+            logger.error(&format!("{}: {m}", r.function));
+            std::ptr::null_mut()
+        };
+        if name.is_none() {
+            return fail("instanceName is NULL".into());
+        }
+        if let Err(m) = check() {
+            return fail(m);
+        }
+        // SAFETY: NUL-terminated per FMI.
+        let Some(token) = (unsafe { text(r.token) }) else {
+            return fail(format!("{} is NULL", r.token_name));
+        };
+        let Some(desc) = crate::fmus::MODELS.iter().find(|m| m.guid() == token) else {
+            let known: Vec<String> = crate::fmus::MODELS
+                .iter()
+                .map(|m| format!("{} {}", m.model_identifier, m.guid()))
+                .collect();
+            return fail(format!(
+                "{} {token} matches no model of this library ({}); the modelDescription.xml \
+                 and the binary are from different builds",
+                r.token_name,
+                known.join(", ")
+            ));
+        };
+        let inst = Instance::with_standard(desc, logger, r.standard);
+        Box::into_raw(Box::new(inst)) as *mut c_void
+    }));
+    made.unwrap_or(std::ptr::null_mut())
 }
 
 /// # Safety

@@ -90,6 +90,13 @@ impl ModelDescription {
         self.variables.iter().find(|v| v.name == name)
     }
 
+    /// The outputs, in value-reference order (the `ModelStructure` of both standards).
+    pub fn outputs(&self) -> impl Iterator<Item = &'static Variable> {
+        let vars: &'static [Variable] = self.variables;
+        vars.iter()
+            .filter(|v| v.causality == super::variables::Causality::Output)
+    }
+
     pub fn start_values(&self) -> Vec<f64> {
         self.variables
             .iter()

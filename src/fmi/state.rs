@@ -59,3 +59,19 @@ pub trait Api: Copy {
     fn name(self) -> &'static str;
     fn allowed_in(self, state: State) -> bool;
 }
+
+/// Implements [`Api`] for an adapter's `Function` from its inherent `name` and `allowed_in`
+/// (kept inherent so callers need not import the trait).
+#[macro_export]
+macro_rules! impl_api {
+    ($f:ty) => {
+        impl $crate::fmi::state::Api for $f {
+            fn name(self) -> &'static str {
+                <$f>::name(self)
+            }
+            fn allowed_in(self, state: $crate::fmi::state::State) -> bool {
+                <$f>::allowed_in(self, state)
+            }
+        }
+    };
+}

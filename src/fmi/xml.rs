@@ -53,6 +53,21 @@ pub fn value_attr(v: &Variable, x: f64) -> String {
     }
 }
 
+/// The XML declaration and the `<fmiModelDescription ...>` opening tag; `token` is the
+/// standard's attribute for the table hash (`guid`, `instantiationToken`).
+pub fn header(w: &mut String, desc: &ModelDescription, fmi_version: &str, token: &str) {
+    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        w,
+        r#"<fmiModelDescription fmiVersion="{fmi_version}" modelName="{}" {token}="{}" description="{}" author="crf contributors" version="{}" generationTool="crf {} (generated from the variable table)" variableNamingConvention="flat">"#,
+        escape(desc.model_name),
+        desc.guid(),
+        escape(desc.description),
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_VERSION"),
+    );
+}
+
 /// `<UnitDefinitions>` with every unit the variables use (same schema in FMI 2.0 and 3.0).
 pub fn unit_definitions(w: &mut String, desc: &ModelDescription) {
     let mut used: Vec<&str> = desc.variables.iter().filter_map(|v| v.unit).collect();
@@ -63,6 +78,40 @@ pub fn unit_definitions(w: &mut String, desc: &ModelDescription) {
         let _ = writeln!(w, "    {}", unit_element(name, ""));
     }
     let _ = writeln!(w, "  </UnitDefinitions>");
+}
+
+/// `<TypeDefinitions>` with the enumerations, each opened by `open` (FMI 2.0:
+/// `SimpleType` around an `Enumeration`, FMI 3.0: `EnumerationType`) and closed by `close`.
+pub fn type_definitions(w: &mut String, desc: &ModelDescription, open: &[&str], close: &[&str]) {
+    if desc.enumerations.is_empty() {
+        return;
+    }
+    let _ = writeln!(w, "  <TypeDefinitions>");
+    for e in desc.enumerations {
+        let _ = writeln!(
+            w,
+            r#"    <{} name="{}" description="{}">"#,
+            open[0],
+            escape(e.name),
+            escape(e.description)
+        );
+        let indent = "  ".repeat(open.len() + 2);
+        for (depth, inner) in open.iter().enumerate().skip(1) {
+            let _ = writeln!(w, "{}<{inner}>", "  ".repeat(depth + 2));
+        }
+        for (name, value, d) in e.items {
+            let _ = writeln!(
+                w,
+                r#"{indent}<Item name="{}" value="{value}" description="{}"/>"#,
+                escape(name),
+                escape(d)
+            );
+        }
+        for (depth, element) in close.iter().enumerate() {
+            let _ = writeln!(w, "{}</{element}>", "  ".repeat(close.len() - depth + 1));
+        }
+    }
+    let _ = writeln!(w, "  </TypeDefinitions>");
 }
 
 /// `<LogCategories>` and `<DefaultExperiment>`, which the two standards spell alike.

@@ -1,17 +1,17 @@
 //! The 34 functions of the FMI 2.0 co-simulation API (25 common, 9 co-simulation), written once
 //! for every model. Each converts its C types and hands over to the shared driver
-//! (`crate::fmi::ffi`: pointer checks, state machine, panic barrier) and [`Instance`].
+//! (`crate::fmi::ffi`: pointer checks, state machine, panic barrier) and `crate::fmi::instance`.
 #![allow(non_snake_case, non_upper_case_globals)]
 
-use std::ffi::{CStr, c_char};
+use std::ffi::c_char;
 use std::panic::catch_unwind;
 
 use super::state::Function;
 use super::types::*;
 use crate::fmi::Standard;
-use crate::fmi::ffi::{self, call, out, text};
-use crate::fmi::instance::{Fail, Instance, error};
-use crate::fmi::logger::{Callback, Logger};
+use crate::fmi::ffi::{self, call, out};
+use crate::fmi::instance::{Fail, error};
+use crate::fmi::logger::Callback;
 use crate::fmi::variables::Access;
 
 // ---------------------------------------------------------------------------------------------
@@ -44,55 +44,44 @@ pub unsafe extern "C" fn fmi2Instantiate(
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
     let _ = (fmuResourceLocation, visible);
-    let made = catch_unwind(|| {
+    let f = catch_unwind(|| {
         if functions.is_null()
             || !(functions as usize).is_multiple_of(align_of::<fmi2CallbackFunctions>())
         {
-            return std::ptr::null_mut();
+            return None;
         }
         // SAFETY: non-null and aligned; the master owns a valid struct.
         let f = unsafe { &*functions };
-        if f.logger.is_none() {
-            return std::ptr::null_mut();
-        }
-        // SAFETY: NUL-terminated per FMI; copied, so the master may free it at once.
-        let name = (!instanceName.is_null()).then(|| unsafe { CStr::from_ptr(instanceName) });
-        let logger = Logger::new(
-            Callback::Fmi2(f.logger),
-            f.componentEnvironment,
-            name.map(CStr::to_owned).unwrap_or_default(),
-            loggingOn != fmi2False,
-        );
-        let fail = |m: String| {
-            logger.error(&format!("fmi2Instantiate: {m}"));
-            std::ptr::null_mut()
-        };
-        if name.is_none() {
-            return fail("instanceName is NULL".into());
-        }
-        if fmuType != fmi2CoSimulation {
-            return fail(format!(
-                "fmuType = {fmuType}: only co-simulation (fmi2CoSimulation = 1) is provided"
-            ));
-        }
-        // SAFETY: NUL-terminated per FMI.
-        let Some(guid) = (unsafe { text(fmuGUID) }) else {
-            return fail("fmuGUID is NULL".into());
-        };
-        let Some(desc) = crate::fmus::MODELS.iter().find(|m| m.guid() == guid) else {
-            let known: Vec<String> = crate::fmus::MODELS
-                .iter()
-                .map(|m| format!("{} {}", m.model_identifier, m.guid()))
-                .collect();
-            return fail(format!(
-                "fmuGUID {guid} matches no model of this library ({}); the modelDescription.xml \
-                 and the binary are from different builds",
-                known.join(", ")
-            ));
-        };
-        ffi::into_handle(Instance::with_standard(desc, logger, Standard::Fmi2))
+        // Without a logger there is nothing to say why: NULL at once.
+        f.logger
+            .is_some()
+            .then_some((f.logger, f.componentEnvironment))
     });
-    made.unwrap_or(std::ptr::null_mut())
+    let Ok(Some((logger, env))) = f else {
+        return std::ptr::null_mut();
+    };
+    let request = ffi::Request {
+        function: "fmi2Instantiate",
+        token_name: "fmuGUID",
+        instance_name: instanceName,
+        token: fmuGUID,
+        callback: Callback::Fmi2(logger),
+        env,
+        logging_on: loggingOn != fmi2False,
+        standard: Standard::Fmi2,
+    };
+    // SAFETY: strings NUL-terminated per FMI.
+    unsafe {
+        ffi::instantiate(request, || {
+            if fmuType == fmi2CoSimulation {
+                Ok(())
+            } else {
+                Err(format!(
+                    "fmuType = {fmuType}: only co-simulation (fmi2CoSimulation = 1) is provided"
+                ))
+            }
+        })
+    }
 }
 
 /// # Safety

@@ -2,7 +2,7 @@
 //! which state. A call outside its states is an illegal call sequence.
 
 pub use crate::fmi::state::State;
-use crate::fmi::state::{Api, mask};
+use crate::fmi::state::mask;
 
 use State::*;
 
@@ -144,14 +144,7 @@ impl Function {
     }
 }
 
-impl Api for Function {
-    fn name(self) -> &'static str {
-        Function::name(self)
-    }
-    fn allowed_in(self, state: State) -> bool {
-        Function::allowed_in(self, state)
-    }
-}
+crate::impl_api!(Function);
 
 #[cfg(test)]
 mod tests {

@@ -4,25 +4,17 @@
 use std::fmt::Write;
 
 use super::model::ModelDescription;
-use super::variables::{Causality, Variable};
+use super::variables::Variable;
 use crate::fmi::xml::{
-    dependency_attrs, log_categories_and_experiment, unit_definitions, value_attrs, variable_attrs,
+    dependency_attrs, header, log_categories_and_experiment, type_definitions, unit_definitions,
+    value_attrs, variable_attrs,
 };
 pub use crate::fmi::xml::{escape, unit_element};
 
 pub fn model_description(desc: &ModelDescription) -> String {
     let mut x = String::new();
     let w = &mut x;
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        w,
-        r#"<fmiModelDescription fmiVersion="2.0" modelName="{}" guid="{}" description="{}" author="crf contributors" version="{}" generationTool="crf {} (generated from the variable table)" variableNamingConvention="flat">"#,
-        escape(desc.model_name),
-        desc.guid(),
-        escape(desc.description),
-        env!("CARGO_PKG_VERSION"),
-        env!("CARGO_PKG_VERSION"),
-    );
+    header(w, desc, "2.0", "guid");
     let _ = writeln!(
         w,
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>"#,
@@ -31,29 +23,12 @@ pub fn model_description(desc: &ModelDescription) -> String {
 
     unit_definitions(w, desc);
 
-    if !desc.enumerations.is_empty() {
-        let _ = writeln!(w, "  <TypeDefinitions>");
-        for e in desc.enumerations {
-            let _ = writeln!(
-                w,
-                r#"    <SimpleType name="{}" description="{}">"#,
-                escape(e.name),
-                escape(e.description)
-            );
-            let _ = writeln!(w, "      <Enumeration>");
-            for (name, value, d) in e.items {
-                let _ = writeln!(
-                    w,
-                    r#"        <Item name="{}" value="{value}" description="{}"/>"#,
-                    escape(name),
-                    escape(d)
-                );
-            }
-            let _ = writeln!(w, "      </Enumeration>");
-            let _ = writeln!(w, "    </SimpleType>");
-        }
-        let _ = writeln!(w, "  </TypeDefinitions>");
-    }
+    type_definitions(
+        w,
+        desc,
+        &["SimpleType", "Enumeration"],
+        &["Enumeration", "SimpleType"],
+    );
 
     log_categories_and_experiment(w, desc);
 
@@ -73,11 +48,7 @@ pub fn model_description(desc: &ModelDescription) -> String {
     // ModelStructure indices are 1-based positions in ModelVariables; vr = position − 1.
     let index = |vr: u32| vr + 1;
     let _ = writeln!(w, "  <ModelStructure>");
-    let outputs: Vec<&Variable> = desc
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .collect();
+    let outputs: Vec<&Variable> = desc.outputs().collect();
     let _ = writeln!(w, "    <Outputs>");
     for v in &outputs {
         let _ = writeln!(

@@ -9,7 +9,7 @@ use std::panic::catch_unwind;
 
 use super::state::Function;
 use super::types::*;
-use crate::fmi::ffi::{self, call, out, slice_mut, text};
+use crate::fmi::ffi::{self, call, out, slice_mut};
 use crate::fmi::instance::{Instance, error};
 use crate::fmi::logger::{Callback, Logger};
 use crate::fmi::variables::{Access, Causality};
@@ -127,60 +127,41 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         requiredIntermediateVariables,
         intermediateUpdate,
     );
-    let made = catch_unwind(|| {
-        // SAFETY: NUL-terminated per FMI; copied, so the master may free it at once.
-        let name = (!instanceName.is_null()).then(|| unsafe { CStr::from_ptr(instanceName) });
-        let logger = Logger::new(
-            Callback::Fmi3(logMessage),
-            instanceEnvironment,
-            name.map(CStr::to_owned).unwrap_or_default(),
-            loggingOn,
-        );
-        let fail = |m: String| {
-            logger.error(&format!("fmi3InstantiateCoSimulation: {m}"));
-            std::ptr::null_mut()
-        };
-        if name.is_none() {
-            return fail("instanceName is NULL".into());
-        }
-        // What the FMU cannot honour is refused, not silently ignored (docs/fmi3.md §2).
-        if eventModeUsed {
-            return fail(
-                "eventModeUsed = true, but this FMU has no event mode (hasEventMode=\"false\")"
-                    .into(),
-            );
-        }
-        if earlyReturnAllowed {
-            return fail(
-                "earlyReturnAllowed = true, but this FMU never returns early \
-                 (mightReturnEarlyFromDoStep=\"false\")"
-                    .into(),
-            );
-        }
-        if nRequiredIntermediateVariables != 0 {
-            return fail(format!(
-                "{nRequiredIntermediateVariables} required intermediate variables, but this FMU \
-                 provides no intermediate update (providesIntermediateUpdate=\"false\")"
-            ));
-        }
-        // SAFETY: NUL-terminated per FMI.
-        let Some(token) = (unsafe { text(instantiationToken) }) else {
-            return fail("instantiationToken is NULL".into());
-        };
-        let Some(desc) = crate::fmus::MODELS.iter().find(|m| m.guid() == token) else {
-            let known: Vec<String> = crate::fmus::MODELS
-                .iter()
-                .map(|m| format!("{} {}", m.model_identifier, m.guid()))
-                .collect();
-            return fail(format!(
-                "instantiationToken {token} matches no model of this library ({}); the \
-                 modelDescription.xml and the binary are from different builds",
-                known.join(", ")
-            ));
-        };
-        ffi::into_handle(Instance::with_standard(desc, logger, Standard::Fmi3))
-    });
-    made.unwrap_or(std::ptr::null_mut())
+    let request = ffi::Request {
+        function: "fmi3InstantiateCoSimulation",
+        token_name: "instantiationToken",
+        instance_name: instanceName,
+        token: instantiationToken,
+        callback: Callback::Fmi3(logMessage),
+        env: instanceEnvironment,
+        logging_on: loggingOn,
+        standard: Standard::Fmi3,
+    };
+    // SAFETY: strings NUL-terminated per FMI.
+    unsafe {
+        ffi::instantiate(request, || {
+            // What the FMU cannot honour is refused, not silently ignored (docs/fmi3.md §2).
+            if eventModeUsed {
+                return Err("eventModeUsed = true, but this FMU has no event mode \
+                            (hasEventMode=\"false\")"
+                    .into());
+            }
+            if earlyReturnAllowed {
+                return Err(
+                    "earlyReturnAllowed = true, but this FMU never returns early \
+                            (mightReturnEarlyFromDoStep=\"false\")"
+                        .into(),
+                );
+            }
+            if nRequiredIntermediateVariables != 0 {
+                return Err(format!(
+                    "{nRequiredIntermediateVariables} required intermediate variables, but this \
+                     FMU provides no intermediate update (providesIntermediateUpdate=\"false\")"
+                ));
+            }
+            Ok(())
+        })
+    }
 }
 
 /// # Safety

@@ -7,7 +7,7 @@
 //! never legal, and a call is an illegal call sequence with a message.
 
 pub use crate::fmi::state::State;
-use crate::fmi::state::{Api, mask};
+use crate::fmi::state::mask;
 
 use State::*;
 
@@ -103,11 +103,4 @@ impl Function {
     }
 }
 
-impl Api for Function {
-    fn name(self) -> &'static str {
-        Function::name(self)
-    }
-    fn allowed_in(self, state: State) -> bool {
-        Function::allowed_in(self, state)
-    }
-}
+crate::impl_api!(Function);

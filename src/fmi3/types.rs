@@ -5,10 +5,7 @@
 
 use std::ffi::{c_char, c_void};
 
-pub type fmi3Instance = *mut c_void;
-pub type fmi3InstanceEnvironment = *mut c_void;
-pub type fmi3FMUState = *mut c_void;
-pub type fmi3ValueReference = u32;
+// In the order of fmi3PlatformTypes.h: the value types, then the references and handles.
 pub type fmi3Float32 = f32;
 pub type fmi3Float64 = f64;
 pub type fmi3Int8 = i8;
@@ -26,6 +23,10 @@ pub type fmi3String = *const fmi3Char;
 pub type fmi3Byte = u8;
 pub type fmi3Binary = *const fmi3Byte;
 pub type fmi3Clock = bool;
+pub type fmi3ValueReference = u32;
+pub type fmi3Instance = *mut c_void;
+pub type fmi3InstanceEnvironment = *mut c_void;
+pub type fmi3FMUState = *mut c_void;
 
 pub const fmi3True: fmi3Boolean = true;
 pub const fmi3False: fmi3Boolean = false;

@@ -7,52 +7,23 @@ use std::fmt::Write;
 
 use crate::fmi::Standard;
 use crate::fmi::model::ModelDescription;
-use crate::fmi::variables::{Causality, Variable};
+use crate::fmi::variables::Variable;
 use crate::fmi::xml::{
-    dependency_attrs, escape, log_categories_and_experiment, unit_definitions, value_attrs,
-    variable_attrs,
+    dependency_attrs, header, log_categories_and_experiment, type_definitions, unit_definitions,
+    value_attrs, variable_attrs,
 };
 
 pub fn model_description(desc: &ModelDescription) -> String {
     let mut x = String::new();
     let w = &mut x;
-    let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
-    let _ = writeln!(
-        w,
-        r#"<fmiModelDescription fmiVersion="3.0" modelName="{}" instantiationToken="{}" description="{}" author="crf contributors" version="{}" generationTool="crf {} (generated from the variable table)" variableNamingConvention="flat">"#,
-        escape(desc.model_name),
-        desc.guid(),
-        escape(desc.description),
-        env!("CARGO_PKG_VERSION"),
-        env!("CARGO_PKG_VERSION"),
-    );
+    header(w, desc, "3.0", "instantiationToken");
     let _ = writeln!(
         w,
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
         desc.model_identifier
     );
     unit_definitions(w, desc);
-    if !desc.enumerations.is_empty() {
-        let _ = writeln!(w, "  <TypeDefinitions>");
-        for e in desc.enumerations {
-            let _ = writeln!(
-                w,
-                r#"    <EnumerationType name="{}" description="{}">"#,
-                escape(e.name),
-                escape(e.description)
-            );
-            for (name, value, d) in e.items {
-                let _ = writeln!(
-                    w,
-                    r#"      <Item name="{}" value="{value}" description="{}"/>"#,
-                    escape(name),
-                    escape(d)
-                );
-            }
-            let _ = writeln!(w, "    </EnumerationType>");
-        }
-        let _ = writeln!(w, "  </TypeDefinitions>");
-    }
+    type_definitions(w, desc, &["EnumerationType"], &["EnumerationType"]);
     log_categories_and_experiment(w, desc);
 
     let _ = writeln!(w, "  <ModelVariables>");
@@ -76,11 +47,7 @@ pub fn model_description(desc: &ModelDescription) -> String {
 
     // FMI 3.0 names dependencies by value reference, not by index.
     let _ = writeln!(w, "  <ModelStructure>");
-    let outputs: Vec<&Variable> = desc
-        .variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-        .collect();
+    let outputs: Vec<&Variable> = desc.outputs().collect();
     for v in &outputs {
         let _ = writeln!(
             w,
