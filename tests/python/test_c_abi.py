@@ -1,4 +1,4 @@
-"""The library against the official FMI 2.0 headers (from fmpy, not vendored), its symbol table,
+"""The library against the official FMI 2.0 and FMI 3.0 headers (from fmpy, not vendored), its symbol table,
 and a C program that dlopens ContinuumRobot.so from the built FMU under valgrind."""
 
 import os
@@ -33,11 +33,30 @@ def test_exports_have_the_standard_types(fmus, tmp_path, compiler, std, suffix):
     assert run([str(exe)]).split() == ["34", "2.0", "default"]
 
 
-def test_the_library_exports_only_fmi2_and_crf_symbols(fmus):
+@pytest.mark.parametrize("compiler, std, suffix", [("gcc", "-std=c99", "c"), ("g++", "-std=c++17", "cpp")])
+def test_fmi3_exports_have_the_standard_types(fmus, tmp_path, compiler, std, suffix):
+    src = tmp_path / f"abi3.{suffix}"
+    shutil.copy(os.path.join(ROOT, "tests", "c", "fmi3_abi.c"), src)
+    exe = tmp_path / "abi3"
+    lib_dir = os.path.dirname(LIB)
+    run([compiler, std, *STRICT, "-I", FMI_HEADERS, str(src), "-L", lib_dir, "-lcrf",
+         f"-Wl,-rpath,{lib_dir}", "-o", str(exe)])
+    assert run([str(exe)]).split() == ["75", "3.0"]
+
+
+def fmi3_header_functions():
+    text = open(os.path.join(FMI_HEADERS, "fmi3Functions.h")).read()
+    return {line.split()[2].rstrip(";") for line in text.splitlines()
+            if line.startswith("FMI3_Export ")}
+
+
+def test_the_library_exports_only_fmi2_fmi3_and_crf_symbols(fmus):
     out = run(["nm", "-D", "--defined-only", LIB])
     names = [line.split()[-1] for line in out.splitlines() if line.strip()]
     assert len([n for n in names if n.startswith("fmi2")]) == 34
-    assert [n for n in names if not (n.startswith("fmi2") or n.startswith("crf_"))] == []
+    # Every FMI 3.0 function of the standard's header, and no other fmi3 name.
+    assert {n for n in names if n.startswith("fmi3")} == fmi3_header_functions()
+    assert [n for n in names if not n.startswith(("fmi2", "fmi3", "crf_"))] == []
     crf = [n for n in names if n.startswith("crf_")]
     header = open(os.path.join(ROOT, "include", "crf.h")).read()
     assert crf and all(f"{n}(" in header for n in crf), "every crf_ export is in crf.h"
