@@ -66,10 +66,10 @@ def test_a_million_closed_loop_steps(host):
 
 
 def test_shipped_binaries_have_no_fault_injection(host):
-    """The `fault-injection` feature's trigger (src/fmi2/fault.rs) is absent from what ships."""
+    """The `fault-injection` feature's trigger (src/fmi/fault.rs) is absent from what ships."""
     _, args, _ = host
     for so in (args[0], args[2]):
         blob = open(so, "rb").read()
         assert b"crf fault injection" not in blob, so
         symbols = subprocess.run(["nm", "-C", so], capture_output=True, text=True).stdout
-        assert "fmi2::fault" not in symbols, so
+        assert "fmi::fault" not in symbols and "fmi2::fault" not in symbols, so
