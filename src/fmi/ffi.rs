@@ -51,11 +51,11 @@ pub(crate) fn call<F: Api>(
             f.name(),
             inst.state
         ));
-        // FMI 2.0 §4.2.4 (and FMI 3.0 alike): a function that returns an error puts the
-        // instance into Error, where only Reset, FreeInstance, the FMU-state functions and (for
-        // debugging) the getters remain.
+        // FMI 2.0 §4.2.4: a function that returns an error puts the instance into Error, where
+        // only Reset, FreeInstance, the FMU-state functions and (for debugging) the getters
+        // remain; FMI 3.0 calls that state Terminated.
         if inst.state != State::Fatal {
-            inst.state = State::Error;
+            inst.state = inst.error_state();
         }
         return ERROR;
     }

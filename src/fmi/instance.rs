@@ -81,6 +81,16 @@ impl Instance {
         }
     }
 
+    /// The state an error leaves the instance in: FMI 2.0's Error (§4.2.4), FMI 3.0's
+    /// Terminated (FMI 3.0 §2.3: "If any function called in super state FMU State Settable
+    /// returns fmi3Error, the FMU enters state Terminated").
+    pub fn error_state(&self) -> State {
+        match self.standard {
+            Standard::Fmi2 => State::Error,
+            Standard::Fmi3 => State::Terminated,
+        }
+    }
+
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -294,7 +304,7 @@ impl Instance {
         fault_site!(Step);
         if let Err(e) = slave.do_step(t, h, &self.values, outputs_current) {
             // The model did move: its outputs must be recomputed before anyone reads them.
-            self.state = State::Error;
+            self.state = self.error_state();
             self.outputs_stale = true;
             return error(format!("step from t = {t} over {h} failed: {e}"));
         }

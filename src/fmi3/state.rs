@@ -1,4 +1,5 @@
-//! The FMI 3.0 co-simulation state machine (FMI 3.0 §4.3 and the common states of §3.2): which
+//! The FMI 3.0 co-simulation state machine (the common states of FMI 3.0 §2.3 and Step Mode of
+//! §4.2): which
 //! function may be called in which state. This FMU declares no event mode, no clocks, no
 //! structural parameters and no intermediate update, so of the standard's states it visits
 //! Instantiated, Initialization Mode, Step Mode (`State::StepComplete`) and Terminated, plus the
@@ -11,19 +12,23 @@ use crate::fmi::state::mask;
 
 use State::*;
 
-const ANY_BUT_FATAL: u16 = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    Terminated,
-    Error,
-]);
-/// FreeInstance, Reset and the FMU-state functions.
-const LIFECYCLE: u16 = ANY_BUT_FATAL;
-/// Getters; in Error for debugging only (as FMI 2.0).
-const GETTERS: u16 = mask(&[InitializationMode, StepComplete, Terminated, Error]);
+/// Super state FMU State Settable (FMI 3.0 §2.3): SetDebugLogging, Reset, FreeInstance and
+/// the FMU-state functions. An fmi3Error leads to Terminated (there is no Error state), so
+/// `State::Error` is never entered by an FMI 3.0 instance.
+const SETTABLE: u16 = mask(&[Instantiated, InitializationMode, StepComplete, Terminated]);
+/// fmi3Get{VariableType}: Instantiated (start values), Initialization Mode, Step Mode and
+/// Terminated.
+const GETTERS: u16 = SETTABLE;
+/// fmi3Set{VariableType}: Instantiated, Initialization Mode, Step Mode (inputs, tunable).
 const SETTERS: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
-/// Functions whose only states this FMU never enters.
+/// Variable dependencies: Instantiated, Initialization Mode, Step Mode, Terminated.
+const DEPENDENCIES: u16 = SETTABLE;
+/// Directional and adjoint derivatives: Initialization Mode, Step Mode, Terminated.
+const DERIVATIVES: u16 = mask(&[InitializationMode, StepComplete, Terminated]);
+/// Clock intervals and shifts: Initialization Mode (and Event Mode, never entered).
+const CLOCK_TIMING: u16 = mask(&[InitializationMode]);
+/// Functions whose only states this FMU never enters (Event, Configuration, Reconfiguration
+/// Mode, or another interface type's).
 const NEVER: u16 = 0;
 
 macro_rules! functions {
@@ -47,13 +52,13 @@ macro_rules! functions {
 }
 
 functions! {
-    SetDebugLogging = ANY_BUT_FATAL,
-    FreeInstance = LIFECYCLE,
+    SetDebugLogging = SETTABLE,
+    FreeInstance = SETTABLE,
     EnterInitializationMode = mask(&[Instantiated]),
     ExitInitializationMode = mask(&[InitializationMode]),
     EnterEventMode = mask(&[StepComplete]),
     Terminate = mask(&[StepComplete]),
-    Reset = LIFECYCLE,
+    Reset = SETTABLE,
     GetFloat32 = GETTERS, GetFloat64 = GETTERS, GetInt8 = GETTERS, GetUInt8 = GETTERS,
     GetInt16 = GETTERS, GetUInt16 = GETTERS, GetInt32 = GETTERS, GetUInt32 = GETTERS,
     GetInt64 = GETTERS, GetUInt64 = GETTERS, GetBoolean = GETTERS, GetString = GETTERS,
@@ -64,21 +69,22 @@ functions! {
     SetInt64 = SETTERS, SetUInt64 = SETTERS, SetBoolean = SETTERS, SetString = SETTERS,
     SetBinary = SETTERS,
     SetClock = NEVER,
-    GetNumberOfVariableDependencies = mask(&[InitializationMode, StepComplete, Terminated]),
-    GetVariableDependencies = mask(&[InitializationMode, StepComplete, Terminated]),
-    GetFMUState = LIFECYCLE,
-    SetFMUState = LIFECYCLE,
-    FreeFMUState = LIFECYCLE,
-    SerializedFMUStateSize = LIFECYCLE,
-    SerializeFMUState = LIFECYCLE,
-    DeserializeFMUState = LIFECYCLE,
-    GetDirectionalDerivative = mask(&[InitializationMode, StepComplete, Terminated]),
-    GetAdjointDerivative = mask(&[InitializationMode, StepComplete, Terminated]),
+    GetNumberOfVariableDependencies = DEPENDENCIES,
+    GetVariableDependencies = DEPENDENCIES,
+    GetFMUState = SETTABLE,
+    SetFMUState = SETTABLE,
+    FreeFMUState = SETTABLE,
+    SerializedFMUStateSize = SETTABLE,
+    SerializeFMUState = SETTABLE,
+    DeserializeFMUState = SETTABLE,
+    GetDirectionalDerivative = DERIVATIVES,
+    GetAdjointDerivative = DERIVATIVES,
     EnterConfigurationMode = mask(&[Instantiated, StepComplete]),
     ExitConfigurationMode = NEVER,
-    GetIntervalDecimal = NEVER, GetIntervalFraction = NEVER, GetShiftDecimal = NEVER,
-    GetShiftFraction = NEVER, SetIntervalDecimal = NEVER, SetIntervalFraction = NEVER,
-    SetShiftDecimal = NEVER, SetShiftFraction = NEVER,
+    GetIntervalDecimal = CLOCK_TIMING, GetIntervalFraction = CLOCK_TIMING,
+    GetShiftDecimal = CLOCK_TIMING, GetShiftFraction = CLOCK_TIMING,
+    SetIntervalDecimal = CLOCK_TIMING, SetIntervalFraction = CLOCK_TIMING,
+    SetShiftDecimal = CLOCK_TIMING, SetShiftFraction = CLOCK_TIMING,
     EvaluateDiscreteStates = NEVER,
     UpdateDiscreteStates = NEVER,
     EnterContinuousTimeMode = NEVER,
