@@ -10,6 +10,7 @@
 //!       prints the model description generated from the variable table
 
 mod doc;
+mod fmi3;
 mod markdown;
 mod platforms;
 mod plot;
@@ -102,6 +103,12 @@ fn package(args: &[String]) -> Result<(), String> {
             names.join(", ")
         );
     }
+    fmi3::package(&out, &binary, |m| {
+        let intro_path = docs.join(format!("{}.html", m.model_identifier));
+        let intro = std::fs::read_to_string(&intro_path)
+            .map_err(|e| format!("{}: {e}", intro_path.display()))?;
+        Ok(doc::documentation(m, &intro, &pages))
+    })?;
     let system = [
         ssp::Component {
             name: "robot",

@@ -1,0 +1,112 @@
+//! The FMI 3.0 co-simulation state machine (the common states of FMI 3.0 §2.3 and Step Mode of
+//! §4.2): which
+//! function may be called in which state. This FMU declares no event mode, no clocks, no
+//! structural parameters and no intermediate update, so of the standard's states it visits
+//! Instantiated, Initialization Mode, Step Mode (`State::StepComplete`) and Terminated, plus the
+//! error states; the functions legal only in states it never enters (Event, Configuration,
+//! Intermediate Update Mode, the Model Exchange and Scheduled Execution modes) are therefore
+//! never legal, and a call is an illegal call sequence with a message.
+
+pub use crate::fmi::state::State;
+use crate::fmi::state::mask;
+
+use State::*;
+
+/// Super state FMU State Settable (FMI 3.0 §2.3): SetDebugLogging, Reset, FreeInstance and
+/// the FMU-state functions. An fmi3Error leads to Terminated (there is no Error state), so
+/// `State::Error` is never entered by an FMI 3.0 instance.
+const SETTABLE: u16 = mask(&[Instantiated, InitializationMode, StepComplete, Terminated]);
+/// fmi3Get{VariableType}: Instantiated (start values), Initialization Mode, Step Mode and
+/// Terminated.
+const GETTERS: u16 = SETTABLE;
+/// fmi3Set{VariableType}: Instantiated, Initialization Mode, Step Mode (inputs, tunable).
+const SETTERS: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
+/// Variable dependencies: Instantiated, Initialization Mode, Step Mode, Terminated.
+const DEPENDENCIES: u16 = SETTABLE;
+/// Directional and adjoint derivatives: Initialization Mode, Step Mode, Terminated.
+const DERIVATIVES: u16 = mask(&[InitializationMode, StepComplete, Terminated]);
+/// Clock intervals and shifts: Initialization Mode (and Event Mode, never entered).
+const CLOCK_TIMING: u16 = mask(&[InitializationMode]);
+/// Functions whose only states this FMU never enters (Event, Configuration, Reconfiguration
+/// Mode, or another interface type's).
+const NEVER: u16 = 0;
+
+macro_rules! functions {
+    ($($f:ident = $mask:expr),* $(,)?) => {
+        /// Every instance function of the FMI 3.0 API (all interface types), with its states.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum Function { $($f),* }
+
+        impl Function {
+            pub const ALL: &[Function] = &[$(Function::$f),*];
+
+            pub fn name(self) -> &'static str {
+                match self { $(Function::$f => concat!("fmi3", stringify!($f))),* }
+            }
+
+            fn allowed_mask(self) -> u16 {
+                match self { $(Function::$f => $mask),* }
+            }
+        }
+    };
+}
+
+functions! {
+    SetDebugLogging = SETTABLE,
+    FreeInstance = SETTABLE,
+    EnterInitializationMode = mask(&[Instantiated]),
+    ExitInitializationMode = mask(&[InitializationMode]),
+    EnterEventMode = mask(&[StepComplete]),
+    Terminate = mask(&[StepComplete]),
+    Reset = SETTABLE,
+    GetFloat32 = GETTERS, GetFloat64 = GETTERS, GetInt8 = GETTERS, GetUInt8 = GETTERS,
+    GetInt16 = GETTERS, GetUInt16 = GETTERS, GetInt32 = GETTERS, GetUInt32 = GETTERS,
+    GetInt64 = GETTERS, GetUInt64 = GETTERS, GetBoolean = GETTERS, GetString = GETTERS,
+    GetBinary = GETTERS,
+    GetClock = NEVER,
+    SetFloat32 = SETTERS, SetFloat64 = SETTERS, SetInt8 = SETTERS, SetUInt8 = SETTERS,
+    SetInt16 = SETTERS, SetUInt16 = SETTERS, SetInt32 = SETTERS, SetUInt32 = SETTERS,
+    SetInt64 = SETTERS, SetUInt64 = SETTERS, SetBoolean = SETTERS, SetString = SETTERS,
+    SetBinary = SETTERS,
+    SetClock = NEVER,
+    GetNumberOfVariableDependencies = DEPENDENCIES,
+    GetVariableDependencies = DEPENDENCIES,
+    GetFMUState = SETTABLE,
+    SetFMUState = SETTABLE,
+    FreeFMUState = SETTABLE,
+    SerializedFMUStateSize = SETTABLE,
+    SerializeFMUState = SETTABLE,
+    DeserializeFMUState = SETTABLE,
+    GetDirectionalDerivative = DERIVATIVES,
+    GetAdjointDerivative = DERIVATIVES,
+    EnterConfigurationMode = mask(&[Instantiated, StepComplete]),
+    ExitConfigurationMode = NEVER,
+    GetIntervalDecimal = CLOCK_TIMING, GetIntervalFraction = CLOCK_TIMING,
+    GetShiftDecimal = CLOCK_TIMING, GetShiftFraction = CLOCK_TIMING,
+    SetIntervalDecimal = CLOCK_TIMING, SetIntervalFraction = CLOCK_TIMING,
+    SetShiftDecimal = CLOCK_TIMING, SetShiftFraction = CLOCK_TIMING,
+    EvaluateDiscreteStates = NEVER,
+    UpdateDiscreteStates = NEVER,
+    EnterContinuousTimeMode = NEVER,
+    CompletedIntegratorStep = NEVER,
+    SetTime = NEVER,
+    SetContinuousStates = NEVER,
+    GetContinuousStateDerivatives = NEVER,
+    GetEventIndicators = NEVER,
+    GetContinuousStates = NEVER,
+    GetNominalsOfContinuousStates = NEVER,
+    GetNumberOfEventIndicators = NEVER,
+    GetNumberOfContinuousStates = NEVER,
+    EnterStepMode = NEVER,
+    GetOutputDerivatives = mask(&[StepComplete, Terminated]),
+    DoStep = mask(&[StepComplete]),
+    ActivateModelPartition = NEVER,
+}
+
+impl Function {
+    pub fn allowed_in(self, state: State) -> bool {
+        self.allowed_mask() & state.bit() != 0
+    }
+}
+
+crate::impl_api!(Function);
