@@ -1,6 +1,6 @@
 """The binaries of the built FMUs on every platform (docs/platforms.md), read with the cross tools:
-each exports exactly the 34 fmi2 functions and the crf_ functions of include/crf.h and nothing
-else of ours; the Windows DLL imports only Windows system DLLs (no MinGW runtime to ship); the
+each exports exactly the 34 fmi2 functions, the FMI 3.0 functions of the standard's
+fmi3Functions.h and the crf_ functions of include/crf.h, and nothing else of ours; the Windows DLL imports only Windows system DLLs (no MinGW runtime to ship); the
 macOS dylib is universal (x86_64 and arm64), links only libSystem, and carries an install name
 that means something on a user's machine. All three come from one crate, so their export lists
 are the same."""
@@ -15,6 +15,7 @@ import zipfile
 import pytest
 
 from conftest import CONTROLLER, ROBOT, ROOT
+from test_c_abi import fmi3_header_functions
 
 MODELS = {"ContinuumRobot": ROBOT, "AftcController": CONTROLLER}
 EXT = {"linux64": "so", "win64": "dll", "darwin64": "dylib"}
@@ -77,8 +78,9 @@ def binary(binaries, model, platform):
 
 
 def check_exports(names, where):
-    ours = [n for n in names if n.startswith("fmi2") or n.startswith("crf_")]
+    ours = [n for n in names if n.startswith(("fmi2", "fmi3", "crf_"))]
     assert len([n for n in names if n.startswith("fmi2")]) == 34, where
+    assert {n for n in names if n.startswith("fmi3")} == fmi3_header_functions(), where
     assert set(n for n in names if n.startswith("crf_")) == header_functions(), where
     assert sorted(set(names) - set(ours)) == [], f"{where}: exports not ours or not declared"
     return sorted(names)
@@ -108,7 +110,7 @@ def macho_exports(path, arch):
 
 
 @pytest.mark.parametrize("model", MODELS)
-def test_linux64_exports_only_the_fmi2_and_crf_functions(binaries, model):
+def test_linux64_exports_only_the_fmi2_fmi3_and_crf_functions(binaries, model):
     path = binary(binaries, model, "linux64")
     check_exports(elf_exports(path), path)
 
