@@ -93,8 +93,19 @@ fn package(args: &[String]) -> Result<(), String> {
         let intro = std::fs::read_to_string(&intro_path)
             .map_err(|e| format!("{}: {e}", intro_path.display()))?;
         let path = out.join(format!("{}.fmu", m.model_identifier));
-        write_fmu(&path, m, &binaries, &doc::documentation(m, &intro, &pages))
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let libs: Vec<_> = binaries
+            .iter()
+            .map(|(p, b)| (p.name(), p.extension(), b.as_slice()))
+            .collect();
+        let xml = model_description(m);
+        write_fmu(
+            &path,
+            m,
+            &xml,
+            &libs,
+            &doc::documentation(m, &intro, &pages),
+        )
+        .map_err(|e| format!("{}: {e}", path.display()))?;
         let names: Vec<&str> = binaries.iter().map(|(p, _)| p.name()).collect();
         println!(
             "wrote {} ({}; {})",
@@ -103,7 +114,11 @@ fn package(args: &[String]) -> Result<(), String> {
             names.join(", ")
         );
     }
-    fmi3::package(&out, &binary, |m| {
+    let fmi3_libs: Vec<_> = binaries
+        .iter()
+        .filter_map(|(p, b)| Some((p.fmi3_name()?, p.extension(), b.as_slice())))
+        .collect();
+    fmi3::package(&out, &fmi3_libs, |m| {
         let intro_path = docs.join(format!("{}.html", m.model_identifier));
         let intro = std::fs::read_to_string(&intro_path)
             .map_err(|e| format!("{}: {e}", intro_path.display()))?;
@@ -125,24 +140,22 @@ fn package(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// One FMU archive, of either standard: its model description, one library per platform folder
+/// (folder name, file extension, bytes) and the documentation pages.
 fn write_fmu(
     path: &Path,
     m: &ModelDescription,
-    binaries: &[(Platform, Vec<u8>)],
+    model_description: &str,
+    binaries: &[(&str, &str, &[u8])],
     documentation: &[(String, String)],
 ) -> zip::result::ZipResult<()> {
     let mut z = zip::ZipWriter::new(File::create(path)?);
     let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     z.start_file("modelDescription.xml", opts)?;
-    z.write_all(model_description(m).as_bytes())?;
+    z.write_all(model_description.as_bytes())?;
     let exe = opts.unix_permissions(0o755);
-    for (platform, binary) in binaries {
-        let name = format!(
-            "binaries/{}/{}.{}",
-            platform.name(),
-            m.model_identifier,
-            platform.extension()
-        );
+    for (folder, extension, binary) in binaries {
+        let name = format!("binaries/{folder}/{}.{extension}", m.model_identifier);
         z.start_file(name, exe)?;
         z.write_all(binary)?;
     }

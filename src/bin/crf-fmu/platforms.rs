@@ -25,6 +25,17 @@ impl Platform {
         }
     }
 
+    /// The folder name under `binaries/` in an FMI 3.0 FMU (FMI 3.0 standard, section 2.5.1.1:
+    /// `<architecture>-<os>`). A universal Mach-O has none: FMI 3.0 wants one file per
+    /// architecture, `x86_64-darwin` and `aarch64-darwin`, which the packer is not given yet.
+    pub fn fmi3_name(self) -> Option<&'static str> {
+        match self {
+            Platform::Linux64 => Some("x86_64-linux"),
+            Platform::Win64 => Some("x86_64-windows"),
+            Platform::Darwin64 => None,
+        }
+    }
+
     pub fn extension(self) -> &'static str {
         match self {
             Platform::Linux64 => "so",
