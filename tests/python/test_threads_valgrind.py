@@ -21,6 +21,14 @@ from conftest import ROOT
 FMI_HEADERS = os.path.join(os.path.dirname(fmpy.__file__), "c-code")
 LIB = os.path.join(ROOT, "target", "release", "libcrf.so")
 CACHE = "std_detect6detect5cache5CACHE"
+CACHE_WRITER = "std_detect::detect::cache::detect_and_initialize"
+
+
+def cache_size():
+    text = subprocess.run(["nm", "-S", LIB], capture_output=True, text=True, check=True).stdout
+    sizes = [int(line.split()[1], 16) for line in text.splitlines() if CACHE in line]
+    assert len(sizes) == 1, "std's CPU-feature cache not found in the symbol table"
+    return sizes[0]
 
 
 @pytest.fixture(scope="module")
@@ -54,5 +62,17 @@ def test_cold_start_races_only_on_the_cpu_feature_cache(host):
     races = p.stderr.split("Possible data race")[1:]
     contexts = int(re.search(r"ERROR SUMMARY: \d+ errors from (\d+) contexts", p.stderr).group(1))
     assert len(races) == contexts, p.stderr
+    addresses = []
     for r in races:
-        assert CACHE in r.split("----------------")[0], r
+        head = r.split("----------------")[0]
+        # Valgrind names the data symbol only when the library's layout lets it: with .bss on a
+        # page shared with .data it says "in a rw- mapped file segment" instead. Then the race
+        # is known by its other side: the one write to the cache, in std's feature detection.
+        if CACHE not in head:
+            sides = re.split(r"This conflicts with a previous (?:read|write)", head)
+            assert len(sides) == 2, r
+            top = [re.search(r"\bat 0x[0-9A-F]+: (.*)", side).group(1) for side in sides]
+            assert any(f.startswith(CACHE_WRITER) for f in top), r
+        addresses.append(int(re.search(r"of size \d+ at (0x[0-9A-F]+)", head).group(1), 16))
+    # And every report is on the one cache object, not on some other word of ours.
+    assert max(addresses) - min(addresses) < cache_size(), p.stderr
