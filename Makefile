@@ -1,7 +1,8 @@
 # Quick start: `make demo` (build both FMUs, run the paper scenario through fmpy, print the
 # result table, write the plots to results/) and `make test` (every test). `make fmu` builds
 # fmu/ContinuumRobot.fmu, fmu/AftcController.fmu and fmu/ClosedLoop.ssp from source, with the
-# linux64, win64 and darwin64 binaries (docs/platforms.md); `make dist` the C/C++ archives.
+# linux64, win64 and darwin64 binaries (docs/platforms.md), and fmu/fmi3/*.fmu (FMI 3.0,
+# docs/fmi3.md); `make dist` the C/C++ archives.
 
 CARGO ?= cargo
 PYTHON ?= python3
@@ -114,7 +115,7 @@ generate:
 
 clean:
 	$(CARGO) clean
-	rm -rf $(FMUS) fmu/ClosedLoop.ssp results dist $(VENV)
+	rm -rf $(FMUS) fmu/fmi3 fmu/ClosedLoop.ssp results dist $(VENV)
 
 # The controller robustness campaign (docs/campaign.md §1; 1000 random fault scenarios x 3
 # controllers, 60 s each, on all cores); `crf campaign --help` for the options.
