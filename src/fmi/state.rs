@@ -22,11 +22,8 @@ pub enum State {
 }
 
 impl State {
-    pub const fn bit(self) -> u16 {
-        1 << (self as u8)
-    }
-
-    pub fn from_u8(x: u8) -> Option<Self> {
+    /// Every state, in the order of their numbers.
+    pub const ALL: [State; 9] = {
         use State::*;
         [
             Instantiated,
@@ -39,8 +36,14 @@ impl State {
             Error,
             Fatal,
         ]
-        .into_iter()
-        .find(|s| *s as u8 == x)
+    };
+
+    pub const fn bit(self) -> u16 {
+        1 << (self as u8)
+    }
+
+    pub fn from_u8(x: u8) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| *s as u8 == x)
     }
 }
 

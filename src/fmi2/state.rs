@@ -6,16 +6,7 @@ use crate::fmi::state::mask;
 
 use State::*;
 
-const ANY_BUT_FATAL: u16 = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-]);
+const ANY_BUT_FATAL: u16 = mask(&State::ALL) & !Fatal.bit();
 /// FreeInstance, Reset and the FMU-state functions.
 const LIFECYCLE: u16 = mask(&[
     Instantiated,
