@@ -14,10 +14,16 @@ use crf::robot::PlantParams;
 
 #[test]
 fn checked_in_model_descriptions_match_the_tables() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
+    check_drift("modelDescription", model_description);
+}
+
+/// Each model's generated description against the checked-in `<folder>/<model>.xml`; with
+/// CRF_REGENERATE set (`make generate`) the file is written first.
+fn check_drift(folder: &str, generate: fn(&ModelDescription) -> String) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(folder);
     for m in MODELS {
         let path = dir.join(format!("{}.xml", m.model_identifier));
-        let generated = model_description(m);
+        let generated = generate(m);
         if std::env::var_os("CRF_REGENERATE").is_some() {
             std::fs::create_dir_all(&dir).unwrap();
             std::fs::write(&path, &generated).unwrap();
@@ -240,21 +246,7 @@ fn parameters_reach_the_core() {
 /// `make generate` (this test, with CRF_REGENERATE set).
 #[test]
 fn checked_in_fmi3_model_descriptions_match_the_tables() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription/fmi3");
-    for m in MODELS {
-        let path = dir.join(format!("{}.xml", m.model_identifier));
-        let generated = crf::fmi3::xml::model_description(m);
-        if std::env::var_os("CRF_REGENERATE").is_some() {
-            std::fs::create_dir_all(&dir).unwrap();
-            std::fs::write(&path, &generated).unwrap();
-        }
-        let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            checked_in == generated,
-            "{} is out of date with the variable table; regenerate with `make generate`",
-            path.display()
-        );
-    }
+    check_drift("modelDescription/fmi3", crf::fmi3::xml::model_description);
 }
 
 /// The attributes of the variable with value reference `vr` in a model description: the text
