@@ -1,6 +1,6 @@
 //! The FMI 3.0 exports called directly: FMU-state blobs are refused across standards (the
 //! standard is part of the blob's kind, docs/fmi3.md §2), DoStep's flags, and the variable
-//! dependencies equal the table's declarations.
+//! dependencies equal the model description's declarations.
 
 use std::ffi::{CString, c_char};
 use std::ptr::{null, null_mut};
@@ -123,7 +123,7 @@ fn state_blobs_are_refused_across_standards_and_accepted_within() {
 }
 
 #[test]
-fn do_step_reports_truthfully_and_dependencies_are_the_tables() {
+fn do_step_reports_truthfully() {
     let c = fmi3_instance();
     assert_eq!(
         fmi3EnterInitializationMode(c, false, 0.0, 0.0, true, 1.0),
@@ -149,35 +149,100 @@ fn do_step_reports_truthfully_and_dependencies_are_the_tables() {
     assert_eq!(last, 1e-3);
     unsafe { fmi3FreeInstance(c) };
 
+    unsafe { fmi3FreeInstance(c) };
+}
+
+/// `name="value"` of an XML element written on one line.
+fn attr<'a>(line: &'a str, name: &str) -> Option<&'a str> {
+    let at = line.find(&format!(" {name}=\""))? + name.len() + 3;
+    Some(&line[at..at + line[at..].find('"')?])
+}
+
+/// The dependencies the checked-in model description declares, read from the XML itself (not
+/// from the table): `<Output>` after initialisation; before it the `<InitialUnknown>`, where a
+/// missing `dependencies` attribute means every known of Initialization Mode (FMI 3.0 §2.4.8:
+/// inputs, initial = exact, the independent variable).
+fn declared(xml: &str, vr: u32, initial: bool) -> Option<Vec<u32>> {
+    let element = if initial {
+        "<InitialUnknown "
+    } else {
+        "<Output "
+    };
+    let vr_text = vr.to_string();
+    let line = xml
+        .lines()
+        .map(str::trim)
+        .find(|l| l.starts_with(element) && attr(l, "valueReference") == Some(&vr_text))?;
+    let list = |d: &str| d.split_whitespace().map(|x| x.parse().unwrap()).collect();
+    Some(match attr(line, "dependencies") {
+        Some(d) => list(d),
+        None => xml
+            .lines()
+            .filter(|l| {
+                attr(l, "causality").is_some_and(|c| c == "input" || c == "independent")
+                    || attr(l, "initial") == Some("exact")
+            })
+            .map(|l| attr(l, "valueReference").unwrap().parse().unwrap())
+            .collect(),
+    })
+}
+
+/// fmi3Get(NumberOf)VariableDependencies, in Initialization Mode and in Step Mode, equal what
+/// `modelDescription/fmi3/AftcController.xml` declares; non-outputs are refused.
+#[test]
+fn dependencies_are_the_model_descriptions() {
+    let xml = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/modelDescription/fmi3/AftcController.xml"
+    ))
+    .unwrap();
     let c = fmi3_instance();
     assert_eq!(
         fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
         fmi3OK
     );
-    for v in controller::DESCRIPTION.variables {
-        let mut n = usize::MAX;
-        let st = unsafe { fmi3GetNumberOfVariableDependencies(c, v.vr, &mut n) };
-        if v.causality != crf::fmi::variables::Causality::Output {
-            assert_eq!(st, fmi3Error, "{}", v.name);
-            continue;
+    let mut checked = 0;
+    for initial in [true, false] {
+        if !initial {
+            assert_eq!(fmi3ExitInitializationMode(c), fmi3OK);
         }
-        assert_eq!((st, n), (fmi3OK, v.depends_on.len()), "{}", v.name);
-        let (mut ed, mut ind, mut ei, mut kinds) = (vec![9; n], vec![0; n], vec![9; n], vec![0; n]);
-        let st = unsafe {
-            fmi3GetVariableDependencies(
-                c,
-                v.vr,
-                ed.as_mut_ptr(),
-                ind.as_mut_ptr(),
-                ei.as_mut_ptr(),
-                kinds.as_mut_ptr(),
-                n,
-            )
-        };
-        assert_eq!(st, fmi3OK);
-        assert_eq!(ind, v.depends_on, "{}", v.name);
-        assert!(kinds.iter().all(|k| *k == fmi3Dependent));
-        assert!(ed.iter().chain(&ei).all(|i| *i == 0));
+        for v in controller::DESCRIPTION.variables {
+            let mut n = usize::MAX;
+            let st = unsafe { fmi3GetNumberOfVariableDependencies(c, v.vr, &mut n) };
+            let Some(want) = declared(&xml, v.vr, initial) else {
+                assert_eq!(st, fmi3Error, "{}: not an unknown", v.name);
+                // The refusal entered Terminated (FMI 3.0 §2.3): start over where we were.
+                assert_eq!(fmi3Reset(c), fmi3OK);
+                assert_eq!(
+                    fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+                    fmi3OK
+                );
+                if !initial {
+                    assert_eq!(fmi3ExitInitializationMode(c), fmi3OK);
+                }
+                continue;
+            };
+            assert_eq!((st, n), (fmi3OK, want.len()), "{}", v.name);
+            let (mut ed, mut ind, mut ei) = (vec![9; n], vec![0; n], vec![9; n]);
+            let mut kinds = vec![0; n];
+            let st = unsafe {
+                fmi3GetVariableDependencies(
+                    c,
+                    v.vr,
+                    ed.as_mut_ptr(),
+                    ind.as_mut_ptr(),
+                    ei.as_mut_ptr(),
+                    kinds.as_mut_ptr(),
+                    n,
+                )
+            };
+            assert_eq!(st, fmi3OK);
+            assert_eq!(ind, want, "{} (initial: {initial})", v.name);
+            assert!(kinds.iter().all(|k| *k == fmi3Dependent));
+            assert!(ed.iter().chain(&ei).all(|i| *i == 0));
+            checked += 1;
+        }
     }
+    assert!(checked > 20, "{checked}");
     unsafe { fmi3FreeInstance(c) };
 }

@@ -4,16 +4,29 @@
 //! `src/fmi3/state.rs`, so a wrong cell there fails here. Columns are the states this FMU can
 //! be in (no event mode, clocks, structural parameters or intermediate update); functions only
 //! legal in other states (Event, Configuration, Reconfiguration, Intermediate Update Mode, Model
-//! Exchange or Scheduled Execution) have an empty row. Then the transitions on error: an fmi3Error
-//! leads to Terminated (§2.3: there is no Error state), where the getters still answer.
+//! Exchange or Scheduled Execution) have an empty row.
+//!
+//! Then every function is called through its export, with valid arguments, in every state this
+//! FMU can be in (the four columns, and Terminated entered by each kind of fmi3Error), for both
+//! FMUs, each pair on a fresh instance: a legal call returns what this FMU documents (fmi3OK,
+//! or fmi3Error naming the capability it declares absent) and makes the standard's transition;
+//! an illegal one returns fmi3Error with "illegal call sequence" logged; every fmi3Error leaves
+//! the instance in Terminated (§2.3: there is no Error state), from where fmi3Reset recovers it.
 
-use std::ffi::CString;
+#![cfg(all(target_arch = "x86_64", target_os = "linux"))]
+
 use std::ptr::{null, null_mut};
 
+use crf::fmi::model::ModelDescription;
+use crf::fmi::variables::{Causality, VarType};
 use crf::fmi3::exports::*;
 use crf::fmi3::state::{Function, State};
 use crf::fmi3::types::*;
-use crf::fmus::controller;
+use crf::fmus::{controller, robot};
+
+#[path = "support/fmi3.rs"]
+mod host3;
+use host3::Host3;
 
 const COLUMNS: [State; 4] = [
     State::Instantiated,
@@ -120,58 +133,520 @@ fn every_function_is_allowed_exactly_where_the_standard_allows_it() {
     assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
-fn instance() -> fmi3Instance {
-    let token = CString::new(controller::DESCRIPTION.guid()).unwrap();
-    // SAFETY: valid strings; no callbacks needed.
-    let c = unsafe {
-        fmi3InstantiateCoSimulation(
-            c"seq".as_ptr(),
-            token.as_ptr(),
-            null(),
-            false,
-            false,
-            false,
-            false,
-            null(),
-            0,
-            null_mut(),
-            None,
-            None,
-        )
-    };
-    assert!(!c.is_null());
-    c
+// ---------------------------------------------------------------------------------------------
+// Every function, called through its export in every state this FMU can be in
+// ---------------------------------------------------------------------------------------------
+
+/// The ways into the states: the four of the table, and Terminated entered by an fmi3Error of
+/// each kind (FMI 3.0 §2.3: "If any function called in super state FMU State Settable returns
+/// fmi3Error, the FMU enters state Terminated"). Fatal needs a panic (`tests/fmi2_panic.rs`
+/// covers the shared barrier).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Reach {
+    Instantiated,
+    InitializationMode,
+    StepMode,
+    Terminated,
+    TerminatedByIllegalCall,
+    TerminatedByFailedStep,
+    TerminatedByRefusedArgument,
 }
 
-fn state(c: fmi3Instance) -> State {
-    // SAFETY: a live instance of ours (the test's own).
-    unsafe { (*(c as *const crf::fmi::instance::Instance)).state }
+const REACHES: [Reach; 7] = [
+    Reach::Instantiated,
+    Reach::InitializationMode,
+    Reach::StepMode,
+    Reach::Terminated,
+    Reach::TerminatedByIllegalCall,
+    Reach::TerminatedByFailedStep,
+    Reach::TerminatedByRefusedArgument,
+];
+
+fn is_plant(h: &Host3) -> bool {
+    std::ptr::eq(h.desc, &robot::DESCRIPTION)
+}
+
+/// Makes the next step fail: a force beyond any physical one into the plant with its actuator
+/// limit off, 10³⁰⁸ rad into the controller (its error terms overflow).
+fn fail_a_step(h: &Host3) {
+    if is_plant(h) {
+        let vr = h.vr("actuator_limit_enabled");
+        // SAFETY: one element each.
+        assert_eq!(unsafe { fmi3SetBoolean(h.c, &vr, 1, &false, 1) }, fmi3OK);
+    }
+    h.init();
+    assert_eq!(h.step(0.0, 1e-3), (fmi3OK, 1e-3));
+    let (name, x) = if is_plant(h) {
+        ("u_F1", 1e300)
+    } else {
+        ("theta", 1e308)
+    };
+    assert_eq!(h.set(name, x), fmi3OK);
+    // A failed step reports where the FMU is: still the step's start.
+    assert_eq!(h.step(1e-3, 1e-3), (fmi3Error, 1e-3), "{:?}", h.records());
+}
+
+/// Drives a fresh instance into `reach`; returns the state and the FMU's time.
+fn drive(h: &Host3, reach: Reach) -> (State, f64) {
+    match reach {
+        Reach::Instantiated => (State::Instantiated, 0.0),
+        Reach::InitializationMode => {
+            assert_eq!(
+                fmi3EnterInitializationMode(h.c, false, 0.0, 0.0, false, 0.0),
+                fmi3OK
+            );
+            (State::InitializationMode, 0.0)
+        }
+        Reach::StepMode | Reach::Terminated | Reach::TerminatedByRefusedArgument => {
+            h.init();
+            assert_eq!(h.step(0.0, 1e-3), (fmi3OK, 1e-3));
+            match reach {
+                Reach::Terminated => assert_eq!(fmi3Terminate(h.c), fmi3OK),
+                Reach::TerminatedByRefusedArgument => {
+                    let mut x = 0.0;
+                    // SAFETY: one element each; vr 9999 names no variable.
+                    assert_eq!(
+                        unsafe { fmi3GetFloat64(h.c, &9999, 1, &mut x, 1) },
+                        fmi3Error
+                    );
+                }
+                _ => return (State::StepComplete, 1e-3),
+            }
+            (State::Terminated, 1e-3)
+        }
+        Reach::TerminatedByIllegalCall => {
+            assert_eq!(h.step(0.0, 1e-3).0, fmi3Error);
+            (State::Terminated, 0.0)
+        }
+        Reach::TerminatedByFailedStep => {
+            fail_a_step(h);
+            (State::Terminated, 1e-3)
+        }
+    }
+}
+
+/// An FMU state of the model in Step Mode at t = 1 ms, owned by a helper instance, and its
+/// bytes.
+struct StateArgs {
+    helper: Host3,
+    bytes: Vec<u8>,
+}
+
+impl StateArgs {
+    fn new(desc: &'static ModelDescription) -> Self {
+        let helper = Host3::new(desc, "helper");
+        helper.init();
+        assert_eq!(helper.step(0.0, 1e-3).0, fmi3OK);
+        let bytes = helper.serialize().unwrap();
+        Self { helper, bytes }
+    }
+
+    fn fresh(&self) -> fmi3FMUState {
+        let mut s: fmi3FMUState = null_mut();
+        // SAFETY: the helper is live, in Step Mode.
+        assert_eq!(unsafe { fmi3GetFMUState(self.helper.c, &mut s) }, fmi3OK);
+        s
+    }
+}
+
+fn first(desc: &ModelDescription, ty: VarType, causality: Causality) -> u32 {
+    let kind = std::mem::discriminant(&ty);
+    desc.variables
+        .iter()
+        .find(|v| std::mem::discriminant(&v.ty) == kind && v.causality == causality)
+        .unwrap_or_else(|| panic!("{}: no {ty:?} {causality:?}", desc.model_name))
+        .vr
+}
+
+/// How many dependencies an output has in `state` by the model description's rules (FMI 3.0
+/// §2.4.8): its `<Output dependencies>` once initialised; before, as an `<InitialUnknown>`
+/// without the attribute, every known of Initialization Mode (inputs, initial = exact, time).
+fn dependency_count(desc: &ModelDescription, output: u32, state: State) -> usize {
+    if matches!(state, State::Instantiated | State::InitializationMode) {
+        let knowns = desc
+            .variables
+            .iter()
+            .filter(|v| v.causality != Causality::Output);
+        knowns.count() + 1
+    } else {
+        desc.variable(output).unwrap().depends_on.len()
+    }
+}
+
+/// Calls `function` with valid arguments (a variable of its type where the model has one, else
+/// nvr = 0, a valid no-op) on an instance in `state` at time `t`; returns its status (None for
+/// fmi3FreeInstance) and any FMU state it created.
+///
+/// # Safety
+/// `c` is a live instance, freed by this very call for fmi3FreeInstance.
+unsafe fn call_valid(
+    function: &str,
+    c: fmi3Instance,
+    desc: &ModelDescription,
+    t: f64,
+    state: State,
+    args: &StateArgs,
+) -> (Option<fmi3Status>, Option<fmi3FMUState>) {
+    let input = first(desc, VarType::Real, Causality::Input);
+    let output = first(desc, VarType::Real, Causality::Output);
+    let int32 = first(desc, VarType::Integer, Causality::Parameter);
+    let boolean = first(desc, VarType::Boolean, Causality::Parameter);
+    let enumeration = desc
+        .variables
+        .iter()
+        .find(|v| matches!(v.ty, VarType::Enumeration(_)))
+        .map(|v| v.vr);
+    let vr = [output];
+    let (mut x, mut xs) = (0.0f64, [0.0f64; 4]);
+    let (mut n, mut ns) = (0usize, [0usize; 4]);
+    let (mut b, mut b2, mut b3, mut b4, mut b5) = (false, false, false, false, false);
+    let (mut u, mut u2) = (0u64, 0u64);
+    let mut q: fmi3IntervalQualifier = 0;
+    let mut created = None;
+    let mut take = |s: fmi3FMUState| {
+        if !s.is_null() {
+            created = Some(s);
+        }
+    };
+    // SAFETY: every pointer points to live, sized, aligned local data.
+    let status = unsafe {
+        match function {
+            "fmi3SetDebugLogging" => fmi3SetDebugLogging(c, false, 0, null()),
+            "fmi3FreeInstance" => {
+                fmi3FreeInstance(c);
+                return (None, None);
+            }
+            "fmi3Reset" => fmi3Reset(c),
+            "fmi3EnterInitializationMode" => {
+                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0)
+            }
+            "fmi3ExitInitializationMode" => fmi3ExitInitializationMode(c),
+            "fmi3EnterEventMode" => fmi3EnterEventMode(c),
+            "fmi3Terminate" => fmi3Terminate(c),
+            "fmi3DoStep" => {
+                let (mut e, mut s, mut r, mut l) = (false, false, false, 0.0);
+                fmi3DoStep(c, t, 1e-3, false, &mut e, &mut s, &mut r, &mut l)
+            }
+            "fmi3EnterStepMode" => fmi3EnterStepMode(c),
+            "fmi3EnterConfigurationMode" => fmi3EnterConfigurationMode(c),
+            "fmi3ExitConfigurationMode" => fmi3ExitConfigurationMode(c),
+            "fmi3GetFMUState" => {
+                let mut s: fmi3FMUState = null_mut();
+                let st = fmi3GetFMUState(c, &mut s);
+                take(s);
+                st
+            }
+            "fmi3SetFMUState" => {
+                let s = args.fresh();
+                take(s);
+                fmi3SetFMUState(c, s)
+            }
+            "fmi3FreeFMUState" => {
+                let mut s = args.fresh();
+                let st = fmi3FreeFMUState(c, &mut s);
+                take(s);
+                st
+            }
+            "fmi3SerializedFMUStateSize" => {
+                let s = args.fresh();
+                take(s);
+                fmi3SerializedFMUStateSize(c, s, &mut n)
+            }
+            "fmi3SerializeFMUState" => {
+                let s = args.fresh();
+                take(s);
+                let mut buf = vec![0u8; args.bytes.len()];
+                fmi3SerializeFMUState(c, s, buf.as_mut_ptr(), buf.len())
+            }
+            "fmi3DeserializeFMUState" => {
+                let mut s: fmi3FMUState = null_mut();
+                let st = fmi3DeserializeFMUState(c, args.bytes.as_ptr(), args.bytes.len(), &mut s);
+                take(s);
+                st
+            }
+            "fmi3GetNumberOfVariableDependencies" => {
+                fmi3GetNumberOfVariableDependencies(c, output, &mut n)
+            }
+            "fmi3GetVariableDependencies" => {
+                let k = dependency_count(desc, output, state);
+                let (mut ed, mut ind, mut ei) = (vec![9; k], vec![0; k], vec![9; k]);
+                let mut kinds = vec![0; k];
+                fmi3GetVariableDependencies(
+                    c,
+                    output,
+                    ed.as_mut_ptr(),
+                    ind.as_mut_ptr(),
+                    ei.as_mut_ptr(),
+                    kinds.as_mut_ptr(),
+                    k,
+                )
+            }
+            "fmi3GetDirectionalDerivative" => {
+                fmi3GetDirectionalDerivative(c, &output, 1, &input, 1, &1.0, 1, &mut x, 1)
+            }
+            "fmi3GetAdjointDerivative" => {
+                fmi3GetAdjointDerivative(c, &output, 1, &input, 1, &1.0, 1, &mut x, 1)
+            }
+            "fmi3GetOutputDerivatives" => {
+                fmi3GetOutputDerivatives(c, vr.as_ptr(), 1, &1, &mut x, 1)
+            }
+            "fmi3GetIntervalDecimal" => fmi3GetIntervalDecimal(c, &0, 1, &mut x, &mut q),
+            "fmi3GetIntervalFraction" => fmi3GetIntervalFraction(c, &0, 1, &mut u, &mut u2, &mut q),
+            "fmi3GetShiftDecimal" => fmi3GetShiftDecimal(c, &0, 1, &mut x),
+            "fmi3GetShiftFraction" => fmi3GetShiftFraction(c, &0, 1, &mut u, &mut u2),
+            "fmi3SetIntervalDecimal" => fmi3SetIntervalDecimal(c, &0, 1, &1.0),
+            "fmi3SetIntervalFraction" => fmi3SetIntervalFraction(c, &0, 1, &1, &1000),
+            "fmi3SetShiftDecimal" => fmi3SetShiftDecimal(c, &0, 1, &0.0),
+            "fmi3SetShiftFraction" => fmi3SetShiftFraction(c, &0, 1, &0, &1000),
+            "fmi3GetClock" => fmi3GetClock(c, &0, 1, &mut b),
+            "fmi3SetClock" => fmi3SetClock(c, &0, 1, &true),
+            "fmi3EvaluateDiscreteStates" => fmi3EvaluateDiscreteStates(c),
+            "fmi3UpdateDiscreteStates" => {
+                fmi3UpdateDiscreteStates(c, &mut b, &mut b2, &mut b3, &mut b4, &mut b5, &mut x)
+            }
+            "fmi3EnterContinuousTimeMode" => fmi3EnterContinuousTimeMode(c),
+            "fmi3CompletedIntegratorStep" => fmi3CompletedIntegratorStep(c, false, &mut b, &mut b2),
+            "fmi3SetTime" => fmi3SetTime(c, t),
+            "fmi3SetContinuousStates" => fmi3SetContinuousStates(c, xs.as_ptr(), 4),
+            "fmi3GetContinuousStateDerivatives" => {
+                fmi3GetContinuousStateDerivatives(c, xs.as_mut_ptr(), 4)
+            }
+            "fmi3GetEventIndicators" => fmi3GetEventIndicators(c, xs.as_mut_ptr(), 4),
+            "fmi3GetContinuousStates" => fmi3GetContinuousStates(c, xs.as_mut_ptr(), 4),
+            "fmi3GetNominalsOfContinuousStates" => {
+                fmi3GetNominalsOfContinuousStates(c, xs.as_mut_ptr(), 4)
+            }
+            "fmi3GetNumberOfEventIndicators" => fmi3GetNumberOfEventIndicators(c, &mut ns[0]),
+            "fmi3GetNumberOfContinuousStates" => fmi3GetNumberOfContinuousStates(c, &mut ns[1]),
+            "fmi3ActivateModelPartition" => fmi3ActivateModelPartition(c, 0, t),
+            "fmi3GetFloat64" => fmi3GetFloat64(c, &output, 1, &mut x, 1),
+            "fmi3SetFloat64" => fmi3SetFloat64(c, &input, 1, &0.25, 1),
+            "fmi3GetInt32" => {
+                let mut i = 0;
+                fmi3GetInt32(c, &int32, 1, &mut i, 1)
+            }
+            "fmi3GetBoolean" => fmi3GetBoolean(c, &boolean, 1, &mut b, 1),
+            "fmi3GetInt64" => {
+                let mut i = 0;
+                match enumeration {
+                    Some(e) => fmi3GetInt64(c, &e, 1, &mut i, 1),
+                    None => fmi3GetInt64(c, null(), 0, null_mut(), 0),
+                }
+            }
+            // The other types name no variable of ours; nvr = 0 exercises the state check.
+            "fmi3GetFloat32" => fmi3GetFloat32(c, null(), 0, null_mut(), 0),
+            "fmi3GetInt8" => fmi3GetInt8(c, null(), 0, null_mut(), 0),
+            "fmi3GetUInt8" => fmi3GetUInt8(c, null(), 0, null_mut(), 0),
+            "fmi3GetInt16" => fmi3GetInt16(c, null(), 0, null_mut(), 0),
+            "fmi3GetUInt16" => fmi3GetUInt16(c, null(), 0, null_mut(), 0),
+            "fmi3GetUInt32" => fmi3GetUInt32(c, null(), 0, null_mut(), 0),
+            "fmi3GetUInt64" => fmi3GetUInt64(c, null(), 0, null_mut(), 0),
+            "fmi3GetString" => fmi3GetString(c, null(), 0, null_mut(), 0),
+            "fmi3GetBinary" => fmi3GetBinary(c, null(), 0, null_mut(), null_mut(), 0),
+            "fmi3SetFloat32" => fmi3SetFloat32(c, null(), 0, null(), 0),
+            "fmi3SetInt8" => fmi3SetInt8(c, null(), 0, null(), 0),
+            "fmi3SetUInt8" => fmi3SetUInt8(c, null(), 0, null(), 0),
+            "fmi3SetInt16" => fmi3SetInt16(c, null(), 0, null(), 0),
+            "fmi3SetUInt16" => fmi3SetUInt16(c, null(), 0, null(), 0),
+            "fmi3SetInt32" => fmi3SetInt32(c, null(), 0, null(), 0),
+            "fmi3SetUInt32" => fmi3SetUInt32(c, null(), 0, null(), 0),
+            "fmi3SetInt64" => fmi3SetInt64(c, null(), 0, null(), 0),
+            "fmi3SetUInt64" => fmi3SetUInt64(c, null(), 0, null(), 0),
+            "fmi3SetBoolean" => fmi3SetBoolean(c, null(), 0, null(), 0),
+            "fmi3SetString" => fmi3SetString(c, null(), 0, null(), 0),
+            "fmi3SetBinary" => fmi3SetBinary(c, null(), 0, null(), null(), 0),
+            other => panic!("no call for {other}"),
+        }
+    };
+    (Some(status), created)
+}
+
+/// The status of a legal call with valid arguments, and the text its message must hold when
+/// that is not fmi3OK: what this FMU declares absent is refused with the declaration's name.
+fn documented(function: &str, reach: Reach) -> (fmi3Status, &'static str) {
+    match function {
+        // After a failed step the outputs are not finite: said, not handed out.
+        "fmi3GetFloat64" if reach == Reach::TerminatedByFailedStep => (fmi3Error, "not finite"),
+        "fmi3EnterEventMode" => (fmi3Error, "hasEventMode"),
+        "fmi3EnterConfigurationMode" => (fmi3Error, "structural parameters"),
+        "fmi3GetDirectionalDerivative" => (fmi3Error, "providesDirectionalDerivatives"),
+        "fmi3GetAdjointDerivative" => (fmi3Error, "providesAdjointDerivatives"),
+        "fmi3GetOutputDerivatives" => (fmi3Error, "maxOutputDerivativeOrder"),
+        f if f.contains("Interval") || f.contains("Shift") => (fmi3Error, "no clocks"),
+        _ => (fmi3OK, ""),
+    }
+}
+
+/// The state a successful call leads to (FMI 3.0 §2.3, §4.2); fmi3SetFMUState: the state the
+/// restored FMU state was taken in (Step Mode, see [`StateArgs`]).
+fn next_state(function: &str, from: State) -> State {
+    match function {
+        "fmi3EnterInitializationMode" => State::InitializationMode,
+        "fmi3ExitInitializationMode" | "fmi3DoStep" | "fmi3SetFMUState" => State::StepComplete,
+        "fmi3Terminate" => State::Terminated,
+        "fmi3Reset" => State::Instantiated,
+        _ => from,
+    }
+}
+
+fn allowed(function: &str, state: State) -> bool {
+    let row = expected(function).unwrap_or_else(|| panic!("{function} not in the table"));
+    let col = COLUMNS.iter().position(|s| *s == state).unwrap();
+    row.split(' ').nth(col) == Some("x")
+}
+
+fn check_pair(desc: &'static ModelDescription, reach: Reach, function: &str) {
+    let args = StateArgs::new(desc);
+    let mut h = Host3::new(desc, "matrix");
+    let (state, t) = drive(&h, reach);
+    let at = format!("{} in {reach:?}: {function}", desc.model_name);
+    assert_eq!(h.state(), state, "{at}: driver");
+    let before = h.log_len();
+    // SAFETY: a live instance; FreeInstance frees it, after which it is not touched again.
+    let (status, created) = unsafe { call_valid(function, h.c, desc, t, state, &args) };
+    let free_created = |created: Option<fmi3FMUState>| {
+        if let Some(mut s) = created {
+            // SAFETY: a state of this model; the helper is live.
+            assert_eq!(
+                unsafe { fmi3FreeFMUState(args.helper.c, &mut s) },
+                fmi3OK,
+                "{at}"
+            );
+        }
+    };
+    if status.is_none() {
+        // Freed: nothing may free it again; another instance of the model still works.
+        h.c = null_mut();
+        free_created(created);
+        assert_eq!(args.helper.step(1e-3, 1e-3).0, fmi3OK, "{at}");
+        return;
+    }
+    let new: Vec<_> = h.records()[before..].to_vec();
+    let after = h.state();
+    if allowed(function, state) {
+        let (want, text) = documented(function, reach);
+        assert_eq!(status, Some(want), "{at}: {new:?}");
+        if want == fmi3OK {
+            assert!(new.is_empty(), "{at}: {new:?}");
+            assert_eq!(after, next_state(function, state), "{at}: transition");
+        } else {
+            assert_eq!(new.len(), 1, "{at}: {new:?}");
+            let m = &new[0];
+            assert!(
+                m.status == fmi3Error
+                    && m.text.starts_with(&format!("{function}: "))
+                    && m.text.contains(text)
+                    && !m.text.contains("illegal call sequence"),
+                "{at}: {new:?}"
+            );
+            assert_eq!(
+                after,
+                State::Terminated,
+                "{at}: an fmi3Error enters Terminated"
+            );
+        }
+    } else {
+        assert_eq!(status, Some(fmi3Error), "{at}: an illegal call");
+        assert_eq!(new.len(), 1, "{at}: {new:?}");
+        assert_eq!(
+            (new[0].status, new[0].category.as_str()),
+            (fmi3Error, "logStatusError"),
+            "{at}"
+        );
+        assert!(
+            new[0]
+                .text
+                .starts_with(&format!("{function}: illegal call sequence")),
+            "{at}: {}",
+            new[0].text
+        );
+        assert_eq!(
+            after,
+            State::Terminated,
+            "{at}: an illegal call enters Terminated"
+        );
+    }
+    free_created(created);
+
+    // The instance goes on: fmi3Reset is legal in every state reached here.
+    assert_eq!(fmi3Reset(h.c), fmi3OK, "{at}: {:?}", h.records());
+    assert_eq!(h.state(), State::Instantiated, "{at}");
+    h.init();
+    assert_eq!(h.step(0.0, 1e-3), (fmi3OK, 1e-3), "{at}: {:?}", h.records());
+}
+
+fn every_pair(desc: &'static ModelDescription) {
+    let mut n = 0;
+    for reach in REACHES {
+        for f in Function::ALL {
+            check_pair(desc, reach, f.name());
+            n += 1;
+        }
+    }
+    assert_eq!(n, REACHES.len() * 71);
 }
 
 #[test]
-fn an_error_leads_to_terminated_where_getters_and_reset_still_work() {
-    let vr = controller::DESCRIPTION.by_name("u_F1").unwrap().vr;
-    let mut x = 0.0;
-    // An illegal call: DoStep in Instantiated.
-    let c = instance();
-    let (mut a, mut b, mut e, mut t) = (false, false, false, 0.0);
-    let st = unsafe { fmi3DoStep(c, 0.0, 1e-3, true, &mut a, &mut b, &mut e, &mut t) };
-    assert_eq!((st, state(c)), (fmi3Error, State::Terminated));
-    assert_eq!(unsafe { fmi3GetFloat64(c, &vr, 1, &mut x, 1) }, fmi3OK);
-    assert_eq!(fmi3Reset(c), fmi3OK);
-    assert_eq!(state(c), State::Instantiated);
-    // Getters in Instantiated return start values (FMI 3.0 §2.3).
-    assert_eq!(unsafe { fmi3GetFloat64(c, &vr, 1, &mut x, 1) }, fmi3OK);
-    // A step the FMU refuses (not at its time) is an fmi3Error: Terminated.
-    assert_eq!(
-        fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
-        fmi3OK
-    );
-    assert_eq!(fmi3ExitInitializationMode(c), fmi3OK);
-    assert_eq!(state(c), State::StepComplete);
-    assert_eq!(fmi3Terminate(c), fmi3OK);
-    assert_eq!(state(c), State::Terminated);
-    assert_eq!(unsafe { fmi3GetFloat64(c, &vr, 1, &mut x, 1) }, fmi3OK);
-    assert_eq!(unsafe { fmi3SetFloat64(c, &vr, 1, &x, 1) }, fmi3Error);
-    unsafe { fmi3FreeInstance(c) };
+fn every_state_and_function_of_the_plant() {
+    every_pair(&robot::DESCRIPTION);
+}
+
+#[test]
+fn every_state_and_function_of_the_controller() {
+    every_pair(&controller::DESCRIPTION);
+}
+
+/// Terminated by an error, a state saved before it restores the run bit for bit (the
+/// standard's way out besides fmi3Reset, FMI 3.0 §2.2.3).
+#[test]
+fn a_state_saved_before_an_error_restores_the_run() {
+    for desc in [&robot::DESCRIPTION, &controller::DESCRIPTION] {
+        let f = Host3::new(desc, "f");
+        let reference = Host3::new(desc, "reference");
+        for g in [&f, &reference] {
+            if is_plant(g) {
+                let vr = g.vr("actuator_limit_enabled");
+                // SAFETY: one element each.
+                assert_eq!(unsafe { fmi3SetBoolean(g.c, &vr, 1, &false, 1) }, fmi3OK);
+            }
+            g.init();
+            assert_eq!(g.step(0.0, 1e-3).0, fmi3OK);
+        }
+        let mut saved: fmi3FMUState = null_mut();
+        // SAFETY: live instance.
+        assert_eq!(unsafe { fmi3GetFMUState(f.c, &mut saved) }, fmi3OK);
+        let (name, x) = if is_plant(&f) {
+            ("u_F1", 1e300)
+        } else {
+            ("theta", 1e308)
+        };
+        assert_eq!(f.set(name, x), fmi3OK);
+        assert_eq!(f.step(1e-3, 1e-3).0, fmi3Error);
+        assert_eq!(f.state(), State::Terminated);
+        assert_eq!(
+            f.step(1e-3, 1e-3).0,
+            fmi3Error,
+            "DoStep is illegal in Terminated"
+        );
+        // SAFETY: our state, live instance.
+        unsafe {
+            assert_eq!(fmi3SetFMUState(f.c, saved), fmi3OK);
+            assert_eq!(f.state(), State::StepComplete);
+            assert_eq!(fmi3FreeFMUState(f.c, &mut saved), fmi3OK);
+        }
+        let out = first(desc, VarType::Real, Causality::Output);
+        let name = desc.variable(out).unwrap().name;
+        let mut t = 1e-3;
+        for _ in 0..50 {
+            assert_eq!(f.step(t, 1e-3).0, fmi3OK);
+            assert_eq!(reference.step(t, 1e-3).0, fmi3OK);
+            t += 1e-3;
+            assert_eq!(
+                f.get(name).to_bits(),
+                reference.get(name).to_bits(),
+                "{}",
+                desc.model_name
+            );
+        }
+    }
 }

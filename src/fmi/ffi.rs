@@ -69,6 +69,12 @@ pub(crate) fn call<F: Api>(
         Ok(Ok(status)) => status,
         Ok(Err(Fail::Error(m))) => {
             inst.logger.error(&format!("{}: {m}", f.name()));
+            // FMI 3.0 §2.3: any fmi3Error in FMU State Settable enters Terminated, a refused
+            // argument included (the importer assumes so). FMI 2.0 lets an argument error keep
+            // the state (docs/reliability.md §1); its failed steps set Error themselves.
+            if inst.standard == Standard::Fmi3 && inst.state != State::Fatal {
+                inst.state = State::Terminated;
+            }
             ERROR
         }
         Ok(Err(Fail::Discard(m))) => {

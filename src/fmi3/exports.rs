@@ -7,12 +7,13 @@
 use std::ffi::{CStr, c_char};
 use std::panic::catch_unwind;
 
+use super::dependencies;
 use super::state::Function;
 use super::types::*;
 use crate::fmi::ffi::{self, call, out, slice_mut};
-use crate::fmi::instance::{Instance, error};
+use crate::fmi::instance::error;
 use crate::fmi::logger::{Callback, Logger};
-use crate::fmi::variables::{Access, Causality};
+use crate::fmi::variables::Access;
 use crate::fmi::{OK, Standard};
 
 /// `"3.0"`. Safe to call at any time.
@@ -479,8 +480,8 @@ pub unsafe extern "C" fn fmi3SetBinary(
     }
 }
 
-/// How many variables the output `valueReference` depends on at communication points: the
-/// length of its declared `depends_on`, as in `<Output dependencies>` of the model description.
+/// How many variables the output `valueReference` depends on now: as declared in the model
+/// description's `<ModelStructure>` ([`dependencies::of`]).
 ///
 /// # Safety
 /// `nDependencies` is writable.
@@ -494,7 +495,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
         instance,
         Function::GetNumberOfVariableDependencies,
         |inst| {
-            let deps = dependencies(inst, valueReference)?;
+            let deps = dependencies::of(inst, valueReference)?;
             // SAFETY: per the contract.
             *unsafe { out(nDependencies, "nDependencies")? } = deps.len();
             Ok(OK)
@@ -518,7 +519,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     nDependencies: usize,
 ) -> fmi3Status {
     call(instance, Function::GetVariableDependencies, |inst| {
-        let deps = dependencies(inst, dependent)?;
+        let deps = dependencies::of(inst, dependent)?;
         if nDependencies != deps.len() {
             return error(format!(
                 "nDependencies = {nDependencies}, but vr {dependent} has {} \
@@ -548,22 +549,6 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
         }
         Ok(OK)
     })
-}
-
-/// The declared dependencies of an output; other variables are not unknowns.
-fn dependencies(inst: &Instance, vr: u32) -> Result<&'static [u32], crate::fmi::instance::Fail> {
-    match inst.desc.variable(vr) {
-        Some(v) if v.causality == Causality::Output => Ok(v.depends_on),
-        Some(v) => error(format!(
-            "vr {vr} ({}) is a {} and has no declared dependencies (only outputs do)",
-            v.name,
-            v.causality.xml_name()
-        )),
-        None => error(format!(
-            "vr {vr} is not a variable of {}",
-            inst.desc.model_name
-        )),
-    }
 }
 
 /// # Safety

@@ -3,6 +3,7 @@
 //! model-description layout. Everything else (instance, value store, state blobs, logger,
 //! panic barrier, XML pieces) is `crate::fmi`, shared with `crate::fmi2`.
 
+pub mod dependencies;
 pub mod exports;
 pub mod state;
 pub mod types;
