@@ -248,6 +248,14 @@ fn count_mismatch(nvr: usize, nvalues: usize) -> Fail {
     ))
 }
 
+/// The getter/setter arrays under their parameter names in the standard's header.
+fn array_names(standard: Standard) -> (&'static str, &'static str) {
+    match standard {
+        Standard::Fmi2 => ("vr", "value"),
+        Standard::Fmi3 => ("valueReferences", "values"),
+    }
+}
+
 /// Shared body of the getters: element i of the caller's array gets `convert(value)`.
 ///
 /// # Safety
@@ -265,9 +273,10 @@ pub unsafe fn get<F: Api, T>(
 ) -> Status {
     call(c, f, |inst| {
         check_scalar_count(nvr, nvalues)?;
+        let (vr_name, value_name) = array_names(inst.standard);
         // SAFETY: per the contract of the exported getter.
-        let vrs = unsafe { slice(vr, nvr, "vr")? };
-        let dst = unsafe { slice_mut(value, nvr, "value")? };
+        let vrs = unsafe { slice(vr, nvr, vr_name)? };
+        let dst = unsafe { slice_mut(value, nvr, value_name)? };
         inst.get(vrs, access, |i, x| dst[i] = convert(x))
     })
 }
@@ -289,9 +298,10 @@ pub unsafe fn set<F: Api, T: Copy>(
 ) -> Status {
     call(c, f, |inst| {
         check_scalar_count(nvr, nvalues)?;
+        let (vr_name, value_name) = array_names(inst.standard);
         // SAFETY: per the contract of the exported setter.
-        let vrs = unsafe { slice(vr, nvr, "vr")? };
-        let src = unsafe { slice(value, nvr, "value")? };
+        let vrs = unsafe { slice(vr, nvr, vr_name)? };
+        let src = unsafe { slice(value, nvr, value_name)? };
         inst.set(vrs, access, |i| convert(src[i]))
     })
 }

@@ -19,6 +19,7 @@
 
 #include "dl.h"
 #include "fmi2Functions.h"
+#include "hostile_common.h"
 
 #define FN(name) name##TYPE *name;
 typedef struct {
@@ -36,17 +37,6 @@ typedef struct {
     const char *guid;
     const char *model; /* "robot" or "ctrl": the prefix of its name=vr arguments */
 } Fmu;
-
-static int failures = 0;
-#define CHECK(cond, ...)                                                      \
-    do {                                                                      \
-        if (!(cond)) {                                                        \
-            failures++;                                                       \
-            printf("FAIL %s:%d: %s: ", __func__, __LINE__, #cond);            \
-            printf(__VA_ARGS__);                                              \
-            printf("\n");                                                     \
-        }                                                                     \
-    } while (0)
 
 /* ---- the logger: formats like most C masters, with vsnprintf on the format it is given ---- */
 
@@ -76,36 +66,10 @@ static fmi2CallbackFunctions callbacks = { logger, calloc, free, NULL, NULL };
 
 /* ---- value references, passed by the test as name=vr (from modelDescription.xml) ---- */
 
-static int n_vrs = 0;
-static char **vr_args;
+static fmi2ValueReference vr(const Fmu *f, const char *name) { return vr_of(f->model, name); }
 
-static fmi2ValueReference vr(const Fmu *f, const char *name) {
-    char key[256];
-    snprintf(key, sizeof key, "%s.%s=", f->model, name);
-    for (int i = 0; i < n_vrs; i++)
-        if (strncmp(vr_args[i], key, strlen(key)) == 0)
-            return (fmi2ValueReference)strtoul(vr_args[i] + strlen(key), NULL, 10);
-    fprintf(stderr, "no value reference for %s\n", key);
-    exit(100);
-}
-
-/* All Real outputs of the model, from the argument "<model>.outputs=vr,vr,...". */
 static size_t outputs(const Fmu *f, fmi2ValueReference *out, size_t cap) {
-    char key[64];
-    snprintf(key, sizeof key, "%s.outputs=", f->model);
-    for (int i = 0; i < n_vrs; i++) {
-        if (strncmp(vr_args[i], key, strlen(key)) != 0) continue;
-        size_t n = 0;
-        const char *p = vr_args[i] + strlen(key);
-        while (*p && n < cap) {
-            char *end;
-            out[n++] = (fmi2ValueReference)strtoul(p, &end, 10);
-            p = *end == ',' ? end + 1 : end;
-        }
-        return n;
-    }
-    fprintf(stderr, "no %s\n", key);
-    exit(100);
+    return outputs_of(f->model, out, cap);
 }
 
 #define LOAD(name)                                                                \
