@@ -111,7 +111,7 @@ bench-fmi-ir: fmu venv
 # Regenerate the checked-in generated files (model descriptions, C headers).
 generate:
 	CRF_REGENERATE=1 $(CARGO) test --test model_description --test header --test fmi2_header
-	CRF_REGENERATE=1 $(CARGO) test --test fuzz_fmi2 seed_corpus
+	CRF_REGENERATE=1 $(CARGO) test --test fuzz_fmi seed_corpus
 
 clean:
 	$(CARGO) clean
@@ -126,4 +126,4 @@ campaign: build
 # The long fuzz run (make test runs 30 s per fuzzer); CRF_FUZZ_SECONDS is per fuzzer.
 .PHONY: fuzz-long
 fuzz-long:
-	CRF_FUZZ_SECONDS=$${CRF_FUZZ_SECONDS:-3600} $(CARGO) test --release --test fuzz_fmi2 -- --nocapture
+	CRF_FUZZ_SECONDS=$${CRF_FUZZ_SECONDS:-3600} $(CARGO) test --release --test fuzz_fmi -- --nocapture

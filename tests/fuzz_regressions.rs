@@ -1,4 +1,4 @@
-//! Reproducers of the bugs the fuzzers (tests/fuzz_fmi2/) found, one test each, through the
+//! Reproducers of the bugs the fuzzers (tests/fuzz_fmi/) found, one test each, through the
 //! exported functions.
 #![cfg(all(target_arch = "x86_64", target_os = "linux"))]
 

@@ -2,7 +2,7 @@
 //! serialized blobs, with the test's own idea of each instance's state, and every call checked
 //! against the invariants.
 
-use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+use std::cell::Cell;
 
 use proptest::test_runner::TestCaseError;
 
@@ -13,7 +13,8 @@ use crf::fmi2::types::*;
 use crf::fmi2::variables::VarType;
 use crf::fmus::{controller, robot};
 
-use crate::generate::{Guid, Mutation, Op, mutate};
+use crate::generate::{Guid, Mutation, Op};
+use crate::pool::{Pool, Saved};
 use crate::support;
 use crate::support::host::Host;
 
@@ -21,10 +22,26 @@ pub const SLOTS: usize = 3;
 pub const STATE_SLOTS: usize = 4;
 pub const MODELS: [&ModelDescription; 2] = [&robot::DESCRIPTION, &controller::DESCRIPTION];
 
-pub static CALLS: AtomicU64 = AtomicU64::new(0);
-/// Statuses seen, by value (OK, Warning, Discard, Error, Fatal, Pending).
-pub static STATUSES: [AtomicU64; 6] = [const { AtomicU64::new(0) }; 6];
-pub static STEPS_OK: AtomicU64 = AtomicU64::new(0);
+// Per thread, so that the fuzzers (each a test, each on its own thread) count apart.
+thread_local! {
+    pub static CALLS: Cell<u64> = const { Cell::new(0) };
+    /// Statuses seen, by value (OK, Warning, Discard, Error, Fatal, Pending).
+    pub static STATUSES: [Cell<u64>; 6] = const { [const { Cell::new(0) }; 6] };
+    pub static STEPS_OK: Cell<u64> = const { Cell::new(0) };
+}
+
+pub fn bump(counter: &'static std::thread::LocalKey<Cell<u64>>) {
+    counter.with(|c| c.set(c.get() + 1));
+}
+
+/// This thread's calls, statuses (by value) and successful steps.
+pub fn stats() -> (u64, Vec<u64>, u64) {
+    (
+        CALLS.with(Cell::get),
+        STATUSES.with(|s| s.iter().map(Cell::get).collect()),
+        STEPS_OK.with(Cell::get),
+    )
+}
 
 /// An instance with the test's own idea of its state (None: not known, e.g. after a failed
 /// step, which may or may not have moved it to Error).
@@ -34,32 +51,19 @@ pub struct Slot {
     state: Option<State>,
 }
 
-/// An FMU state pointer, the model it belongs to and the instance state it holds.
-pub struct Saved {
-    ptr: fmi2FMUstate,
-    model: usize,
-    state: Option<State>,
-}
-
-pub struct Blob {
-    bytes: Vec<u8>,
-    model: usize,
-    state: Option<State>,
-}
-
 pub struct World {
     slots: Vec<Option<Slot>>,
-    saved: Vec<Option<Saved>>,
-    blobs: Vec<Blob>,
+    /// FMU states and blobs, with the instance state each holds (None: not known).
+    pool: Pool<Option<State>>,
 }
 
 pub fn count(status: fmi2Status) -> Result<(), TestCaseError> {
-    CALLS.fetch_add(1, Relaxed);
+    bump(&CALLS);
     check!(
         (fmi2OK..=fmi2Pending).contains(&status),
         "status {status} is not an fmi2Status"
     );
-    STATUSES[status as usize].fetch_add(1, Relaxed);
+    STATUSES.with(|s| s[status as usize].set(s[status as usize].get() + 1));
     check!(
         status != fmi2Fatal,
         "fmi2Fatal: an internal panic was caught"
@@ -68,23 +72,70 @@ pub fn count(status: fmi2Status) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// The state an allowed call leads to when it succeeds.
-pub fn after_ok(f: Function, before: Option<State>) -> Option<State> {
-    match f {
-        Function::EnterInitializationMode => Some(State::InitializationMode),
-        Function::ExitInitializationMode | Function::DoStep => Some(State::StepComplete),
-        Function::Terminate => Some(State::Terminated),
-        Function::Reset => Some(State::Instantiated),
+/// The state an allowed call leads to when it succeeds, in either standard (`function` is the
+/// exported name; the lifecycle functions are named alike after the `fmi2`/`fmi3` prefix).
+pub fn after_ok(function: &str, before: Option<State>) -> Option<State> {
+    match &function[4..] {
+        "EnterInitializationMode" => Some(State::InitializationMode),
+        "ExitInitializationMode" | "DoStep" => Some(State::StepComplete),
+        "Terminate" => Some(State::Terminated),
+        "Reset" => Some(State::Instantiated),
         _ => before,
     }
+}
+
+/// The messages of one call, as (status, category, text).
+pub type Messages<'a> = Vec<(i32, &'a str, &'a str)>;
+
+/// Checks what one call logged: an OK logs no error, any other status an error message of that
+/// status naming the function. Returns whether the FMU called it an illegal call sequence.
+pub fn check_messages(function: &str, status: i32, new: &Messages) -> Result<bool, TestCaseError> {
+    let errors: Vec<_> = new.iter().filter(|r| r.1 == "logStatusError").collect();
+    if status == 0 {
+        check!(
+            errors.is_empty(),
+            "{function} returned OK but logged {errors:?}"
+        );
+    } else {
+        check!(
+            errors
+                .iter()
+                .any(|r| r.0 == status && r.2.starts_with(function)),
+            "{function} returned {status} without a message naming it: {new:?}"
+        );
+    }
+    Ok(errors.iter().any(|r| r.2.contains("illegal call sequence")))
+}
+
+/// The shadow's verdict on a call: in a state the table forbids it (`allowed` false) it must be
+/// refused as an illegal call sequence; where it is allowed the FMU must not call it illegal.
+pub fn check_verdict(
+    function: &str,
+    known: Option<State>,
+    allowed: bool,
+    status: i32,
+    illegal: bool,
+    new: &Messages,
+) -> Result<(), TestCaseError> {
+    match known {
+        Some(state) if !allowed => check!(
+            status == 3 && illegal,
+            "{function} in {state:?} gave {status} ({new:?}), not an illegal-sequence error"
+        ),
+        Some(state) => check!(
+            !illegal,
+            "{function} in {state:?} (allowed) was called illegal: {new:?}"
+        ),
+        None => {}
+    }
+    Ok(())
 }
 
 impl World {
     pub fn new() -> Self {
         Self {
             slots: (0..SLOTS).map(|_| None).collect(),
-            saved: (0..STATE_SLOTS).map(|_| None).collect(),
-            blobs: Vec::new(),
+            pool: Pool::new(),
         }
     }
 
@@ -125,62 +176,29 @@ impl World {
                 r.text
             );
         }
-        let errors: Vec<_> = new
+        let messages: Messages = new
             .iter()
-            .filter(|r| r.category == "logStatusError")
+            .map(|r| (r.status, r.category.as_str(), r.text.as_str()))
             .collect();
-        let illegal = errors
-            .iter()
-            .any(|r| r.text.contains("illegal call sequence"));
-        if status == fmi2OK {
-            check!(
-                errors.is_empty(),
-                "{} returned fmi2OK but logged {:?}",
-                f.name(),
-                errors
-            );
+        let illegal = check_messages(f.name(), status, &messages)?;
+        let allowed = s.state.is_none_or(|st| f.allowed_in(st));
+        check_verdict(f.name(), s.state, allowed, status, illegal, &messages)?;
+        s.state = if illegal {
+            Some(State::Error)
+        } else if status == fmi2OK {
+            after_ok(f.name(), s.state)
+        } else if f == Function::DoStep {
+            None // a rejected argument keeps the state, a failed step enters Error
         } else {
-            check!(
-                errors
-                    .iter()
-                    .any(|r| r.status == status && r.text.starts_with(f.name())),
-                "{} returned {status} without a message naming it: {new:?}",
-                f.name()
-            );
-        }
-        match s.state {
-            Some(state) if !f.allowed_in(state) => {
-                check!(
-                    status == fmi2Error && illegal,
-                    "{} in {state:?} gave {status} ({new:?}), not an illegal-sequence error",
-                    f.name()
-                );
-                s.state = Some(State::Error);
-            }
-            known => {
-                check!(
-                    !(illegal && known.is_some()),
-                    "{} in {known:?} (allowed) was called illegal: {new:?}",
-                    f.name()
-                );
-                s.state = if illegal {
-                    Some(State::Error)
-                } else if status == fmi2OK {
-                    after_ok(f, known)
-                } else if f == Function::DoStep {
-                    None // a rejected argument keeps the state, a failed step enters Error
-                } else {
-                    known // a rejected call changes nothing
-                };
-            }
-        }
+            s.state // a rejected call changes nothing
+        };
         Ok(status)
     }
 
     pub fn free(&mut self, slot: usize) {
         if let Some(mut s) = self.slots[slot].take() {
             s.host.free();
-            CALLS.fetch_add(1, Relaxed);
+            bump(&CALLS);
         }
     }
 
@@ -226,11 +244,11 @@ impl World {
                     r.iter().any(|r| r.text.contains("instanceName is NULL")),
                     "no message for a NULL instanceName: {r:?}"
                 );
-                CALLS.fetch_add(1, Relaxed);
+                bump(&CALLS);
                 return Ok(());
             }
         };
-        CALLS.fetch_add(1, Relaxed);
+        bump(&CALLS);
         let expected = model.is_some() && fmu_type == fmi2CoSimulation;
         check!(
             host.c.is_null() != expected,
@@ -324,20 +342,7 @@ impl World {
                 on,
                 categories,
             } => {
-                let names: Vec<std::ffi::CString> = categories
-                    .iter()
-                    .map(|i| {
-                        let n = [
-                            "logStatusError",
-                            "logStatusWarning",
-                            "logEvents",
-                            "logCalls",
-                            "logNonsense",
-                            "",
-                        ][*i];
-                        std::ffi::CString::new(n).unwrap()
-                    })
-                    .collect();
+                let names = crate::generate::categories(categories);
                 let ptrs: Vec<fmi2String> = names.iter().map(|n| n.as_ptr()).collect();
                 self.call(*slot, Function::SetDebugLogging, |c| unsafe {
                     fmi2SetDebugLogging(c, fmi2Boolean::from(*on), ptrs.len(), ptrs.as_ptr())
@@ -429,31 +434,22 @@ impl World {
                 self.do_step(*slot, *cp, *h)?;
             }
             Op::GetState(i, j) => {
-                let mut ptr = self.saved[*j]
-                    .as_ref()
-                    .map_or(std::ptr::null_mut(), |s| s.ptr);
+                let mut ptr = self.pool.ptr(*j);
                 let status = self.call(*i, Function::GetFMUstate, |c| unsafe {
                     fmi2GetFMUstate(c, &mut ptr)
                 })?;
                 if status == fmi2OK {
-                    let model = self.model(*i).unwrap();
-                    let state = self.slots[*i].as_ref().unwrap().state;
-                    if let Some(old) = &self.saved[*j] {
-                        check!(old.ptr == ptr, "an overwritten FMU state moved");
-                        check!(
-                            old.model == model,
-                            "a state of the other FMU was overwritten"
-                        );
-                    }
-                    self.saved[*j] = Some(Saved { ptr, model, state });
+                    let s = self.slots[*i].as_ref().unwrap();
+                    let (model, state) = (s.model, s.state);
+                    self.pool.got(*j, ptr, model, state)?;
                 }
             }
             Op::SetState(i, j) => {
-                let (ptr, model, state) = self.saved[*j]
-                    .as_ref()
-                    .map_or((std::ptr::null_mut(), None, None), |s| {
-                        (s.ptr, Some(s.model), s.state)
-                    });
+                let ptr = self.pool.ptr(*j);
+                let (model, state) = self
+                    .pool
+                    .model_and_state(*j)
+                    .map_or((None, None), |(m, s)| (Some(m), s));
                 let status = self.call(*i, Function::SetFMUstate, |c| unsafe {
                     fmi2SetFMUstate(c, ptr)
                 })?;
@@ -466,15 +462,13 @@ impl World {
                 }
             }
             Op::FreeState(i, j) => {
-                let mut ptr = self.saved[*j]
-                    .as_ref()
-                    .map_or(std::ptr::null_mut(), |s| s.ptr);
+                let mut ptr = self.pool.ptr(*j);
                 let status = self.call(*i, Function::FreeFMUstate, |c| unsafe {
                     fmi2FreeFMUstate(c, &mut ptr)
                 })?;
                 if status == fmi2OK {
                     check!(ptr.is_null(), "fmi2FreeFMUstate left the pointer set");
-                    self.saved[*j] = None;
+                    self.pool.saved[*j] = None;
                 }
             }
             Op::Serialize(i, j) => self.serialize(*i, *j)?,
@@ -624,7 +618,7 @@ impl World {
     pub fn do_step(&mut self, slot: usize, cp: f64, h: f64) -> Result<fmi2Status, TestCaseError> {
         let s = self.call(slot, Function::DoStep, |c| fmi2DoStep(c, cp, h, 0))?;
         if s == fmi2OK {
-            STEPS_OK.fetch_add(1, Relaxed);
+            bump(&STEPS_OK);
             check!(h.is_finite() && h > 0.0, "fmi2DoStep accepted h = {h}");
             self.check_reals(slot, "fmi2DoStep")?;
         }
@@ -632,9 +626,7 @@ impl World {
     }
 
     pub fn serialize(&mut self, slot: usize, j: usize) -> Result<(), TestCaseError> {
-        let ptr = self.saved[j]
-            .as_ref()
-            .map_or(std::ptr::null_mut(), |s| s.ptr);
+        let ptr = self.pool.ptr(j);
         let mut size = usize::MAX;
         let s = self.call(slot, Function::SerializedFMUstateSize, |c| unsafe {
             fmi2SerializedFMUstateSize(c, ptr, &mut size)
@@ -642,23 +634,13 @@ impl World {
         if s != fmi2OK {
             return Ok(());
         }
-        let saved = self.saved[j].as_ref().unwrap();
-        check!(
-            Some(saved.model) == self.model(slot),
-            "sized a state of the other FMU"
-        );
-        check!(size < 1 << 20, "a state of {size} bytes");
-        let (model, state) = (saved.model, saved.state);
+        self.pool.sized(j, self.model(slot), size)?;
         let mut bytes = vec![0u8; size];
         let s = self.call(slot, Function::SerializeFMUstate, |c| unsafe {
             fmi2SerializeFMUstate(c, ptr, bytes.as_mut_ptr() as *mut fmi2Byte, size)
         })?;
-        if s == fmi2OK && self.blobs.len() < 8 {
-            self.blobs.push(Blob {
-                bytes,
-                model,
-                state,
-            });
+        if s == fmi2OK {
+            self.pool.serialized(j, bytes)?;
         }
         Ok(())
     }
@@ -670,24 +652,14 @@ impl World {
         j: usize,
         damage: Option<&Mutation>,
     ) -> Result<(), TestCaseError> {
-        if self.blobs.is_empty() {
+        let Some(picked) = self.pool.pick(blob, damage) else {
             return Ok(());
-        }
-        let b = &self.blobs[blob % self.blobs.len()];
-        let (model, state) = (b.model, b.state);
-        let mut bytes = b.bytes.clone();
-        if let Some(m) = damage {
-            let seeds: Vec<(String, Vec<u8>)> = self
-                .blobs
-                .iter()
-                .map(|b| (String::new(), b.bytes.clone()))
-                .collect();
-            mutate(&mut bytes, m, &seeds);
-        }
-        let intact = self
-            .blobs
-            .iter()
-            .any(|o| o.model == model && o.bytes == bytes);
+        };
+        let bytes = &picked.0.bytes;
+        let allowed = self.slots[slot]
+            .as_ref()
+            .and_then(|s| s.state)
+            .is_some_and(|st| Function::DeSerializeFMUstate.allowed_in(st));
         let mut ptr: fmi2FMUstate = std::ptr::null_mut();
         let s = self.call(slot, Function::DeSerializeFMUstate, |c| unsafe {
             fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut ptr)
@@ -695,27 +667,8 @@ impl World {
         let Some(target) = self.model(slot) else {
             return Ok(());
         };
-        if s == fmi2OK {
-            check!(
-                intact && target == model,
-                "fmi2DeSerializeFMUstate accepted a damaged or foreign blob ({damage:?})"
-            );
-            if let Some(old) = self.saved[j].take() {
-                self.free_saved(old);
-            }
-            self.saved[j] = Some(Saved { ptr, model, state });
-        } else {
-            check!(ptr.is_null(), "a rejected blob still produced a state");
-            let allowed = self.slots[slot]
-                .as_ref()
-                .and_then(|s| s.state)
-                .is_some_and(|st| Function::DeSerializeFMUstate.allowed_in(st));
-            check!(
-                !(allowed && intact && target == model),
-                "an intact blob of the same FMU was rejected"
-            );
-        }
-        Ok(())
+        self.pool
+            .deserialized(j, s == fmi2OK, ptr, picked, target, allowed, free_saved)
     }
 
     pub fn status(&mut self, slot: usize, family: u8, kind: i32) -> Result<(), TestCaseError> {
@@ -767,21 +720,21 @@ impl World {
         Ok(())
     }
 
-    /// Frees a state through a fresh instance of its model (states outlive their instance).
-    pub fn free_saved(&self, s: Saved) {
-        let h = Host::new(MODELS[s.model], "sweeper");
-        let mut ptr = s.ptr;
-        // SAFETY: a live state of this model.
-        assert_eq!(unsafe { fmi2FreeFMUstate(h.c, &mut ptr) }, fmi2OK);
-    }
-
     /// A free always works, in whatever state the case left an instance.
     pub fn teardown(&mut self) {
-        for s in std::mem::take(&mut self.saved).into_iter().flatten() {
-            self.free_saved(s);
+        for s in self.pool.take_saved() {
+            free_saved(s);
         }
         for i in 0..SLOTS {
             self.free(i);
         }
     }
+}
+
+/// Frees a state through a fresh instance of its model (states outlive their instance).
+fn free_saved<S>(s: Saved<S>) {
+    let h = Host::new(MODELS[s.model], "sweeper");
+    let mut ptr = s.ptr;
+    // SAFETY: a live state of this model.
+    assert_eq!(unsafe { fmi2FreeFMUstate(h.c, &mut ptr) }, fmi2OK);
 }

@@ -62,6 +62,23 @@ pub fn name() -> impl Strategy<Value = Option<String>> {
     ]
 }
 
+/// The log categories the fuzzers pass to SetDebugLogging, by index: the declared ones, an
+/// unknown one, an empty name.
+pub fn categories(indices: &[usize]) -> Vec<std::ffi::CString> {
+    const NAMES: [&str; 6] = [
+        "logStatusError",
+        "logStatusWarning",
+        "logEvents",
+        "logCalls",
+        "logNonsense",
+        "",
+    ];
+    indices
+        .iter()
+        .map(|i| std::ffi::CString::new(NAMES[*i]).unwrap())
+        .collect()
+}
+
 #[derive(Debug, Clone)]
 pub enum Guid {
     Model(usize),
@@ -161,6 +178,8 @@ pub enum Op {
         model: usize,
         algorithm: i32,
     },
+    /// `fmu_type`: FMI 2.0's fmi2Type; for FMI 3.0 1 is co-simulation as provided, 0 Model
+    /// Exchange, 2 eventModeUsed, 3 earlyReturnAllowed, others required intermediate variables.
     Instantiate {
         slot: usize,
         name: Option<String>,
@@ -173,6 +192,7 @@ pub enum Op {
         on: bool,
         categories: Vec<usize>,
     },
+    /// fmi2SetupExperiment; FMI 3.0 folds it into fmi3EnterInitializationMode.
     Setup {
         slot: usize,
         tolerance: Option<f64>,
@@ -187,7 +207,8 @@ pub enum Op {
     SetInteger(usize, Vec<(u32, i32)>),
     SetBoolean(usize, Vec<(u32, bool)>),
     SetString(usize, Vec<u32>),
-    /// Getter family 0..4 (Real, Integer, Boolean, String).
+    /// Getter family 0..5: FMI 2.0 Real, Integer, Boolean, String (3 and 4); FMI 3.0 Float64,
+    /// Int32, Boolean, Int64, Int64 with one value too many.
     Get(usize, u8, Vec<u32>),
     /// n steps of h from the FMU's own last successful time.
     Steps {
@@ -210,9 +231,11 @@ pub enum Op {
         state: usize,
         damage: Option<Mutation>,
     },
-    /// Status family 0..5 with a status kind.
+    /// FMI 2.0: status family 0..5 with a status kind. FMI 3.0: variable dependencies (count,
+    /// list, list with a wrong count) of value reference 4·|kind|.
     Status(usize, u8, i32),
-    /// Directional derivative, input derivatives, output derivatives, cancel step.
+    /// What the FMU does not provide or never allows, 0..8 (FMI 2.0: directional derivative,
+    /// input derivatives, output derivatives, cancel step; FMI 3.0: eight of its refusals).
     Unsupported(usize, u8),
     Free(usize),
 }
@@ -222,7 +245,7 @@ pub fn op() -> impl Strategy<Value = Op> {
     let st = || 0..STATE_SLOTS;
     prop_oneof![
         6 => (s(), 0..2usize, 1..4i32).prop_map(|(slot, model, algorithm)| Op::Boot { slot, model, algorithm }),
-        2 => (s(), name(), guid(), prop_oneof![4 => Just(1), 1 => Just(0), 1 => any::<i32>()], any::<bool>())
+        2 => (s(), name(), guid(), prop_oneof![8 => Just(1), 2 => Just(0), 1 => 2..5i32, 1 => any::<i32>()], any::<bool>())
             .prop_map(|(slot, name, guid, fmu_type, logging)| Op::Instantiate { slot, name, guid, fmu_type, logging }),
         1 => (s(), any::<bool>(), prop::collection::vec(0..6usize, 0..4))
             .prop_map(|(slot, on, categories)| Op::DebugLogging { slot, on, categories }),
@@ -237,7 +260,7 @@ pub fn op() -> impl Strategy<Value = Op> {
             .prop_map(|(i, v)| Op::SetInteger(i, v)),
         1 => (s(), prop::collection::vec((vr(), any::<bool>()), 0..4)).prop_map(|(i, v)| Op::SetBoolean(i, v)),
         1 => (s(), prop::collection::vec(vr(), 0..3)).prop_map(|(i, v)| Op::SetString(i, v)),
-        5 => (s(), 0..4u8, prop::collection::vec(vr(), 0..8)).prop_map(|(i, f, v)| Op::Get(i, f, v)),
+        5 => (s(), 0..5u8, prop::collection::vec(vr(), 0..8)).prop_map(|(i, f, v)| Op::Get(i, f, v)),
         6 => (s(), 1..40usize, step_size()).prop_map(|(slot, n, h)| Op::Steps { slot, n, h }),
         2 => (s(), real(), step_size()).prop_map(|(slot, cp, h)| Op::DoStep { slot, cp, h }),
         2 => (s(), st()).prop_map(|(i, j)| Op::GetState(i, j)),
@@ -247,7 +270,7 @@ pub fn op() -> impl Strategy<Value = Op> {
         2 => (s(), any::<usize>(), st(), prop::option::weighted(0.3, mutation()))
             .prop_map(|(slot, blob, state, damage)| Op::Deserialize { slot, blob, state, damage }),
         1 => (s(), 0..5u8, -1..5i32).prop_map(|(i, f, k)| Op::Status(i, f, k)),
-        1 => (s(), 0..4u8).prop_map(|(i, f)| Op::Unsupported(i, f)),
+        1 => (s(), 0..8u8).prop_map(|(i, f)| Op::Unsupported(i, f)),
         2 => s().prop_map(Op::Free),
     ]
 }

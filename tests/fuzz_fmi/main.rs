@@ -1,20 +1,26 @@
-//! Fuzzing the FMI 2.0 layer on stable Rust with proptest (cargo-fuzz needs a nightly compiler,
-//! and the project builds and tests with the machine's stable toolchain):
+//! Fuzzing the FMI 2.0 and FMI 3.0 layers on stable Rust with proptest (cargo-fuzz needs a
+//! nightly compiler, and the project builds and tests with the machine's stable toolchain):
 //!
-//! * `call_sequences`: random sequences of FMI calls with random arguments against both FMUs,
-//!   checked against invariants (valid statuses, finite outputs after fmi2OK, every failure
+//! * `call_sequences`: random sequences of FMI 2.0 calls with random arguments against both
+//!   FMUs, checked against invariants (valid statuses, finite outputs after fmi2OK, every failure
 //!   logged with the instance name, illegal sequences rejected, a rejected set changes nothing,
 //!   no internal panic, a free always works).
+//! * `fmi3_call_sequences`: the same generated sequences through the FMI 3.0 exports
+//!   (`world3.rs`), against a shadow of the FMI 3.0 state machine that must match the FMU's
+//!   state after every call, and truthful fmi3DoStep reports, blobs that round-trip.
 //! * `state_blobs`: the seed corpus (tests/fuzz-corpus/) mutated, and random bytes, into
-//!   fmi2DeSerializeFMUstate: only an intact blob of the same FMU is accepted.
+//!   fmi2DeSerializeFMUstate and fmi3DeserializeFMUState (in each standard's form and in the
+//!   other's): only an intact blob of the same FMU and standard is accepted.
 //!
-//! Each fuzzer runs for `CRF_FUZZ_SECONDS` (default 30 s, the CI smoke run; the two run in
+//! Each fuzzer runs for `CRF_FUZZ_SECONDS` (default 30 s, the CI smoke run; they run in
 //! parallel). A long run: `make fuzz-long`, i.e.
-//! `CRF_FUZZ_SECONDS=3600 cargo test --release --test fuzz_fmi2 -- --nocapture`.
+//! `CRF_FUZZ_SECONDS=3600 cargo test --release --test fuzz_fmi -- --nocapture`.
 //! `CRF_FUZZ_SEED=<n>` replays a printed seed; failures are kept in
-//! proptest-regressions/fuzz_fmi2.txt and replayed first by every run.
+//! proptest-regressions/fuzz_fmi.txt and replayed first by every run.
 #![cfg(all(target_arch = "x86_64", target_os = "linux"))]
 
+#[path = "../support/fmi3.rs"]
+mod host3;
 #[path = "../support/mod.rs"]
 mod support;
 
@@ -28,22 +34,24 @@ macro_rules! check {
 }
 
 mod generate;
+mod pool;
+mod target;
 mod world;
+mod world3;
 
 use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
 
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 
-use crf::fmi2::exports::*;
 use crf::fmi2::types::*;
 use generate::{mutate, mutation, op, reseal};
 use support::corpus;
-use support::host::Host;
-use world::{CALLS, MODELS, STATUSES, STEPS_OK, World, count};
+use world::{MODELS, World, count, stats};
+use world3::World3;
 
 const SMOKE_SECONDS: f64 = 30.0;
-const REGRESSIONS: &str = "proptest-regressions/fuzz_fmi2.txt";
+const REGRESSIONS: &str = "proptest-regressions/fuzz_fmi.txt";
 
 #[test]
 fn call_sequences() {
@@ -61,42 +69,52 @@ fn call_sequences() {
             r
         },
     );
-    let s: Vec<u64> = STATUSES.iter().map(|a| a.load(Relaxed)).collect();
+    report("call_sequences", cases, "fmi2");
+}
+
+/// Prints a sequence fuzzer's counts and fails one that never got past initialisation or never
+/// hit an error (it would test little).
+fn report(name: &str, cases: u64, prefix: &str) {
+    let (calls, s, steps) = stats();
     eprintln!(
-        "call_sequences: {cases} cases, {} FMI calls (OK {}, Warning {}, Discard {}, Error {}), \
-         {} successful steps",
-        CALLS.load(Relaxed),
-        s[0],
-        s[1],
-        s[2],
-        s[3],
-        STEPS_OK.load(Relaxed)
+        "{name}: {cases} cases, {calls} FMI calls (OK {}, Warning {}, Discard {}, Error {}), \
+         {steps} successful steps",
+        s[0], s[1], s[2], s[3]
     );
-    // A fuzzer that never gets past initialisation, or never hits an error, tests little.
-    assert!(STEPS_OK.load(Relaxed) > 0 && s[3] > 0, "{s:?}");
+    assert!(steps > 0 && s[3] > 0, "{prefix}: {s:?}");
+}
+
+#[test]
+fn fmi3_call_sequences() {
+    let ops = prop::collection::vec(op(), 1..40);
+    let cases = support::budget::run(
+        "fmi3_call_sequences",
+        support::budget::seconds(SMOKE_SECONDS),
+        file!(),
+        REGRESSIONS,
+        ops,
+        |ops| {
+            let mut w = World3::new();
+            let r = ops.iter().try_for_each(|op| w.apply(op));
+            w.teardown();
+            r
+        },
+    );
+    report("fmi3_call_sequences", cases, "fmi3");
 }
 
 // ---------------------------------------------------------------------------------------------
 // The blob fuzzer
 // ---------------------------------------------------------------------------------------------
 
-/// An instance of each FMU in the state `which` (Instantiated, StepComplete, Terminated).
-fn target(model: usize, which: u8) -> Host {
-    let h = Host::new(MODELS[model], "target");
-    if which > 0 {
-        assert_eq!(fmi2SetupExperiment(h.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(h.c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(h.c), fmi2OK);
-    }
-    if which > 1 {
-        assert_eq!(fmi2Terminate(h.c), fmi2OK);
-    }
-    h
-}
-
 #[test]
 fn state_blobs() {
     let seeds = corpus::load();
+    // What an FMI 3.0 instance saves: the same seeds under FMI 3.0's kind.
+    let seeds3: Vec<(String, Vec<u8>)> = seeds
+        .iter()
+        .map(|(n, b)| (n.clone(), target::as_fmi3(b)))
+        .collect();
     let n = seeds.len();
     let strategy = (
         0..n,
@@ -104,6 +122,9 @@ fn state_blobs() {
         0..2usize,
         0..3u8,
         prop::bool::weighted(0.5),
+        // The target's standard and the seeds': FMI 2.0 both, FMI 3.0 both, FMI 2.0 seeds into
+        // FMI 3.0, FMI 3.0 seeds into FMI 2.0.
+        0..4u8,
     );
     let accepted = AtomicU64::new(0);
     let cases = support::budget::run(
@@ -112,31 +133,33 @@ fn state_blobs() {
         file!(),
         REGRESSIONS,
         strategy,
-        |(seed, mutations, model, which, resealed)| {
-            let mut blob = seeds[seed].1.clone();
+        |(seed, mutations, model, which, resealed, standards)| {
+            let into_fmi3 = standards == 1 || standards == 2;
+            let from = if standards % 2 == 1 { &seeds3 } else { &seeds };
+            let mut blob = from[seed].1.clone();
             for m in &mutations {
-                mutate(&mut blob, m, &seeds);
+                mutate(&mut blob, m, from);
             }
             if resealed {
                 reseal(&mut blob);
             }
-            let h = target(model, which);
-            let own = |(name, bytes): &(String, Vec<u8>)| {
-                corpus::is_robot(name) == (model == 0) && *bytes == blob
-            };
-            let intact = seeds.iter().any(own);
-            let before = h.log_len();
+            let h = target::target(model, which, into_fmi3);
+            // Intact: a seed of this FMU as this standard writes it.
+            let own_seeds = if into_fmi3 { &seeds3 } else { &seeds };
+            let intact = own_seeds
+                .iter()
+                .any(|(name, bytes)| corpus::is_robot(name) == (model == 0) && *bytes == blob);
+            let before = h.messages().len();
             let (status, st) = h.deserialize(&blob);
             count(status)?;
-            if status != fmi2OK {
+            if status != 0 {
                 check!(st.is_null(), "a rejected blob produced a state");
-                check!(!intact, "an intact seed was rejected: {:?}", h.records());
-                let r = h.records();
+                check!(!intact, "an intact seed was rejected: {:?}", h.messages());
+                let r = h.messages();
                 check!(
                     r[before..]
                         .iter()
-                        .any(|r| r.text.starts_with("fmi2DeSerializeFMUstate: ")
-                            && r.status == fmi2Error),
+                        .any(|(s, text)| text.starts_with(h.deserializer()) && *s == 3),
                     "rejection without a message: {r:?}"
                 );
                 return Ok(());
@@ -152,27 +175,23 @@ fn state_blobs() {
             // it must restore and serialise back. An intact seed comes back byte for byte; a
             // resealed one may hold don't-care bytes (the stop time when none is set) that
             // saving writes canonically, so there save-after-restore must be a fixed point.
-            let s = unsafe { fmi2SetFMUstate(h.c, st) };
+            let s = h.set_state(st);
             count(s)?;
             check!(
-                s == fmi2OK,
+                s == 0,
                 "deserialised but not restorable: {:?}",
-                h.records()
+                h.messages()
             );
-            let mut st = st;
-            unsafe { fmi2FreeFMUstate(h.c, &mut st) };
+            h.free_state(st);
             let fail = |s| TestCaseError::fail(format!("serialising a restored state: {s}"));
             let again = h.serialize().map_err(fail)?;
             if intact {
                 check!(again == blob, "restore then save changed an intact seed");
             } else {
-                let (s, mut st) = h.deserialize(&again);
-                check!(s == fmi2OK, "a state this FMU saved was rejected");
-                check!(
-                    unsafe { fmi2SetFMUstate(h.c, st) } == fmi2OK,
-                    "not restorable"
-                );
-                unsafe { fmi2FreeFMUstate(h.c, &mut st) };
+                let (s, st) = h.deserialize(&again);
+                check!(s == 0, "a state this FMU saved was rejected");
+                check!(h.set_state(st) == 0, "not restorable");
+                h.free_state(st);
                 check!(
                     h.serialize().map_err(fail)? == again,
                     "save after restore is not stable"
@@ -210,13 +229,23 @@ fn seed_corpus_is_current_and_valid() {
             a == b,
             "{name} drifted from the generator: run `make generate`"
         );
+        // Accepted by its own FMU only, and by each standard only in that standard's form.
         for (model, desc) in MODELS.iter().enumerate() {
-            let h = target(model, 1);
-            let (status, mut st) = h.deserialize(a);
-            let own = corpus::is_robot(name) == (model == 0);
-            assert_eq!(status == fmi2OK, own, "{name} into {}", desc.model_name);
-            if own {
-                unsafe { fmi2FreeFMUstate(h.c, &mut st) };
+            for (fmi3, blob) in [(false, a.clone()), (true, target::as_fmi3(a))] {
+                for into_fmi3 in [false, true] {
+                    let h = target::target(model, 1, into_fmi3);
+                    let (status, st) = h.deserialize(&blob);
+                    let own = corpus::is_robot(name) == (model == 0) && fmi3 == into_fmi3;
+                    assert_eq!(
+                        status == fmi2OK,
+                        own,
+                        "{name} (FMI 3.0 form: {fmi3}) into {} (FMI 3.0: {into_fmi3})",
+                        desc.model_name
+                    );
+                    if own {
+                        h.free_state(st);
+                    }
+                }
             }
         }
     }
