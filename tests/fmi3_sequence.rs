@@ -597,7 +597,7 @@ fn every_state_and_function_of_the_controller() {
 }
 
 /// Terminated by an error, a state saved before it restores the run bit for bit (the
-/// standard's way out besides fmi3Reset, FMI 3.0 §2.2.3).
+/// standard's way out besides fmi3Reset, FMI 3.0 §2.2.4).
 #[test]
 fn a_state_saved_before_an_error_restores_the_run() {
     for desc in [&robot::DESCRIPTION, &controller::DESCRIPTION] {
