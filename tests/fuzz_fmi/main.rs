@@ -55,52 +55,38 @@ const REGRESSIONS: &str = "proptest-regressions/fuzz_fmi.txt";
 
 #[test]
 fn call_sequences() {
-    let ops = prop::collection::vec(op(), 1..40);
-    let cases = support::budget::run(
-        "call_sequences",
-        support::budget::seconds(SMOKE_SECONDS),
-        file!(),
-        REGRESSIONS,
-        ops,
-        |ops| {
-            let mut w = World::new();
-            let r = ops.iter().try_for_each(|op| w.apply(op));
-            w.teardown();
-            r
-        },
-    );
-    report("call_sequences", cases, "fmi2");
+    sequences("call_sequences", |ops| {
+        let mut w = World::new();
+        let r = ops.iter().try_for_each(|op| w.apply(op));
+        w.teardown();
+        r
+    });
 }
 
-/// Prints a sequence fuzzer's counts and fails one that never got past initialisation or never
-/// hit an error (it would test little).
-fn report(name: &str, cases: u64, prefix: &str) {
+#[test]
+fn fmi3_call_sequences() {
+    sequences("fmi3_call_sequences", |ops| {
+        let mut w = World3::new();
+        let r = ops.iter().try_for_each(|op| w.apply(op));
+        w.teardown();
+        r
+    });
+}
+
+/// Runs a sequence fuzzer (`case`: one sequence through one standard's world), prints its
+/// counts, and fails one that never got past initialisation or never hit an error (it would
+/// test little).
+fn sequences(name: &str, case: impl Fn(Vec<generate::Op>) -> Result<(), TestCaseError>) {
+    let ops = prop::collection::vec(op(), 1..40);
+    let seconds = support::budget::seconds(SMOKE_SECONDS);
+    let cases = support::budget::run(name, seconds, file!(), REGRESSIONS, ops, case);
     let (calls, s, steps) = stats();
     eprintln!(
         "{name}: {cases} cases, {calls} FMI calls (OK {}, Warning {}, Discard {}, Error {}), \
          {steps} successful steps",
         s[0], s[1], s[2], s[3]
     );
-    assert!(steps > 0 && s[3] > 0, "{prefix}: {s:?}");
-}
-
-#[test]
-fn fmi3_call_sequences() {
-    let ops = prop::collection::vec(op(), 1..40);
-    let cases = support::budget::run(
-        "fmi3_call_sequences",
-        support::budget::seconds(SMOKE_SECONDS),
-        file!(),
-        REGRESSIONS,
-        ops,
-        |ops| {
-            let mut w = World3::new();
-            let r = ops.iter().try_for_each(|op| w.apply(op));
-            w.teardown();
-            r
-        },
-    );
-    report("fmi3_call_sequences", cases, "fmi3");
+    assert!(steps > 0 && s[3] > 0, "{name}: {s:?}");
 }
 
 // ---------------------------------------------------------------------------------------------
