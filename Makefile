@@ -1,14 +1,16 @@
 # Quick start: `make demo` (build both FMUs, run the paper scenario through fmpy, print the
 # result table, write the plots to results/) and `make test` (every test). `make fmu` builds
 # fmu/ContinuumRobot.fmu, fmu/AftcController.fmu and fmu/ClosedLoop.ssp from source, with the
-# linux64, win64 and darwin64 binaries (docs/platforms.md), and fmu/fmi3/*.fmu (FMI 3.0,
-# docs/fmi3.md); `make dist` the C/C++ archives.
+# linux64, win64 and darwin64 binaries (docs/platforms.md), fmu/fmi3/*.fmu (FMI 3.0,
+# docs/fmi3.md) and fmu/ClosedLoop.fmu (docs/interoperability.md §7); `make dist` the C/C++
+# archives.
 
 CARGO ?= cargo
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 FMUS := fmu/ContinuumRobot.fmu fmu/AftcController.fmu
+CLOSED_LOOP_FMU := fmu/ClosedLoop.fmu
 
 .PHONY: all build fmu dist venv test lint rust-test py-test demo figures bench generate clean sysdeps interop
 
@@ -26,10 +28,12 @@ export CRF_TOOLS := $(TOOLS)
 # win64 and darwin64 (installing the toolchains when missing, or saying which one it left
 # out and why) into a stage it empties first, so only this run's binaries are packed.
 LIB_STAGE := target/fmu-libs
-fmu: build
+# ClosedLoop.fmu is fmpy's container_fmu (so the venv) around fmu/fmi3/*.fmu, wired from the SSD.
+fmu: build venv
 	@libs=$$(CARGO=$(CARGO) scripts/platform-libs.sh $(LIB_STAGE)) && \
 	    ./target/release/crf-fmu package $$libs --out fmu
-	@ls -l $(FMUS) | awk '{ print "fmu: " $$NF ", " $$5 " bytes" }'
+	@$(PY) scripts/closed_loop_fmu.py --ssp fmu/ClosedLoop.ssp --fmi3 fmu/fmi3 --out $(CLOSED_LOOP_FMU)
+	@ls -l $(FMUS) $(CLOSED_LOOP_FMU) | awk '{ print "fmu: " $$NF ", " $$5 " bytes" }'
 
 # One archive per platform for C/C++ users: include/crf.h, include/crf_fmi2.h and the library
 # (Windows: crf.dll, its MinGW import library and a .def for MSVC's lib.exe); dist/.
@@ -115,7 +119,7 @@ generate:
 
 clean:
 	$(CARGO) clean
-	rm -rf $(FMUS) fmu/fmi3 fmu/ClosedLoop.ssp results dist $(VENV)
+	rm -rf $(FMUS) fmu/fmi3 fmu/ClosedLoop.ssp $(CLOSED_LOOP_FMU) results dist $(VENV)
 
 # The controller robustness campaign (docs/campaign.md §1; 1000 random fault scenarios x 3
 # controllers, 60 s each, on all cores); `crf campaign --help` for the options.
