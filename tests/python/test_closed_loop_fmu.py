@@ -7,7 +7,7 @@ would drive the plant over [t_k, t_k+1] with the force of q(t_k-1); interop.lag_
 two such lags per joint, TOL_i = 2 h max|q_dot_i|. Ours orders them by the declared output
 dependencies (measurements first), which is the native runner's Gauss-Seidel order, so the only
 difference left is the clock: the container steps from t_k = k h, the native runner sums
-t += h, 5e-11 s apart at 60 s. That moved e1 by at most 2.3e-11 rad (PID; 5.6e-14 AFTC); we
+t += h, 5e-11 s apart at 60 s. That moved e1 by at most 2.3e-11 rad (PID; 5.3e-14 AFTC); we
 allow CLOCK = 1e-9 rad, 1/50000 of the force lag the SSD's order produces (4.9e-5 rad), so the
 test tells the two orders apart.
 
