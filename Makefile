@@ -58,11 +58,13 @@ py-test: fmu dist venv interop
 test: lint rust-test py-test
 
 # What the interoperability tests (tests/python/test_masters_*.py) need beyond the venv: the
-# Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), and for
-# tests/python/test_platforms.py and test_wine.py wine64, mingw-w64 and llvm, installed when
-# missing and we are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
+# Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), for
+# tests/python/test_platforms.py and test_wine.py wine64, mingw-w64 and llvm, and for
+# test_qemu.py qemu-user and the aarch64 cross gcc and glibc, installed when missing and we
+# are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
 # and fmi-sim 0.7.0 in the tool cache (built once per machine, about 7 min on 2 cores).
-SYSDEPS := libtbb12 libclang-dev wine64 gcc-mingw-w64-x86-64 llvm
+SYSDEPS := libtbb12 libclang-dev wine64 gcc-mingw-w64-x86-64 llvm qemu-user gcc-aarch64-linux-gnu \
+    libc6-dev-arm64-cross
 FMI_SIM_ROOT := $(TOOLS)/fmi-sim-0.7.0
 FMI_SIM := $(FMI_SIM_ROOT)/bin/fmi-sim
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the FMU library for every platform whose toolchain this machine has or can install,
-# strips it, and stages it as $STAGE/<platform>.<ext> (linux64, win64, darwin64); then
+# strips it, and stages it as $STAGE/<platform>.<ext> (linux64, aarch64-linux, win64, darwin64
+# universal, and its two slices as x86_64-darwin and aarch64-darwin for FMI 3.0); then
 # `crf-fmu package` gets one --lib per staged file (`make fmu`, docs/platforms.md).
 #
 #   scripts/platform-libs.sh STAGE    # prints the --lib arguments on stdout, the rest on stderr
@@ -49,6 +50,19 @@ libs=()
 strip --strip-all -o "$STAGE/linux64.so" target/release/libcrf.so
 libs+=("--lib" "linux64=$STAGE/linux64.so")
 
+# aarch64-linux: rustc's aarch64-unknown-linux-gnu target, Debian's cross gcc as the linker
+# against the cross glibc (.cargo/config.toml); tests/python/test_qemu.py runs it under qemu.
+if ! apt_have gcc-aarch64-linux-gnu libc6-dev-arm64-cross binutils-aarch64-linux-gnu; then
+    leave_out aarch64-linux "$APT_WHY"
+elif ! rust_target aarch64-unknown-linux-gnu; then
+    leave_out aarch64-linux "rustup cannot add the target aarch64-unknown-linux-gnu"
+else
+    say "building aarch64-linux"
+    nice "$CARGO" build --release --lib --target aarch64-unknown-linux-gnu
+    cp target/aarch64-unknown-linux-gnu/release/libcrf.so "$STAGE/aarch64-linux.so"
+    libs+=("--lib" "aarch64-linux=$STAGE/aarch64-linux.so")
+fi
+
 # win64: rustc's windows-gnu target, Debian's mingw-w64 as the linker (.cargo/config.toml).
 if ! apt_have gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64; then
     leave_out win64 "$APT_WHY"
@@ -61,31 +75,36 @@ else
     libs+=("--lib" "win64=$STAGE/win64.dll")
 fi
 
-# darwin64: rustc's own rust-lld against the libSystem stub in scripts/macos-sdk
-# (.cargo/config.toml), one build per Mac architecture; llvm-lipo (Debian llvm) merges them.
+# darwin: rustc's own rust-lld against the libSystem stub in scripts/macos-sdk
+# (.cargo/config.toml), one build per Mac architecture; llvm-lipo (Debian llvm) merges them
+# into FMI 2.0's universal darwin64, and FMI 3.0 takes the thin files as they are.
 darwin() {
+    local all="darwin64, x86_64-darwin and aarch64-darwin"
     if ! apt_have llvm; then
-        leave_out darwin64 "$APT_WHY"
+        leave_out "$all" "$APT_WHY"
         return
     fi
     local lipo
     lipo=$(command -v llvm-lipo || ls /usr/bin/llvm-lipo-* 2>/dev/null | sort -V | tail -n 1 || true)
     if [ -z "$lipo" ]; then
-        leave_out darwin64 "the Debian package llvm has no llvm-lipo here"
+        leave_out "$all" "the Debian package llvm has no llvm-lipo here"
         return
     fi
-    local slices=()
+    local slices=() thin=()
     for t in x86_64-apple-darwin aarch64-apple-darwin; do
         if ! rust_target "$t"; then
-            leave_out darwin64 "rustup cannot add the target $t"
+            leave_out "$all" "rustup cannot add the target $t"
             return
         fi
         say "building $t"
         nice "$CARGO" build --release --lib --target "$t"
         slices+=("target/$t/release/libcrf.dylib")
+        local tuple=${t%%-*}-darwin
+        cp "target/$t/release/libcrf.dylib" "$STAGE/$tuple.dylib"
+        thin+=("--lib" "$tuple=$STAGE/$tuple.dylib")
     done
     "$lipo" -create "${slices[@]}" -output "$STAGE/darwin64.dylib"
-    libs+=("--lib" "darwin64=$STAGE/darwin64.dylib")
+    libs+=("--lib" "darwin64=$STAGE/darwin64.dylib" "${thin[@]}")
 }
 darwin
 

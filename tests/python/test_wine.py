@@ -4,6 +4,8 @@ wine (docs/platforms.md), each LoadLibrary'ing the DLLs taken out of the .fmu fi
 (a) tests/c/fmi2_closed_loop.c: the paper scenario (AFTC, 60 s, 1 ms) through the fmi2 calls;
     e1 agrees with the native Linux runner at every sample to 1e-12 rad (msvcrt's libm rounds
     differently in the last bits, so not bit for bit) and stays strictly inside the bounds.
+(a') tests/c/fmi3_closed_loop.c on the x86_64-windows DLLs of fmu/fmi3/*.fmu: the same through
+    the fmi3 calls, for AFTC, PID and AFFTC (bounds for AFTC).
 (b) tests/c/hostile.c, every check passing.
 (c) tests/c/fmi2_threads.c: four threads, the same work gives the same bits (the host checks),
     and the same phi as the Linux build of the same host.
@@ -14,12 +16,12 @@ tests/c/wine_bcryptprimitives.c sits beside the hosts (test only, never in an FM
 import os
 import shutil
 import subprocess
-import zipfile
+from types import SimpleNamespace
 
-import numpy as np
 import pytest
-from fmpy import read_model_description
 
+from closed_loop_host import (ALGORITHMS, HOSTS, args, check, native_run, timed, unpack,
+                              vr_args)
 from conftest import ROOT
 from test_c_abi import FMI_HEADERS, LIB, STRICT, run
 from test_hostile import NAMES
@@ -47,17 +49,10 @@ def win(fmus, tmp_path_factory):
         pytest.skip(f"LOUD SKIP: {', '.join(missing)} not installed (Debian gcc-mingw-w64-x86-64,"
                     " wine64; `make sysdeps` installs them as root): the Windows DLLs were not run")
     d = tmp_path_factory.mktemp("wine")
-    guids = {}
-    for fmu in fmus:
-        md = read_model_description(fmu)
-        model = md.coSimulation.modelIdentifier
-        with zipfile.ZipFile(fmu) as z:
-            name = f"binaries/win64/{model}.dll"
-            if name not in z.namelist():
-                pytest.fail(f"{fmu} has no {name} although mingw and wine are here: "
-                            "`make fmu` should have built it (its output says why not)")
-            (d / f"{model}.dll").write_bytes(z.read(name))
-        guids[model] = md
+    tools = f"{MINGW} and wine"
+    libs = {"2.0": unpack("2.0", "win64", "dll", d, tools),
+            "3.0": unpack("3.0", "x86_64-windows", "dll", d / "fmi3", tools)}
+    guids = {model: md for model, (_, md) in libs["2.0"].items()}
     run([MINGW, "-shared", "-O2", "-Wall", "-Werror", "-o", str(d / "bcryptprimitives.dll"),
          os.path.join(C, "wine_bcryptprimitives.c"), "-ladvapi32"])
     env = dict(os.environ, WINEPREFIX=str(d / "prefix"), WINEDEBUG="-all",
@@ -69,7 +64,11 @@ def win(fmus, tmp_path_factory):
         return subprocess.run([wine, str(exe), *args], cwd=d, env=env, capture_output=True,
                               text=True, timeout=900)
 
-    return d, guids, wine_run
+    def wine_timed(exe, *args):
+        """(stdout, wall seconds) of a run that must succeed."""
+        return timed([wine, str(exe), *args], cwd=d, env=env)
+
+    return SimpleNamespace(dir=d, mds=guids, libs=libs, run=wine_run, timed=wine_timed)
 
 
 def mingw(src, exe, *extra):
@@ -78,39 +77,32 @@ def mingw(src, exe, *extra):
          "-static", *extra])
 
 
-def vr_args(md, key, names):
-    vrs = {v.name: v.valueReference for v in md.modelVariables}
-    return [f"{key}.{n}={vrs[n]}" for n in names]
+def test_paper_scenario_under_wine_matches_the_native_runner(win, tmp_path):
+    exe = win.dir / "fmi2_closed_loop.exe"
+    mingw(HOSTS["2.0"], exe)
+    csv = win.dir / "aftc.csv"
+    out, seconds = win.timed(exe, *args(win.libs["2.0"], csv.name, "aftc", "2.0",
+                                        lambda p: p.name))
+    worst = check(out, csv, native_run("aftc", tmp_path), "aftc")
+    print(f"\nFMI 2.0 win64 under wine, aftc: max |de1| = {worst:.3g} rad, {seconds:.1f} s")
 
 
-def test_paper_scenario_under_wine_matches_the_native_runner(win, native_trajectory):
-    d, mds, wine_run = win
-    exe = d / "fmi2_closed_loop.exe"
-    mingw(os.path.join(C, "fmi2_closed_loop.c"), exe)
-    robot, ctrl = mds["ContinuumRobot"], mds["AftcController"]
-    args = (["ContinuumRobot.dll", robot.guid, "AftcController.dll", ctrl.guid, "aftc.csv", "60"]
-            + vr_args(robot, "robot", ["u_F1", "u_F2", "theta", "phi", "theta_dot", "phi_dot"])
-            + vr_args(ctrl, "ctrl", ["theta", "phi", "theta_dot", "phi_dot", "u_F1", "u_F2",
-                                     "e1_1", "e1_2", "k_b1", "k_b2", "k_c1", "k_c2", "bound_ok",
-                                     "algorithm"]))
-    p = wine_run(exe, *args)
-    assert p.returncode == 0, p.stdout + p.stderr
-    assert "closed loop: 60001 samples to t = 60.000000 s, 0 outside the bounds" in p.stdout
-    w = np.genfromtxt(d / "aftc.csv", delimiter=",", names=True)
-    ref = native_trajectory
-    assert len(w) == len(ref["time"]) == 60001
-    assert np.array_equal(w["time"], ref["time"]), "the same clock t_k on both"
-    for i in ("1", "2"):
-        e1 = w["e1_" + i]
-        delta = np.abs(e1 - ref["e1_" + i])
-        assert delta.max() <= 1e-12, f"e1_{i}: max |delta| {delta.max():.3g} rad at sample " \
-                                     f"{int(delta.argmax())}"
-        assert np.all(w["k_b" + i] < e1) and np.all(e1 < w["k_c" + i]), f"e1_{i} left the bounds"
-    assert w["bound_ok"].min() == 1.0
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_fmi3_closed_loop_under_wine_matches_the_native_runner(win, algorithm, tmp_path):
+    exe = win.dir / "fmi3_closed_loop.exe"
+    if not exe.exists():
+        mingw(HOSTS["3.0"], exe)
+    csv = win.dir / f"fmi3-{algorithm}.csv"
+    # Relative to the executable's folder, where LoadLibrary also finds the shim.
+    out, seconds = win.timed(exe, *args(win.libs["3.0"], csv.name, algorithm, "3.0",
+                                        lambda p: f"fmi3\\{p.name}"))
+    worst = check(out, csv, native_run(algorithm, tmp_path), algorithm)
+    print(f"\nFMI 3.0 x86_64-windows under wine, {algorithm}: max |de1| = {worst:.3g} rad, "
+          f"{seconds:.1f} s")
 
 
 def test_hostile_host_under_wine(win):
-    d, mds, wine_run = win
+    d, mds, wine_run = win.dir, win.mds, win.run
     exe = d / "hostile.exe"
     mingw(os.path.join(C, "hostile.c"), exe, "-pthread", "-lm")  # clock_gettime: winpthreads
     args = []
@@ -128,7 +120,7 @@ def test_hostile_host_under_wine(win):
 
 
 def test_four_threads_under_wine_agree_with_each_other_and_with_linux(win, tmp_path):
-    d, mds, wine_run = win
+    d, mds, wine_run = win.dir, win.mds, win.run
     exe = d / "fmi2_threads.exe"
     src = os.path.join(C, "fmi2_threads.c")
     mingw(src, exe, "-pthread")

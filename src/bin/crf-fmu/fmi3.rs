@@ -1,6 +1,7 @@
 //! The FMI 3.0 FMUs: fmu/fmi3/<modelIdentifier>.fmu with the FMI 3.0 model description and the
-//! same binaries as the FMI 2.0 FMUs (each exports both APIs) under FMI 3.0's platform folders
-//! `binaries/x86_64-linux/` and `binaries/x86_64-windows/`, written by the same `crf-fmu
+//! binaries of the same build as the FMI 2.0 FMUs (each exports both APIs) under FMI 3.0's
+//! platform folders (`x86_64-linux`, `aarch64-linux`, `x86_64-windows`, and one thin Mach-O
+//! each in `x86_64-darwin` and `aarch64-darwin`; platforms.rs), written by the same `crf-fmu
 //! package` run (docs/fmi3.md §1).
 
 use std::path::Path;

@@ -1,8 +1,9 @@
 //! FMU packer and model-description generator:
 //!   crf-fmu package [--lib [PLATFORM=]PATH]... [--out fmu] [--docs docs]
 //!       zips fmu/ContinuumRobot.fmu and fmu/AftcController.fmu (modelDescription.xml,
-//!       binaries/<platform>/<modelIdentifier>.<so|dll|dylib> for each --lib given, linux64,
-//!       win64 or darwin64, default linux64=target/release/libcrf.so; documentation/:
+//!       binaries/<platform>/<modelIdentifier>.<so|dll|dylib> for each --lib given (linux64,
+//!       aarch64-linux, win64, darwin64, x86_64-darwin, aarch64-darwin: platforms.rs says
+//!       which goes into which standard), default linux64=target/release/libcrf.so; documentation/:
 //!       index.html, the pages of --docs (model.md, equations.md) as HTML, the licences)
 //!       and fmu/ClosedLoop.ssp
 //!       (both FMUs wired into the closed loop of the paper scenario, SSP 1.0)
@@ -68,7 +69,7 @@ fn package(args: &[String]) -> Result<(), String> {
             "--lib" => {
                 let (platform, path) = platforms::parse_lib(value)?;
                 if libs.iter().any(|(p, _)| *p == platform) {
-                    return Err(format!("--lib {}: given twice", platform.name()));
+                    return Err(format!("--lib {}: given twice", platform.arg()));
                 }
                 libs.push((platform, path));
             }
@@ -95,7 +96,7 @@ fn package(args: &[String]) -> Result<(), String> {
         let path = out.join(format!("{}.fmu", m.model_identifier));
         let libs: Vec<_> = binaries
             .iter()
-            .map(|(p, b)| (p.name(), p.extension(), b.as_slice()))
+            .filter_map(|(p, b)| Some((p.fmi2_name()?, p.extension(), b.as_slice())))
             .collect();
         let xml = model_description(m);
         write_fmu(
@@ -106,7 +107,7 @@ fn package(args: &[String]) -> Result<(), String> {
             &doc::documentation(m, &intro, &pages),
         )
         .map_err(|e| format!("{}: {e}", path.display()))?;
-        let names: Vec<&str> = binaries.iter().map(|(p, _)| p.name()).collect();
+        let names: Vec<&str> = libs.iter().map(|(folder, _, _)| *folder).collect();
         println!(
             "wrote {} ({}; {})",
             path.display(),

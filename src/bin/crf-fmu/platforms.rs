@@ -1,7 +1,13 @@
-//! The libraries an FMU carries, one per FMI 2.0 platform (`--lib linux64=PATH`, `--lib
-//! win64=PATH`, `--lib darwin64=PATH`). Each file is refused unless it exists, is the kind of
+//! The libraries an FMU carries, one per platform (`--lib PLATFORM=PATH`, PLATFORM one of
+//! [`Platform::ALL`]'s `arg()` names). Each file is refused unless it exists, is the kind of
 //! binary that platform loads, and is not older than the library's sources: a missing or stale
 //! binary must stop the packer, not end up in an FMU.
+//!
+//! Which standard gets which file (docs/platforms.md): the universal Mach-O goes only into FMI
+//! 2.0's `darwin64`, the two thin ones only into FMI 3.0's `x86_64-darwin` and `aarch64-darwin`
+//! (FMI 3.0 wants one architecture per folder); the Arm Linux library goes into both, under the
+//! FMI 3.0 platform tuple `aarch64-linux`, which FMI 2.0.4 §2.3 names for platforms beyond its
+//! own six.
 
 use std::path::{Path, PathBuf};
 use std::time::SystemTime;
@@ -9,43 +15,78 @@ use std::time::SystemTime;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Platform {
     Linux64,
+    LinuxAarch64,
     Win64,
     Darwin64,
+    DarwinX86_64,
+    DarwinAarch64,
 }
 
-impl Platform {
-    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
+const ELF_X86_64: u16 = 0x3e;
+const ELF_AARCH64: u16 = 0xb7;
+const MACHO_X86_64: u32 = 0x0100_0007;
+const MACHO_ARM64: u32 = 0x0100_000c;
 
-    /// The folder name under `binaries/` (FMI 2.0 standard, section 2.1).
-    pub fn name(self) -> &'static str {
+impl Platform {
+    pub const ALL: [Platform; 6] = [
+        Platform::Linux64,
+        Platform::LinuxAarch64,
+        Platform::Win64,
+        Platform::Darwin64,
+        Platform::DarwinX86_64,
+        Platform::DarwinAarch64,
+    ];
+
+    /// The name `--lib NAME=PATH` takes: the FMI 2.0 folder where there is one, else the FMI
+    /// 3.0 platform tuple.
+    pub fn arg(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
+            Platform::LinuxAarch64 => "aarch64-linux",
             Platform::Win64 => "win64",
             Platform::Darwin64 => "darwin64",
+            Platform::DarwinX86_64 => "x86_64-darwin",
+            Platform::DarwinAarch64 => "aarch64-darwin",
         }
     }
 
-    /// The folder name under `binaries/` in an FMI 3.0 FMU (FMI 3.0 standard, section 2.5.1.1:
-    /// `<architecture>-<os>`). A universal Mach-O has none: FMI 3.0 wants one file per
-    /// architecture, `x86_64-darwin` and `aarch64-darwin`, which the packer is not given yet.
+    /// The folder under `binaries/` in an FMI 2.0 FMU (FMI 2.0 §2.3 names win32/64, linux32/64,
+    /// darwin32/64; FMI 2.0.4 adds FMI 3.0's platform tuples for any other platform). The thin
+    /// Mach-O files have none: FMI 2.0's `darwin64` holds the universal one.
+    pub fn fmi2_name(self) -> Option<&'static str> {
+        match self {
+            Platform::Linux64 => Some("linux64"),
+            Platform::LinuxAarch64 => Some("aarch64-linux"),
+            Platform::Win64 => Some("win64"),
+            Platform::Darwin64 => Some("darwin64"),
+            Platform::DarwinX86_64 | Platform::DarwinAarch64 => None,
+        }
+    }
+
+    /// The folder under `binaries/` in an FMI 3.0 FMU (FMI 3.0 §2.5.1.4.1: `<arch>-<os>`, one
+    /// architecture each). The universal Mach-O has none: its slices come as the thin files.
     pub fn fmi3_name(self) -> Option<&'static str> {
         match self {
             Platform::Linux64 => Some("x86_64-linux"),
+            Platform::LinuxAarch64 => Some("aarch64-linux"),
             Platform::Win64 => Some("x86_64-windows"),
             Platform::Darwin64 => None,
+            Platform::DarwinX86_64 => Some("x86_64-darwin"),
+            Platform::DarwinAarch64 => Some("aarch64-darwin"),
         }
     }
 
     pub fn extension(self) -> &'static str {
         match self {
-            Platform::Linux64 => "so",
+            Platform::Linux64 | Platform::LinuxAarch64 => "so",
             Platform::Win64 => "dll",
-            Platform::Darwin64 => "dylib",
+            Platform::Darwin64 | Platform::DarwinX86_64 | Platform::DarwinAarch64 => "dylib",
         }
     }
 
-    /// What a host of this platform can load: an x86-64 ELF, an x86-64 PE, or a universal
-    /// Mach-O with both Mac architectures (an Intel-only file would fail on Apple silicon).
+    /// What a host of this platform can load: a 64-bit little-endian ELF of its architecture,
+    /// an x86-64 PE, a universal Mach-O with both Mac architectures (an Intel-only file would
+    /// fail on Apple silicon), or a thin 64-bit Mach-O dylib of the folder's one architecture.
     fn check_format(self, b: &[u8]) -> Result<(), &'static str> {
         let u16le = |at: usize| b.get(at..at + 2).map(|s| u16::from_le_bytes([s[0], s[1]]));
         let u32le = |at: usize| {
@@ -56,13 +97,16 @@ impl Platform {
             b.get(at..at + 4)
                 .map(|s| u32::from_be_bytes(s.try_into().unwrap()))
         };
+        let elf = |machine: u16| b.starts_with(b"\x7fELF\x02\x01") && u16le(18) == Some(machine);
+        // MH_MAGIC_64 and MH_DYLIB (mach-o/loader.h); the CPU type sits between them.
+        let thin = |cpu: u32| {
+            u32le(0) == Some(0xfeed_facf) && u32le(4) == Some(cpu) && u32le(12) == Some(6)
+        };
         match self {
-            Platform::Linux64 => {
-                if b.starts_with(b"\x7fELF\x02\x01") && u16le(18) == Some(0x3e) {
-                    return Ok(());
-                }
-                Err("not a 64-bit little-endian x86-64 ELF file")
-            }
+            Platform::Linux64 if elf(ELF_X86_64) => Ok(()),
+            Platform::Linux64 => Err("not a 64-bit little-endian x86-64 ELF file"),
+            Platform::LinuxAarch64 if elf(ELF_AARCH64) => Ok(()),
+            Platform::LinuxAarch64 => Err("not a 64-bit little-endian AArch64 ELF file"),
             Platform::Win64 => {
                 let pe = u32le(0x3c).map(|o| o as usize);
                 let ok = b.starts_with(b"MZ")
@@ -76,32 +120,38 @@ impl Platform {
             }
             Platform::Darwin64 => {
                 const FAT_MAGIC: u32 = 0xcafe_babe;
-                const X86_64: u32 = 0x0100_0007;
-                const ARM64: u32 = 0x0100_000c;
                 if u32be(0) != Some(FAT_MAGIC) {
                     return Err("not a universal Mach-O file (llvm-lipo -create makes one)");
                 }
                 let n = u32be(4).unwrap_or(0) as usize;
                 let cpus: Vec<u32> = (0..n.min(16)).filter_map(|i| u32be(8 + 20 * i)).collect();
-                if cpus.contains(&X86_64) && cpus.contains(&ARM64) {
+                if cpus.contains(&MACHO_X86_64) && cpus.contains(&MACHO_ARM64) {
                     return Ok(());
                 }
                 Err("a universal Mach-O file without both x86_64 and arm64")
             }
+            Platform::DarwinX86_64 if thin(MACHO_X86_64) => Ok(()),
+            Platform::DarwinX86_64 => Err("not a thin x86_64 Mach-O dylib"),
+            Platform::DarwinAarch64 if thin(MACHO_ARM64) => Ok(()),
+            Platform::DarwinAarch64 => Err("not a thin arm64 Mach-O dylib"),
         }
     }
 }
 
-/// `linux64=PATH`; a bare `PATH` is the Linux library (the packer's one option before there
+/// `linux64=PATH` (see [`Platform::arg`]); a bare `PATH` is the Linux library (the packer's one option before there
 /// were other platforms).
 pub fn parse_lib(arg: &str) -> Result<(Platform, PathBuf), String> {
     match arg.split_once('=') {
         Some((name, path)) => Platform::ALL
             .into_iter()
-            .find(|p| p.name() == name)
+            .find(|p| p.arg() == name)
             .map(|p| (p, PathBuf::from(path)))
             .ok_or_else(|| {
-                format!("--lib {arg}: unknown platform {name} (linux64, win64, darwin64)")
+                let known: Vec<&str> = Platform::ALL.iter().map(|p| p.arg()).collect();
+                format!(
+                    "--lib {arg}: unknown platform {name} ({})",
+                    known.join(", ")
+                )
             }),
         None => Ok((Platform::Linux64, PathBuf::from(arg))),
     }
@@ -112,20 +162,20 @@ pub fn load(platform: Platform, path: &Path, sources: &Path) -> Result<Vec<u8>, 
     let bytes = std::fs::read(path).map_err(|e| {
         format!(
             "{} library {}: {e} (build it with `make fmu`)",
-            platform.name(),
+            platform.arg(),
             path.display()
         )
     })?;
     platform
         .check_format(&bytes)
-        .map_err(|e| format!("{} library {}: {e}", platform.name(), path.display()))?;
+        .map_err(|e| format!("{} library {}: {e}", platform.arg(), path.display()))?;
     let built = modified(path)?;
     if let Some((newest, when)) = newest_source(sources)?
         && when > built
     {
         return Err(format!(
             "{} library {} is stale: {} changed after it was built (rebuild: `make fmu`)",
-            platform.name(),
+            platform.arg(),
             path.display(),
             newest.display()
         ));
@@ -170,10 +220,19 @@ fn newest_source(src: &Path) -> Result<Option<(PathBuf, SystemTime)>, String> {
 mod tests {
     use super::*;
 
-    fn elf() -> Vec<u8> {
+    fn elf(machine: u16) -> Vec<u8> {
         let mut b = b"\x7fELF\x02\x01\x01".to_vec();
         b.resize(64, 0);
-        b[18] = 0x3e;
+        b[18..20].copy_from_slice(&machine.to_le_bytes());
+        b
+    }
+
+    fn thin(cpu: u32, filetype: u32) -> Vec<u8> {
+        let mut b = 0xfeed_facf_u32.to_le_bytes().to_vec();
+        b.extend(cpu.to_le_bytes());
+        b.extend(0_u32.to_le_bytes());
+        b.extend(filetype.to_le_bytes());
+        b.resize(32, 0);
         b
     }
 
@@ -198,15 +257,18 @@ mod tests {
 
     #[test]
     fn each_platform_takes_only_its_own_kind_of_binary() {
-        let files = [elf(), pe(0x8664), fat(&[0x0100_0007, 0x0100_000c])];
+        // In the order of Platform::ALL.
+        let files = [
+            elf(ELF_X86_64),
+            elf(ELF_AARCH64),
+            pe(0x8664),
+            fat(&[MACHO_X86_64, MACHO_ARM64]),
+            thin(MACHO_X86_64, 6),
+            thin(MACHO_ARM64, 6),
+        ];
         for (i, p) in Platform::ALL.into_iter().enumerate() {
             for (j, f) in files.iter().enumerate() {
-                assert_eq!(
-                    p.check_format(f).is_ok(),
-                    i == j,
-                    "{} vs file {j}",
-                    p.name()
-                );
+                assert_eq!(p.check_format(f).is_ok(), i == j, "{} vs file {j}", p.arg());
             }
         }
         assert!(
@@ -215,14 +277,44 @@ mod tests {
         );
         assert!(
             Platform::Darwin64
-                .check_format(&fat(&[0x0100_0007]))
+                .check_format(&fat(&[MACHO_X86_64]))
                 .is_err(),
             "Intel only"
+        );
+        assert!(
+            Platform::DarwinAarch64
+                .check_format(&thin(MACHO_ARM64, 1))
+                .is_err(),
+            "an object file, not a dylib"
         );
         assert!(
             Platform::Linux64.check_format(b"\x7fEL").is_err(),
             "truncated"
         );
+    }
+
+    #[test]
+    fn each_file_goes_to_the_folders_of_its_standard() {
+        let folders = |f: fn(Platform) -> Option<&'static str>| -> Vec<&str> {
+            Platform::ALL.into_iter().filter_map(f).collect()
+        };
+        assert_eq!(
+            folders(Platform::fmi2_name),
+            ["linux64", "aarch64-linux", "win64", "darwin64"]
+        );
+        assert_eq!(
+            folders(Platform::fmi3_name),
+            [
+                "x86_64-linux",
+                "aarch64-linux",
+                "x86_64-windows",
+                "x86_64-darwin",
+                "aarch64-darwin"
+            ]
+        );
+        for p in Platform::ALL {
+            assert_eq!(parse_lib(&format!("{}=x", p.arg())).unwrap().0, p);
+        }
     }
 
     #[test]
@@ -253,7 +345,7 @@ mod tests {
                 .unwrap_err()
                 .contains("make fmu")
         );
-        std::fs::write(&lib, elf()).unwrap();
+        std::fs::write(&lib, elf(ELF_X86_64)).unwrap();
         assert!(
             load(Platform::Linux64, &lib, &src).is_ok(),
             "no sources: nothing to be stale"
