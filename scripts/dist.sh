@@ -23,13 +23,17 @@ tree() {
     echo "$dir"
 }
 
-if [ -f "$STAGE/linux64.so" ]; then
-    name=crf-$VERSION-linux-x86_64
+# Linux: x86-64, and 64-bit Arm (Raspberry Pi OS 64-bit, Graviton, ...) when it was built.
+linux() {
+    [ -f "$STAGE/$1.so" ] || return 0
+    name=crf-$VERSION-linux-$2
     d=$(tree "$name")
-    cp "$STAGE/linux64.so" "$d/lib/libcrf.so"
+    cp "$STAGE/$1.so" "$d/lib/libcrf.so"
     tar -C "$WORK" -czf "$OUT/$name.tar.gz" "$name"
     echo "dist: $OUT/$name.tar.gz"
-fi
+}
+linux linux64 x86_64
+linux aarch64-linux aarch64
 
 if [ -f "$STAGE/win64.dll" ]; then
     name=crf-$VERSION-windows-x86_64

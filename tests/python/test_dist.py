@@ -1,6 +1,7 @@
 """The C/C++ archives of `make dist` (docs/platforms.md), used the way the docs say: the paper
 scenario of examples/c/closed_loop.c compiled against each archive's headers and library and run,
-its RMSE against `crf simulate`. Linux natively; Windows with mingw under wine, once through the
+its RMSE against `crf simulate`. Linux x86-64 natively, Linux aarch64 cross-compiled and run under
+qemu-aarch64; Windows with mingw under wine, once through the
 MinGW import library and once through an import library made from the archive's .def file (what
 MSVC's `lib /def:` does), so a missing export in the .def fails the link. The macOS archive can
 only be read here: its contents are checked."""
@@ -15,6 +16,7 @@ import pytest
 
 from conftest import ROOT
 from test_c_abi import STRICT, run
+from test_qemu import CROSS_GCC, QEMU, SYSROOT
 from test_wine import MINGW, wine_loader
 
 DIST = os.path.join(ROOT, "dist")
@@ -42,8 +44,15 @@ def check_rmse(out, native):
         assert abs(float(s[key]) - ref[key]) < 1e-12, (key, s[key], ref[key])
 
 
-def test_linux_archive_links_and_runs(tmp_path, native):
-    name = f"crf-{VERSION}-linux-x86_64"
+@pytest.mark.parametrize("arch", ["x86_64", "aarch64"])
+def test_linux_archive_links_and_runs(tmp_path, native, arch):
+    name = f"crf-{VERSION}-linux-{arch}"
+    cc, runner = "gcc", []
+    if arch == "aarch64":
+        cc, runner = CROSS_GCC, [QEMU, "-L", SYSROOT]
+        if not (shutil.which(CROSS_GCC) and shutil.which(QEMU)):
+            pytest.skip(f"LOUD SKIP: {CROSS_GCC} or {QEMU} not installed (`make sysdeps` "
+                        "installs them as root): the aarch64 archive was not tried")
     with tarfile.open(archive(name + ".tar.gz")) as t:
         t.extractall(tmp_path, filter="data")
     d = tmp_path / name
@@ -51,9 +60,9 @@ def test_linux_archive_links_and_runs(tmp_path, native):
         sorted(HEADERS + ["lib/libcrf.so"])
     exe = d / "bin" / "closed_loop"
     exe.parent.mkdir()
-    run(["gcc", "-std=c99", *STRICT, "-O2", "-I", str(d / "include"), EXAMPLE, "-L", str(d / "lib"),
+    run([cc, "-std=c99", *STRICT, "-O2", "-I", str(d / "include"), EXAMPLE, "-L", str(d / "lib"),
          "-lcrf", "-Wl,-rpath,$ORIGIN/../lib", "-lm", "-o", str(exe)])
-    check_rmse(run([str(exe)]), native)
+    check_rmse(run([*runner, str(exe)]), native)
 
 
 @pytest.fixture(scope="module")
