@@ -1,8 +1,8 @@
 # Quick start: `make demo` (build both FMUs, run the paper scenario through fmpy, print the
 # result table, write the plots to results/) and `make test` (every test). `make fmu` builds
 # fmu/ContinuumRobot.fmu, fmu/AftcController.fmu and fmu/ClosedLoop.ssp from source, with the
-# linux64, win64 and darwin64 binaries (docs/platforms.md), and fmu/fmi3/*.fmu (FMI 3.0,
-# docs/fmi3.md); `make dist` the C/C++ archives.
+# linux64, aarch64-linux, win64 and darwin64 binaries (docs/platforms.md), and fmu/fmi3/*.fmu
+# (FMI 3.0, docs/fmi3.md); `make dist` the C/C++ archives.
 
 CARGO ?= cargo
 PYTHON ?= python3
@@ -23,8 +23,8 @@ TOOLS := $(or $(CRF_TOOLS),$(HOME)/.cache/crf-tools)
 export CRF_TOOLS := $(TOOLS)
 
 # Always rebuilt: cargo decides what is stale, the packer is quick. The script cross-builds
-# win64 and darwin64 (installing the toolchains when missing, or saying which one it left
-# out and why) into a stage it empties first, so only this run's binaries are packed.
+# aarch64-linux, win64 and darwin (installing the toolchains when missing, or saying which one
+# it left out and why) into a stage it empties first, so only this run's binaries are packed.
 LIB_STAGE := target/fmu-libs
 fmu: build
 	@libs=$$(CARGO=$(CARGO) scripts/platform-libs.sh $(LIB_STAGE)) && \

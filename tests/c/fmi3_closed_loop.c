@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "dl.h"
+#include "closed_loop.h"
 #include "fmi3Functions.h"
 
 typedef struct {
@@ -36,19 +37,6 @@ typedef struct {
     fmi3Instance c;
     dl_lib lib;
 } Fmu;
-
-static int n_vrs;
-static char **vr_args;
-
-static fmi3ValueReference vr(const char *model, const char *name) {
-    char key[128];
-    snprintf(key, sizeof key, "%s.%s=", model, name);
-    for (int i = 0; i < n_vrs; i++)
-        if (strncmp(vr_args[i], key, strlen(key)) == 0)
-            return (fmi3ValueReference)strtoul(vr_args[i] + strlen(key), NULL, 10);
-    fprintf(stderr, "no value reference %s\n", key);
-    exit(2);
-}
 
 static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category,
                    fmi3String message) {
@@ -94,8 +82,7 @@ int main(int argc, char **argv) {
                 "name=vr...\n", argv[0]);
         return 1;
     }
-    n_vrs = argc - 8;
-    vr_args = argv + 8;
+    const Wiring w = wiring(argc, argv, 8);
     const double h = 1e-3, t_end = atof(argv[6]);
     const fmi3Int64 algorithm = atol(argv[7]);
     /* The step count the way crf_master.py and the native runner's clock have it. */
@@ -104,49 +91,31 @@ int main(int argc, char **argv) {
     Fmu robot, ctrl;
     open_fmu(&robot, argv[1], argv[2], "robot");
     open_fmu(&ctrl, argv[3], argv[4], "controller");
-    const fmi3ValueReference algorithm_vr = vr("ctrl", "algorithm");
-    CHECK(ctrl.SetInt64(ctrl.c, &algorithm_vr, 1, &algorithm, 1))
+    CHECK(ctrl.SetInt64(ctrl.c, &w.algorithm, 1, &algorithm, 1))
     Fmu *both[2] = { &robot, &ctrl };
     for (int i = 0; i < 2; i++) {
         CHECK(both[i]->EnterInit(both[i]->c, fmi3False, 0.0, 0.0, fmi3True, t_end))
         CHECK(both[i]->ExitInit(both[i]->c))
     }
-    static const char *state[4] = { "theta", "phi", "theta_dot", "phi_dot" };
-    static const char *signals[6] = { "e1_1", "e1_2", "k_b1", "k_b2", "k_c1", "k_c2" };
-    fmi3ValueReference robot_x[4], ctrl_x[4], robot_u[2], ctrl_u[2], out[6], bound_ok;
-    for (int i = 0; i < 4; i++) {
-        robot_x[i] = vr("robot", state[i]);
-        ctrl_x[i] = vr("ctrl", state[i]);
-    }
-    robot_u[0] = vr("robot", "u_F1");
-    robot_u[1] = vr("robot", "u_F2");
-    ctrl_u[0] = vr("ctrl", "u_F1");
-    ctrl_u[1] = vr("ctrl", "u_F2");
-    for (int i = 0; i < 6; i++) out[i] = vr("ctrl", signals[i]);
-    bound_ok = vr("ctrl", "bound_ok");
-
-    FILE *csv = fopen(argv[5], "w");
-    if (!csv) { perror(argv[5]); return 5; }
-    fprintf(csv, "time,e1_1,e1_2,k_b1,k_b2,k_c1,k_c2,bound_ok\n");
+    FILE *csv = csv_open(argv[5]);
     double t = 0.0, x[4], u[2], y[6];
     long outside = 0;
     for (long k = 0; k <= n; k++) {
         fmi3Boolean ok = fmi3False;
-        CHECK(robot.GetFloat64(robot.c, robot_x, 4, x, 4))
-        CHECK(ctrl.SetFloat64(ctrl.c, ctrl_x, 4, x, 4))
-        CHECK(ctrl.GetFloat64(ctrl.c, ctrl_u, 2, u, 2))
-        CHECK(ctrl.GetFloat64(ctrl.c, out, 6, y, 6))
-        CHECK(ctrl.GetBoolean(ctrl.c, &bound_ok, 1, &ok, 1))
+        CHECK(robot.GetFloat64(robot.c, w.robot_x, 4, x, 4))
+        CHECK(ctrl.SetFloat64(ctrl.c, w.ctrl_x, 4, x, 4))
+        CHECK(ctrl.GetFloat64(ctrl.c, w.ctrl_u, 2, u, 2))
+        CHECK(ctrl.GetFloat64(ctrl.c, w.out, 6, y, 6))
+        CHECK(ctrl.GetBoolean(ctrl.c, &w.bound_ok, 1, &ok, 1))
         outside += ok ? 0 : 1;
-        fprintf(csv, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", t, y[0], y[1], y[2], y[3],
-                y[4], y[5], ok ? 1 : 0);
+        csv_row(csv, t, y, ok ? 1 : 0);
         if (k == n) break;
-        CHECK(robot.SetFloat64(robot.c, robot_u, 2, u, 2))
+        CHECK(robot.SetFloat64(robot.c, w.robot_u, 2, u, 2))
         step(&robot, t, h);
         step(&ctrl, t, h);
         t += h; /* the native runner's clock, so both see the very same times */
     }
-    if (fclose(csv) != 0) { perror(argv[5]); return 5; }
+    csv_close(csv, argv[5]);
     for (int i = 0; i < 2; i++) {
         CHECK(both[i]->Terminate(both[i]->c))
         both[i]->FreeInstance(both[i]->c);

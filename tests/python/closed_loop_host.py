@@ -13,12 +13,11 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from conftest import CONTROLLER, CRF, ROBOT, ROOT
+from conftest import CONTROLLER, ROBOT, ROOT
+# native_run: every signal of `crf simulate --out` for one algorithm.
+from test_fmi3 import ALGORITHMS, CONTROLLER3, ROBOT3, native_run  # noqa: F401
 
-ROBOT3 = os.path.join(ROOT, "fmu", "fmi3", "ContinuumRobot.fmu")
-CONTROLLER3 = os.path.join(ROOT, "fmu", "fmi3", "AftcController.fmu")
 FMUS = {"2.0": (ROBOT, CONTROLLER), "3.0": (ROBOT3, CONTROLLER3)}
-ALGORITHMS = {"aftc": 1, "pid": 2, "afftc": 3}
 HOSTS = {"2.0": os.path.join(ROOT, "tests", "c", "fmi2_closed_loop.c"),
          "3.0": os.path.join(ROOT, "tests", "c", "fmi3_closed_loop.c")}
 TOLERANCE = 1e-12  # rad, at every sample
@@ -67,15 +66,6 @@ def args(libs, csv, algorithm, version, lib_name=str):
     else:
         assert algorithm == "aftc", "tests/c/fmi2_closed_loop.c runs AFTC only"
     return head + vrs
-
-
-def native_run(algorithm, tmp_path):
-    """Every signal of `crf simulate` for the paper scenario under `algorithm`."""
-    csv = tmp_path / f"native-{algorithm}.csv"
-    subprocess.run([CRF, "simulate", "--controller", algorithm, "--out", str(csv)],
-                   check=True, capture_output=True)
-    data = np.genfromtxt(csv, delimiter=",", names=True)
-    return {name: data[name] for name in data.dtype.names}
 
 
 def timed(cmd, **kw):

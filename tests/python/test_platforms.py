@@ -19,9 +19,10 @@ import pytest
 
 from conftest import CONTROLLER, ROBOT, ROOT
 from test_c_abi import fmi3_header_functions
+from test_fmi3 import CONTROLLER3, ROBOT3
 
 MODELS = {"ContinuumRobot": ROBOT, "AftcController": CONTROLLER}
-FMI3 = {model: os.path.join(ROOT, "fmu", "fmi3", f"{model}.fmu") for model in MODELS}
+FMI3 = {"ContinuumRobot": ROBOT3, "AftcController": CONTROLLER3}
 # The folders each standard's FMUs carry (src/bin/crf-fmu/platforms.rs), and their files' suffix.
 EXT = {"linux64": "so", "aarch64-linux": "so", "win64": "dll", "darwin64": "dylib"}
 EXT3 = {"x86_64-linux": "so", "aarch64-linux": "so", "x86_64-windows": "dll",
