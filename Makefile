@@ -1,9 +1,9 @@
 # Quick start: `make demo` (build both FMUs, run the paper scenario through fmpy, print the
 # result table, write the plots to results/) and `make test` (every test). `make fmu` builds
 # fmu/ContinuumRobot.fmu, fmu/AftcController.fmu and fmu/ClosedLoop.ssp from source, with the
-# linux64, win64 and darwin64 binaries (docs/platforms.md), fmu/fmi3/*.fmu (FMI 3.0,
-# docs/fmi3.md) and fmu/ClosedLoop.fmu (docs/interoperability.md §7); `make dist` the C/C++
-# archives.
+# linux64, aarch64-linux, win64 and darwin64 binaries (docs/platforms.md), fmu/fmi3/*.fmu
+# (FMI 3.0, docs/fmi3.md) and fmu/ClosedLoop.fmu (docs/interoperability.md §7); `make dist`
+# the C/C++ archives.
 
 CARGO ?= cargo
 PYTHON ?= python3
@@ -25,8 +25,8 @@ TOOLS := $(or $(CRF_TOOLS),$(HOME)/.cache/crf-tools)
 export CRF_TOOLS := $(TOOLS)
 
 # Always rebuilt: cargo decides what is stale, the packer is quick. The script cross-builds
-# win64 and darwin64 (installing the toolchains when missing, or saying which one it left
-# out and why) into a stage it empties first, so only this run's binaries are packed.
+# aarch64-linux, win64 and darwin (installing the toolchains when missing, or saying which one
+# it left out and why) into a stage it empties first, so only this run's binaries are packed.
 LIB_STAGE := target/fmu-libs
 # ClosedLoop.fmu is fmpy's container_fmu (so the venv) around fmu/fmi3/*.fmu, wired from the SSD.
 fmu: build venv
@@ -62,11 +62,13 @@ py-test: fmu dist venv interop
 test: lint rust-test py-test
 
 # What the interoperability tests (tests/python/test_masters_*.py) need beyond the venv: the
-# Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), and for
-# tests/python/test_platforms.py and test_wine.py wine64, mingw-w64 and llvm, installed when
-# missing and we are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
+# Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), for
+# tests/python/test_platforms.py and test_wine.py wine64, mingw-w64 and llvm, and for
+# test_qemu.py qemu-user and the aarch64 cross gcc and glibc, installed when missing and we
+# are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
 # and fmi-sim 0.7.0 in the tool cache (built once per machine, about 7 min on 2 cores).
-SYSDEPS := libtbb12 libclang-dev wine64 gcc-mingw-w64-x86-64 llvm
+SYSDEPS := libtbb12 libclang-dev wine64 gcc-mingw-w64-x86-64 llvm qemu-user gcc-aarch64-linux-gnu \
+    libc6-dev-arm64-cross
 FMI_SIM_ROOT := $(TOOLS)/fmi-sim-0.7.0
 FMI_SIM := $(FMI_SIM_ROOT)/bin/fmi-sim
 
