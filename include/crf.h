@@ -833,6 +833,77 @@ extern "C" {
 #endif // __cplusplus
 
 /**
+ * Writes scenario `index` of the campaign with `seed`, for runs of `t_end` seconds and
+ * controller `algorithm` (a `CrfAlgorithm`), as TOML: the file `crf campaign --only` writes,
+ * for `crf simulate --scenario` or `crf_run_scenario`. The draw is that of `crf campaign`
+ * (scenario k's own xoshiro256** stream seeded from seed and k).
+ *
+ * # Safety
+ * `buf` must be NULL or point to `capacity` writable bytes; `written` must be NULL or point to
+ * a writable, aligned `size_t`. Any thread.
+ */
+CrfStatus crf_campaign_scenario(uint64_t seed,
+                                uint64_t index,
+                                double t_end,
+                                int32_t algorithm,
+                                char *buf,
+                                size_t capacity,
+                                size_t *written);
+
+/**
+ * Runs one scenario (TOML text, as `crf scenario` prints) to its end and writes its summary
+ * (TOML, as `crf simulate` prints). `algorithm` 0 keeps the scenario's controller, a
+ * `CrfAlgorithm` replaces it. A scenario that does not parse or validate returns
+ * `CRF_ERR_INVALID_PARAMETER` with the field and value in the message.
+ *
+ * # Safety
+ * `scenario` must be NULL or a NUL-terminated string; `buf`, `written` as for
+ * `crf_campaign_scenario`. Any thread.
+ */
+CrfStatus crf_run_scenario(const char *scenario,
+                           int32_t algorithm,
+                           char *buf,
+                           size_t capacity,
+                           size_t *written);
+
+/**
+ * Runs scenario `index` of the campaign with `seed` (runs of `t_end` seconds) with controller
+ * `algorithm` and writes its line of `campaign.csv`, newline included, byte for byte the line
+ * `crf campaign` writes. A scenario that fails inside the library (an error, or a caught panic)
+ * still returns `CRF_OK`: its row has empty result columns and the reason in `error`.
+ *
+ * # Safety
+ * `buf`, `written` as for `crf_campaign_scenario`. Any thread.
+ */
+CrfStatus crf_campaign_row(uint64_t seed,
+                           uint64_t index,
+                           double t_end,
+                           int32_t algorithm,
+                           char *buf,
+                           size_t capacity,
+                           size_t *written);
+
+/**
+ * Writes the header line of `campaign.csv`, newline included.
+ *
+ * # Safety
+ * `buf`, `written` as for `crf_campaign_scenario`. Any thread.
+ */
+CrfStatus crf_campaign_header(char *buf, size_t capacity, size_t *written);
+
+/**
+ * Builds `summary.csv`, `summary.md` and `failures/` beside the finished `campaign.csv` at
+ * `csv_path` (the campaign with `seed` and runs of `t_end` seconds): `crf campaign report`.
+ * A file that cannot be read, belongs to another seed or duration, or lacks rows returns
+ * `CRF_ERR_INVALID_ARGUMENT` with the path and the line in the message.
+ *
+ * # Safety
+ * `csv_path` must be NULL or a NUL-terminated string. Any thread; not two reports into one
+ * directory at once.
+ */
+CrfStatus crf_campaign_report(const char *csv_path, uint64_t seed, double t_end);
+
+/**
  * Creates a controller from `*params` and stores its handle in `*out` (NULL on failure).
  *
  * Fails with `CRF_ERR_INVALID_PARAMETER` naming the field and value (for example

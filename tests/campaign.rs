@@ -7,7 +7,7 @@ use std::process::Command;
 
 use crf::control::Algorithm;
 use crf::control::aftc::AftcParams;
-use crf::sim::campaign::{self, Config, Draw, FaultClass, draw, report};
+use crf::sim::campaign::{self, Config, Draw, FaultClass, draw, output, parse, report};
 use crf::sim::{self, Scenario};
 
 /// The paper scenario with the φ actuator stuck (ρ₂ = 0) for 1.5 s from 10 s: only ς₂ = 0.8 N
@@ -182,14 +182,14 @@ fn the_campaign_is_the_same_for_any_thread_count_and_changes_with_the_seed() {
     // A record is the scenario run alone.
     let records = campaign::run_campaign(&config(11), 2).unwrap();
     let r = &records[3 * 4 + 1];
-    assert_eq!((r.draw.index, r.results.algorithm.as_str()), (4, "pid"));
+    assert_eq!((r.draw.index, r.algorithm), (4, Algorithm::Pid));
     let alone = sim::run(
         &Draw::new(11, 4, 3.0).scenario(11, 3.0, Algorithm::Pid),
         |_| {},
     )
     .unwrap()
     .results;
-    assert_eq!(r.results, alone);
+    assert_eq!(r.outcome, Ok(alone));
 }
 
 #[test]
@@ -205,20 +205,19 @@ fn summary_statistics_match_the_records() {
         let s = report::stats(&records, a);
         let mine: Vec<_> = records
             .iter()
-            .filter(|r| r.results.algorithm == a.name())
+            .filter(|r| r.algorithm == a)
+            .map(|r| (r, r.results().unwrap()))
             .collect();
         assert_eq!(s.runs, 9);
         assert_eq!(
             s.inside,
             mine.iter()
-                .filter(|r| r.results.samples_outside_bounds == 0)
+                .filter(|(_, x)| x.samples_outside_bounds == 0)
                 .count()
         );
-        let worst = mine
-            .iter()
-            .map(|r| r.results.max_mu[0].max(r.results.max_mu[1]));
+        let worst = mine.iter().map(|(_, x)| x.max_mu[0].max(x.max_mu[1]));
         assert_eq!(s.worst_mu, worst.fold(f64::MIN, f64::max));
-        let mut rmse: Vec<f64> = mine.iter().map(|r| r.results.rmse_phi).collect();
+        let mut rmse: Vec<f64> = mine.iter().map(|(_, x)| x.rmse_phi).collect();
         rmse.sort_by(f64::total_cmp);
         // Nearest rank on 9 values: the median is the 5th, p95 and max the 9th.
         assert_eq!(
@@ -227,8 +226,8 @@ fn summary_statistics_match_the_records() {
         );
         let failures: Vec<u64> = mine
             .iter()
-            .filter(|r| !r.inside())
-            .map(|r| r.draw.index)
+            .filter(|(r, _)| !r.inside())
+            .map(|(r, _)| r.draw.index)
             .collect();
         assert_eq!(s.failures, failures);
     }
@@ -382,4 +381,126 @@ fn cli_campaign_rejects_bad_arguments() {
     assert!(
         err(&["--n", "3", "--seed", "1", "--out", o, "--duration", "-1"]).contains("--duration")
     );
+}
+
+#[test]
+fn campaign_csv_reads_back_into_the_same_records() {
+    let config = Config {
+        n: 4,
+        seed: 3,
+        t_end: 2.0,
+        algorithms: vec![Algorithm::Pid, Algorithm::Aftc],
+    };
+    let records = campaign::run_campaign(&config, 2).unwrap();
+    let csv = report::records_csv(&records);
+    let back = parse::records(&csv, 3, 2.0).unwrap();
+    assert_eq!(back, records);
+    assert_eq!(parse::config(&back, 3, 2.0).unwrap(), config);
+    // Another seed or duration, a lost row, a damaged value: refused, with the line.
+    let e = parse::records(&csv, 4, 2.0).unwrap_err();
+    assert!(e.starts_with("line 2: not scenario 0 of seed 4"), "{e}");
+    assert!(parse::records(&csv, 3, 3.0).is_err());
+    let mut lines: Vec<&str> = csv.lines().collect();
+    lines.remove(4);
+    let short = lines.join("\n");
+    let e = parse::config(&parse::records(&short, 3, 2.0).unwrap(), 3, 2.0).unwrap_err();
+    assert!(
+        e.starts_with("line 5: scenario 2 pid where scenario 1 aftc"),
+        "{e}"
+    );
+    let e = parse::records(&csv.replacen(",pid,", ",pid,x", 1), 3, 2.0).unwrap_err();
+    assert!(e.starts_with("line 2: rho1 = \"x"), "{e}");
+}
+
+#[test]
+fn a_scenario_that_fails_is_a_row_not_the_end_of_the_campaign() {
+    // t_end = -1 passes the draw but not the scenario's validation: every run fails inside.
+    let config = Config {
+        n: 3,
+        seed: 9,
+        t_end: -1.0,
+        algorithms: vec![Algorithm::Aftc],
+    };
+    let records = campaign::run_campaign(&config, 2).unwrap();
+    assert_eq!(records.len(), 3);
+    for r in &records {
+        let e = r.outcome.as_ref().unwrap_err();
+        assert!(e.contains("t_end") && e.contains("-1"), "{e}");
+        assert!(!r.inside());
+    }
+    let csv = report::records_csv(&records);
+    let row = csv.lines().nth(1).unwrap();
+    let header = report::CSV_HEADER.trim_end();
+    assert_eq!(field(header, row, "inside"), "false");
+    assert_eq!(field(header, row, "rmse_theta"), "");
+    assert!(field(header, row, "error").contains("t_end"), "{row}");
+    assert_eq!(parse::records(&csv, 9, -1.0).unwrap(), records);
+    let s = report::stats(&records, Algorithm::Aftc);
+    assert_eq!(
+        (s.runs, s.inside, s.failures.clone()),
+        (3, 0, vec![0, 1, 2])
+    );
+}
+
+#[test]
+fn cli_report_rebuilds_the_summaries_from_campaign_csv_byte_for_byte() {
+    let (a, b) = (tmp("report-a"), tmp("report-b"));
+    campaign_cli(&a, "2");
+    std::fs::create_dir_all(&b).unwrap();
+    std::fs::copy(a.join("campaign.csv"), b.join("campaign.csv")).unwrap();
+    let report = |seed: &str| {
+        crf()
+            .args(["campaign", "report"])
+            .arg(b.join("campaign.csv"))
+            .args(["--seed", seed, "--duration", "4"])
+            .output()
+            .unwrap()
+    };
+    let o = report("2026");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        String::from_utf8(o.stdout).unwrap(),
+        read(a.join("summary.md"))
+    );
+    for f in ["summary.csv", "summary.md"] {
+        assert_eq!(read(a.join(f)), read(b.join(f)), "{f}");
+    }
+    let names = |d: &Path| {
+        let mut v: Vec<_> = std::fs::read_dir(d.join("failures"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        v.sort();
+        v
+    };
+    assert!(!names(&a).is_empty());
+    assert_eq!(names(&a), names(&b));
+    for f in names(&a) {
+        assert_eq!(
+            read(a.join("failures").join(&f)),
+            read(b.join("failures").join(&f))
+        );
+    }
+    let o = report("2027");
+    assert_eq!(o.status.code(), Some(1));
+    let e = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        e.contains("campaign.csv: line 2: not scenario 0 of seed 2027"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn files_are_written_whole_or_not_at_all() {
+    let dir = tmp("atomic");
+    std::fs::create_dir_all(&dir).unwrap();
+    output::write_atomic(&dir.join("x.csv"), "one\n").unwrap();
+    output::write_atomic(&dir.join("x.csv"), "two\n").unwrap();
+    assert_eq!(read(dir.join("x.csv")), "two\n");
+    // No temporary file is left beside it.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+    assert!(output::write_atomic(&dir.join("missing/x.csv"), "x").is_err());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -4,15 +4,20 @@
 //!   crf scenario            print the default (paper) scenario as TOML
 //!   crf campaign --n N --seed S --out DIR [--jobs J] [--duration S] [--controllers LIST]
 //!                [--only K]     robustness campaign over random fault scenarios
+//!   crf campaign report DIR/campaign.csv --seed S [--duration S]
+//!                           summaries of a campaign.csv (written by any runner)
 //!   crf completions <SHELL> print a shell completion script
 //!
 //! Exit status: 0 on success, 2 for a bad command line (clap's convention, also used for the
 //! range checks below so every argument error looks alike), 1 when the run itself fails.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::time::{Duration, Instant};
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::error::ErrorKind;
@@ -20,7 +25,7 @@ use clap::{CommandFactory, Parser, Subcommand};
 use clap_complete::Shell;
 
 use crf::control::Algorithm;
-use crf::sim::campaign::{self, Config, Draw, report};
+use crf::sim::campaign::{self, Config, Draw, output, progress};
 use crf::sim::{self, Scenario, csv};
 
 /// Fault-tolerant prescribed-performance control of a continuum robot (Xu 2024): the native
@@ -52,7 +57,7 @@ enum Command {
     // Verbatim: without clap's wrap_help feature (a terminal-size dependency) the long text
     // would print as one line; kept as written it fits 100 columns.
     #[command(verbatim_doc_comment)]
-    Campaign(CampaignArgs),
+    Campaign(CampaignCommand),
     /// Prints a completion script for SHELL on stdout (see docs/cli.md to install it).
     Completions {
         #[arg(value_enum)]
@@ -87,17 +92,51 @@ struct SimulateArgs {
     summary: Option<PathBuf>,
 }
 
+// `crf campaign report` beside the campaign's own flags: the flags are required only without
+// the subcommand, so the fields clap cannot always fill are options.
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+struct CampaignCommand {
+    #[command(subcommand)]
+    report: Option<CampaignSub>,
+    #[command(flatten)]
+    args: CampaignArgs,
+}
+
+#[derive(Subcommand)]
+enum CampaignSub {
+    /// Builds summary.csv, summary.md and failures/ beside a finished campaign.csv.
+    ///
+    /// The summaries of `crf campaign`, from the file alone: for a campaign.csv assembled from
+    /// chunks run elsewhere (python -m crf.campaign, docs/campaign.md). --seed and --duration
+    /// must be the campaign's; every row is checked against its draw.
+    Report(ReportArgs),
+}
+
+#[derive(clap::Args)]
+struct ReportArgs {
+    /// The finished campaign.csv; the summaries go into its directory.
+    #[arg(value_name = "DIR/campaign.csv")]
+    csv: PathBuf,
+    /// Seed of the campaign.
+    #[arg(long)]
+    seed: u64,
+    /// Length of each scenario in seconds [default: the paper scenario's t_end].
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    duration: Option<f64>,
+}
+
 #[derive(clap::Args)]
 struct CampaignArgs {
     /// Number of random scenarios (not needed with --only).
     #[arg(long, required_unless_present = "only")]
     n: Option<u64>,
     /// Seed of the scenario draws: the whole run is reproducible from it.
-    #[arg(long)]
-    seed: u64,
+    #[arg(long, required = true)]
+    seed: Option<u64>,
     /// Output directory (created if missing).
-    #[arg(long, value_name = "DIR")]
-    out: PathBuf,
+    #[arg(long, value_name = "DIR", required = true)]
+    out: Option<PathBuf>,
     /// Worker threads [default: all cores].
     #[arg(long, value_name = "J")]
     jobs: Option<usize>,
@@ -117,7 +156,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(args) => simulate(args),
-        Command::Campaign(args) => campaign(args),
+        Command::Campaign(CampaignCommand {
+            report: Some(CampaignSub::Report(args)),
+            ..
+        }) => campaign_report(args),
+        Command::Campaign(c) => campaign(c.args),
         Command::Scenario => {
             print!("{}", Scenario::default().to_toml());
             Ok(())
@@ -193,23 +236,76 @@ fn simulate(args: SimulateArgs) -> Result<(), String> {
     Ok(())
 }
 
+fn duration(t_end: Option<f64>, subcommand: &str) -> f64 {
+    let t_end = t_end.unwrap_or(Scenario::default().t_end);
+    if !(t_end.is_finite() && t_end > 0.0) {
+        invalid(
+            subcommand,
+            format!("--duration {t_end}: must be a positive number of seconds"),
+        );
+    }
+    t_end
+}
+
+fn campaign_report(args: ReportArgs) -> Result<(), String> {
+    let t_end = duration(args.duration, "campaign");
+    let table = output::report_file(&args.csv, args.seed, t_end)?;
+    print!("{table}");
+    Ok(())
+}
+
+/// Redraws the progress line on stderr twice a second while the campaign runs, when stderr is
+/// a terminal; nothing otherwise, so logs and tests see only the result.
+struct Progress {
+    done: Arc<AtomicU64>,
+    stop: Arc<AtomicBool>,
+    ticker: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Progress {
+    fn start(total: u64) -> Self {
+        let done = Arc::new(AtomicU64::new(0));
+        let stop = Arc::new(AtomicBool::new(false));
+        let ticker = std::io::stderr().is_terminal().then(|| {
+            let (done, stop) = (done.clone(), stop.clone());
+            let start = Instant::now();
+            std::thread::spawn(move || {
+                loop {
+                    let finished = stop.load(Ordering::Relaxed);
+                    let line = progress::line(done.load(Ordering::Relaxed), total, start.elapsed());
+                    eprint!("\r{line}");
+                    if finished {
+                        eprintln!();
+                        break;
+                    }
+                    std::thread::sleep(Duration::from_millis(500));
+                }
+            })
+        });
+        Self { done, stop, ticker }
+    }
+
+    fn finish(mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.ticker.take() {
+            let _ = t.join();
+        }
+    }
+}
+
 fn campaign(args: CampaignArgs) -> Result<(), String> {
-    let seed = args.seed;
-    let out = args.out;
+    let seed = args
+        .seed
+        .expect("clap requires --seed without a subcommand");
+    let out = args.out.expect("clap requires --out without a subcommand");
     let jobs = args
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let t_end = args.duration.unwrap_or(Scenario::default().t_end);
     let algorithms = args.controllers.unwrap_or_else(|| Algorithm::ALL.to_vec());
     if jobs == 0 {
         invalid("campaign", "--jobs 0: need at least one thread".into());
     }
-    if !(t_end.is_finite() && t_end > 0.0) {
-        invalid(
-            "campaign",
-            format!("--duration {t_end}: must be a positive number of seconds"),
-        );
-    }
+    let t_end = duration(args.duration, "campaign");
     let write = |path: &std::path::Path, text: &str| {
         std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
@@ -246,31 +342,14 @@ fn campaign(args: CampaignArgs) -> Result<(), String> {
         t_end,
         algorithms,
     };
-    let start = std::time::Instant::now();
-    let records = campaign::run_campaign(&config, jobs)?;
+    let start = Instant::now();
+    let progress = Progress::start(n * config.algorithms.len() as u64);
+    let done = progress.done.clone();
+    let records = campaign::run_campaign_with(&config, jobs, &|k| done.store(k, Ordering::Relaxed));
+    progress.finish();
+    let records = records?;
     let wall = start.elapsed().as_secs_f64();
-    let stats: Vec<_> = config
-        .algorithms
-        .iter()
-        .map(|&a| report::stats(&records, a))
-        .collect();
-    write(&out.join("campaign.csv"), &report::records_csv(&records))?;
-    write(&out.join("summary.csv"), &report::summary_csv(&stats))?;
-    let table = report::summary_markdown(&config, &stats);
-    write(&out.join("summary.md"), &table)?;
-    let failures = out.join("failures");
-    let aftc: Vec<_> = stats
-        .iter()
-        .filter(|s| s.algorithm == Algorithm::Aftc)
-        .flat_map(|s| s.failures.iter().copied())
-        .collect();
-    if !aftc.is_empty() {
-        std::fs::create_dir_all(&failures).map_err(|e| format!("{}: {e}", failures.display()))?;
-    }
-    for k in aftc {
-        let s = Draw::new(seed, k, t_end).scenario(seed, t_end, Algorithm::Aftc);
-        write(&failures.join(format!("aftc-{k}.toml")), &s.to_toml())?;
-    }
+    let table = output::write_campaign(&out, &config, &records)?;
     print!("{table}");
     // Wall time on stderr only: the files depend on the seed alone.
     eprintln!(

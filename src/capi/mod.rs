@@ -15,6 +15,7 @@
 //!   their error paths (messages go to fixed buffers); create, free and the state functions
 //!   allocate.
 
+mod campaign;
 mod controller;
 mod controller_params;
 mod convert;
@@ -31,6 +32,7 @@ mod state;
 mod status;
 mod version;
 
+pub use campaign::*;
 pub use controller::*;
 pub use controller_params::*;
 pub use diagnostics::*;

@@ -7,6 +7,7 @@ use std::fmt::Write;
 use super::draw::FaultClass;
 use super::{Config, Record};
 use crate::control::Algorithm;
+use crate::sim::Results;
 
 /// Median, 95th percentile and maximum (nearest rank).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,12 +68,18 @@ impl Stats {
 pub fn stats(records: &[Record], algorithm: Algorithm) -> Stats {
     let mine: Vec<&Record> = records
         .iter()
-        .filter(|r| r.results.algorithm == algorithm.name())
+        .filter(|r| r.algorithm == algorithm)
+        .collect();
+    // Runs that failed (an error row) count as runs outside the bounds and add no numbers.
+    let ran: Vec<(&Record, &Results)> = mine
+        .iter()
+        .filter_map(|r| r.results().map(|x| (*r, x)))
         .collect();
     let (mut worst_mu, mut worst_mu_index) = (f64::NEG_INFINITY, 0);
-    for r in &mine {
-        if r.worst_mu() > worst_mu {
-            (worst_mu, worst_mu_index) = (r.worst_mu(), r.draw.index);
+    for (r, _) in &ran {
+        let mu = r.worst_mu().expect("a run with results");
+        if mu > worst_mu {
+            (worst_mu, worst_mu_index) = (mu, r.draw.index);
         }
     }
     let by_class = FaultClass::ALL
@@ -89,31 +96,31 @@ pub fn stats(records: &[Record], algorithm: Algorithm) -> Stats {
         worst_mu,
         worst_mu_index,
         rmse: [
-            Dist::of(mine.iter().map(|r| r.results.rmse_theta).collect()),
-            Dist::of(mine.iter().map(|r| r.results.rmse_phi).collect()),
+            Dist::of(ran.iter().map(|(_, x)| x.rmse_theta).collect()),
+            Dist::of(ran.iter().map(|(_, x)| x.rmse_phi).collect()),
         ],
         failures: mine
             .iter()
             .filter(|r| !r.inside())
             .map(|r| r.draw.index)
             .collect(),
-        non_finite: mine
+        non_finite: ran
             .iter()
-            .filter(|r| r.results.non_finite_at.is_some())
-            .map(|r| r.draw.index)
+            .filter(|(_, x)| x.non_finite_at.is_some())
+            .map(|(r, _)| r.draw.index)
             .collect(),
         by_class,
-        peak_u_f: mine
+        peak_u_f: ran
             .iter()
-            .map(|r| r.results.peak_u_f[0].max(r.results.peak_u_f[1]))
+            .map(|(_, x)| x.peak_u_f[0].max(x.peak_u_f[1]))
             .fold(0.0, f64::max),
-        peak_u_f_raw: mine
+        peak_u_f_raw: ran
             .iter()
-            .map(|r| r.results.peak_u_f_raw[0].max(r.results.peak_u_f_raw[1]))
+            .map(|(_, x)| x.peak_u_f_raw[0].max(x.peak_u_f_raw[1]))
             .fold(0.0, f64::max),
-        output_limited_runs: mine
+        output_limited_runs: ran
             .iter()
-            .filter(|r| r.results.samples_output_limited > 0)
+            .filter(|(_, x)| x.samples_output_limited > 0)
             .count(),
     }
 }
@@ -122,51 +129,82 @@ fn opt(x: Option<f64>) -> String {
     x.map(|v| v.to_string()).unwrap_or_default()
 }
 
+/// The header line of `campaign.csv`.
+pub const CSV_HEADER: &str = "index,seed,class,algorithm,rho1,rho2,bias1,bias2,onset,end,stuck_joint,\
+     disturbance_scale,mass_factor,inside,samples,samples_outside,first_exit_time,\
+     max_mu1,max_mu2,rmse_theta,rmse_phi,peak_u_f1,peak_u_f2,peak_u_f_raw1,peak_u_f_raw2,\
+     samples_output_limited,samples_saturated,barrier_clamps,observer_unstable,non_finite_at,\
+     error\n";
+
 /// One row per scenario × algorithm: the draw, then the results. Floats in shortest
-/// round-trip form, so the CSV holds the exact numbers.
+/// round-trip form, so the CSV holds the exact numbers (and `parse` reads them back).
 pub fn records_csv(records: &[Record]) -> String {
-    let mut out = String::from(
-        "index,seed,class,algorithm,rho1,rho2,bias1,bias2,onset,end,stuck_joint,\
-         disturbance_scale,mass_factor,inside,samples,samples_outside,first_exit_time,\
-         max_mu1,max_mu2,rmse_theta,rmse_phi,peak_u_f1,peak_u_f2,peak_u_f_raw1,peak_u_f_raw2,\
-         samples_output_limited,samples_saturated,barrier_clamps,observer_unstable,non_finite_at\n",
-    );
+    let mut out = String::from(CSV_HEADER);
     for r in records {
-        let (d, x) = (&r.draw, &r.results);
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-            d.index,
-            d.seed,
-            d.class.name(),
-            x.algorithm,
-            d.rho[0],
-            d.rho[1],
-            d.bias[0],
-            d.bias[1],
-            d.onset,
-            opt(d.end),
-            d.stuck_joint.map(|j| j.to_string()).unwrap_or_default(),
-            d.disturbance_scale,
-            d.mass_factor,
-            r.inside(),
-            x.samples,
-            x.samples_outside_bounds,
-            opt(x.first_exit_time),
-            x.max_mu[0],
-            x.max_mu[1],
-            x.rmse_theta,
-            x.rmse_phi,
-            x.peak_u_f[0],
-            x.peak_u_f[1],
-            x.peak_u_f_raw[0],
-            x.peak_u_f_raw[1],
-            x.samples_output_limited,
-            x.samples_saturated,
-            x.barrier_clamps,
-            x.observer_unstable,
-            opt(x.non_finite_at),
-        );
+        out.push_str(&record_row(r));
+    }
+    out
+}
+
+/// An error message as one CSV field: no separators, quotes or line breaks.
+pub fn csv_field(text: &str) -> String {
+    text.chars()
+        .map(|c| match c {
+            ',' => ';',
+            '"' => '\'',
+            c if c.is_control() => ' ',
+            c => c,
+        })
+        .collect()
+}
+
+/// One line of `campaign.csv`, with its newline. A failed run leaves the result columns empty
+/// and says why in `error`.
+pub fn record_row(r: &Record) -> String {
+    let d = &r.draw;
+    let mut out = format!(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+        d.index,
+        d.seed,
+        d.class.name(),
+        r.algorithm.name(),
+        d.rho[0],
+        d.rho[1],
+        d.bias[0],
+        d.bias[1],
+        d.onset,
+        opt(d.end),
+        d.stuck_joint.map(|j| j.to_string()).unwrap_or_default(),
+        d.disturbance_scale,
+        d.mass_factor,
+        r.inside(),
+    );
+    match &r.outcome {
+        Ok(x) => {
+            let _ = writeln!(
+                out,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                x.samples,
+                x.samples_outside_bounds,
+                opt(x.first_exit_time),
+                x.max_mu[0],
+                x.max_mu[1],
+                x.rmse_theta,
+                x.rmse_phi,
+                x.peak_u_f[0],
+                x.peak_u_f[1],
+                x.peak_u_f_raw[0],
+                x.peak_u_f_raw[1],
+                x.samples_output_limited,
+                x.samples_saturated,
+                x.barrier_clamps,
+                x.observer_unstable,
+                opt(x.non_finite_at),
+            );
+        }
+        Err(e) => {
+            let _ = writeln!(out, "{}{}", ",".repeat(16), csv_field(e));
+        }
     }
     out
 }
