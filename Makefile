@@ -10,7 +10,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 FMUS := fmu/ContinuumRobot.fmu fmu/AftcController.fmu
 
-.PHONY: all build fmu dist venv test lint rust-test py-test demo figures bench generate clean sysdeps interop
+.PHONY: all build fmu dist venv test lint rust-test py-test demo figures bench generate clean sysdeps interop wheel py-crf
 
 all: fmu
 
@@ -39,10 +39,22 @@ dist: fmu
 # The Python packages the tests and the demo need, pinned, in a local virtual environment.
 $(VENV)/.installed: tests/python/requirements.txt
 	$(PYTHON) -m venv $(VENV)
-	$(VENV)/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 	touch $@
 
 venv: $(VENV)/.installed
+
+# The crf Python package (python/crf: ctypes binding, campaign on Dask) as a wheel bundling
+# this build's libcrf, written by a standard-library script (no build backend to pin);
+# `pip install` of it is all a Dask worker needs (docs/campaign.md §6). Always rebuilt and
+# reinstalled into .venv: it takes a second, and a stale library would fail the identity check.
+WHEEL_DIR := target/wheels
+wheel: build venv
+	$(PY) python/build_wheel.py --lib target/release/libcrf.so --out $(WHEEL_DIR)
+
+py-crf: wheel
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --force-reinstall \
+	    $(WHEEL_DIR)/crf-*.whl
 
 lint:
 	$(CARGO) fmt --all -- --check
@@ -52,7 +64,7 @@ rust-test:
 	$(CARGO) test
 	$(CARGO) test --features fault-injection --test fmi2_panic
 
-py-test: fmu dist venv interop
+py-test: fmu dist venv interop py-crf
 	$(PY) -m pytest -q tests/python
 
 test: lint rust-test py-test
@@ -122,6 +134,12 @@ clean:
 .PHONY: campaign
 campaign: build
 	./target/release/crf campaign --n 1000 --seed 42 --out results/campaign
+
+# The same campaign as Dask tasks on a local cluster of 2 worker processes (docs/campaign.md
+# §6); the files are byte for byte those of `make campaign`.
+.PHONY: campaign-dask
+campaign-dask: py-crf
+	$(PY) -m crf.campaign --n 1000 --seed 42 --workers 2 --out results/campaign-dask
 
 # The long fuzz run (make test runs 30 s per fuzzer); CRF_FUZZ_SECONDS is per fuzzer.
 .PHONY: fuzz-long
