@@ -135,6 +135,12 @@ clean:
 campaign: build
 	./target/release/crf campaign --n 1000 --seed 42 --out results/campaign
 
+# Campaign throughput, crf campaign against Dask on 1 and 2 local workers, interleaved
+# (docs/campaign.md §6).
+.PHONY: bench-campaign
+bench-campaign: py-crf
+	$(PY) benches/campaign_dask.py --n 48 --repeat 2
+
 # The same campaign as Dask tasks on a local cluster of 2 worker processes (docs/campaign.md
 # §6); the files are byte for byte those of `make campaign`.
 .PHONY: campaign-dask

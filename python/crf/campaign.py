@@ -234,7 +234,7 @@ def main(argv=None):
                 client = Client(a.scheduler)
             else:
                 cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1,
-                                       host="127.0.0.1", dashboard_address=None)
+                                       host="127.0.0.1", dashboard_address="127.0.0.1:0")
                 client = Client(cluster)
         result = run(a.n, a.seed, controllers, a.out, client=client, chunk=a.chunk,
                      duration=a.duration)

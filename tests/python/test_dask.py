@@ -48,7 +48,7 @@ def test_local_cluster_of_two_processes(native, tmp_path):
     from dask.distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                      dashboard_address=None) as lc, Client(lc, timeout=60) as client:
+                      dashboard_address="127.0.0.1:0") as lc, Client(lc, timeout=60) as client:
         r = campaign.run(N, SEED, out=tmp_path / "out", client=client, chunk=4,
                          duration=DURATION)
         ran_on = client.run(lambda: 1)
