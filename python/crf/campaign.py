@@ -147,6 +147,9 @@ def run(n, seed, controllers=CONTROLLERS, out="campaign", client=None, chunk=CHU
         "n": n, "seed": seed, "duration": duration, "controllers": controllers, "chunk": chunk,
         "library": {k: expected[k] for k in ("version", "api", "sha256")},
     })
+    # A driver killed mid-write leaves its temporary file; it never became a chunk.
+    for stale in folder.glob(".*.tmp"):
+        stale.unlink()
     todo, skipped = [], []
     for start, stop in chunks(n, chunk):
         (skipped if _chunk_path(folder, start, stop).exists() else todo).append((start, stop))

@@ -73,10 +73,12 @@ def test_a_resumed_campaign_runs_only_the_missing_chunks(native, tmp_path):
     lost.unlink()
     del kept[lost]
     (tmp_path / "campaign.csv").unlink()
+    (tmp_path / "chunks" / f".{lost.name}.999.tmp").write_text("half a chu")  # a killed write
     r = campaign.run(N, SEED, out=tmp_path, chunk=4, duration=DURATION)
     assert (r["run"], r["skipped"]) == ([4], [0, 8])
     assert {p: p.stat().st_mtime_ns for p in kept} == kept, "a chunk on disk was rewritten"
     assert_same_files(native, tmp_path)
+    assert not list((tmp_path / "chunks").glob(".*"))
     # Other settings into the same folder would mix two campaigns: refused.
     with pytest.raises(ValueError, match="holds chunks of another campaign"):
         campaign.run(N, SEED + 1, out=tmp_path, chunk=4, duration=DURATION)
