@@ -139,7 +139,7 @@ campaign: build
 # (docs/campaign.md §6).
 .PHONY: bench-campaign
 bench-campaign: py-crf
-	$(PY) benches/campaign_dask.py --n 48 --repeat 2
+	$(PY) benches/campaign_dask.py --n 32 --chunk 4 --repeat 2
 
 # The same campaign as Dask tasks on a local cluster of 2 worker processes (docs/campaign.md
 # §6); the files are byte for byte those of `make campaign`.

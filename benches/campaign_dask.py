@@ -5,10 +5,13 @@ other work on the machine falls on both alike (docs/campaign.md §6; `make bench
 Each Dask run is timed from submitting the first chunk to summary.md on disk, on a cluster
 started beforehand (a real cluster outlives one campaign); each output is checked byte for
 byte against the native one. Prints per mode the median wall time, scenarios/s and the ratio
-to the native run on the same cores.
+to the native run on the same cores, and the CPU seconds each used (native: the process;
+Dask: the workers, plus the driver process, which holds LocalCluster's scheduler): on a
+machine shared with other work the wall-clock ratio is noisy, the CPU ratio much less so.
 """
 
 import argparse
+import resource
 import filecmp
 import shutil
 import statistics
@@ -23,6 +26,22 @@ from crf import campaign
 
 ROOT = Path(__file__).resolve().parent.parent
 CRF = ROOT / "target" / "release" / "crf"
+
+
+def _worker_cpu():
+    import psutil
+
+    t = psutil.Process().cpu_times()
+    return t.user + t.system
+
+
+def cpu_of(client):
+    return sum(client.run(_worker_cpu).values()) + time.process_time()
+
+
+def children_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def same(a, b):
@@ -43,7 +62,7 @@ def main():
     clusters = {k: LocalCluster(n_workers=k, threads_per_worker=1, host="127.0.0.1",
                                 dashboard_address="127.0.0.1:0") for k in (1, 2)}
     clients = {k: Client(c) for k, c in clusters.items()}
-    times = {}
+    times, cpus = {}, {}
     reference = None
     try:
         for rep in range(a.repeat):
@@ -51,6 +70,7 @@ def main():
                 for mode in ("native", "dask"):
                     out = tmp / f"{mode}-{k}-{rep}"
                     t = time.perf_counter()
+                    c = children_cpu() if mode == "native" else cpu_of(clients[k])
                     if mode == "native":
                         subprocess.run([str(CRF), "campaign", "--n", str(a.n), "--seed",
                                         str(a.seed), "--duration", str(a.duration), "--jobs",
@@ -60,10 +80,13 @@ def main():
                         campaign.run(a.n, a.seed, out=out, client=clients[k], chunk=a.chunk,
                                      duration=a.duration)
                     dt = time.perf_counter() - t
+                    dc = (children_cpu() if mode == "native" else cpu_of(clients[k])) - c
                     times.setdefault((mode, k), []).append(dt)
+                    cpus.setdefault((mode, k), []).append(dc)
                     reference = reference or out
                     same(reference, out)
-                    print(f"round {rep + 1}: {mode} K={k}: {dt:.2f} s", flush=True)
+                    print(f"round {rep + 1}: {mode} K={k}: {dt:.2f} s wall, {dc:.2f} s CPU",
+                          flush=True)
     finally:
         for c in clients.values():
             c.close()
@@ -72,15 +95,20 @@ def main():
         shutil.rmtree(tmp, ignore_errors=True)
     print(f"\nN = {a.n} scenarios x 3 controllers x {a.duration} s, chunk {a.chunk} "
           f"scenarios, median of {a.repeat}:")
-    print("| workers | crf campaign (scen/s) | Dask (scen/s) | Dask / native time |")
-    print("|---|---|---|---|")
+    print("| workers | crf campaign (scen/s) | Dask (scen/s) | Dask / native wall "
+          "| native CPU (s) | Dask CPU (s) | Dask / native CPU |")
+    print("|---|---|---|---|---|---|---|")
     for k in (1, 2):
         nat, dsk = (statistics.median(times[(m, k)]) for m in ("native", "dask"))
-        print(f"| {k} | {a.n / nat:.3f} | {a.n / dsk:.3f} | {dsk / nat:.3f} |")
-    per = statistics.median(times[("native", 1)]) / a.n
+        cn, cd = (statistics.median(cpus[(m, k)]) for m in ("native", "dask"))
+        print(f"| {k} | {a.n / nat:.3f} | {a.n / dsk:.3f} | {dsk / nat:.3f} | {cn:.1f} "
+              f"| {cd:.1f} | {cd / cn:.3f} |")
+    # CPU per scenario: what a dedicated core spends, whatever else shares this machine.
+    per = statistics.median(cpus[("native", 1)]) / a.n
     hours = per * 1e6 / 3600
-    print(f"\none scenario (3 controllers) on one core: {per:.3f} s; N = 1e6: {hours:.0f} "
-          f"core-hours, {hours / (1 - 0.1):.0f} workers for one hour with a 10 % margin")
+    print(f"\none scenario (3 controllers) on one core: {per:.3f} CPU s; N = 1e6: {hours:.0f} "
+          f"core-hours, so {hours:.0f} workers for one hour, {hours / 0.9:.0f} with 10 % "
+          "overhead")
 
 
 if __name__ == "__main__":
