@@ -180,12 +180,16 @@ def run(n, seed, controllers=CONTROLLERS, out="campaign", client=None, chunk=CHU
 
 
 def _run_dask(client, args, todo, expected, finished):
+    from dask.base import tokenize
     from dask.distributed import as_completed as dask_completed
 
     for address, ident in client.run(_identity_of_worker).items():
         check_identity(ident, expected, f"worker {address}")
+    # The key names the chunk of this campaign and library, so two campaigns on one cluster
+    # (other duration, controllers or build) never share a key and so a result.
+    token = tokenize(args, expected)
     futures = [
-        client.submit(run_chunk, *args, s, e, expected, key=f"crf-chunk-{args[0]}-{s}-{e}",
+        client.submit(run_chunk, *args, s, e, expected, key=f"crf-chunk-{s}-{e}-{token}",
                       pure=False)
         for s, e in todo
     ]
