@@ -36,7 +36,8 @@ def _worker_cpu():
 
 
 def cpu_of(client):
-    return sum(client.run(_worker_cpu).values()) + time.process_time()
+    """CPU seconds so far of the workers, and of this process (driver and scheduler)."""
+    return sum(client.run(_worker_cpu).values()), time.process_time()
 
 
 def children_cpu():
@@ -70,7 +71,7 @@ def main():
                 for mode in ("native", "dask"):
                     out = tmp / f"{mode}-{k}-{rep}"
                     t = time.perf_counter()
-                    c = children_cpu() if mode == "native" else cpu_of(clients[k])
+                    c = (children_cpu(), 0.0) if mode == "native" else cpu_of(clients[k])
                     if mode == "native":
                         subprocess.run([str(CRF), "campaign", "--n", str(a.n), "--seed",
                                         str(a.seed), "--duration", str(a.duration), "--jobs",
@@ -80,13 +81,16 @@ def main():
                         campaign.run(a.n, a.seed, out=out, client=clients[k], chunk=a.chunk,
                                      duration=a.duration)
                     dt = time.perf_counter() - t
-                    dc = (children_cpu() if mode == "native" else cpu_of(clients[k])) - c
+                    c1 = (children_cpu(), 0.0) if mode == "native" else cpu_of(clients[k])
+                    work, driver = c1[0] - c[0], c1[1] - c[1]
+                    dc = work + driver
                     times.setdefault((mode, k), []).append(dt)
                     cpus.setdefault((mode, k), []).append(dc)
+                    cpus.setdefault((mode, k, "work"), []).append(work)
                     reference = reference or out
                     same(reference, out)
-                    print(f"round {rep + 1}: {mode} K={k}: {dt:.2f} s wall, {dc:.2f} s CPU",
-                          flush=True)
+                    print(f"round {rep + 1}: {mode} K={k}: {dt:.2f} s wall, {dc:.2f} s CPU "
+                          f"({work:.2f} s in the runner or its workers)", flush=True)
     finally:
         for c in clients.values():
             c.close()
@@ -96,13 +100,14 @@ def main():
     print(f"\nN = {a.n} scenarios x 3 controllers x {a.duration} s, chunk {a.chunk} "
           f"scenarios, median of {a.repeat}:")
     print("| workers | crf campaign (scen/s) | Dask (scen/s) | Dask / native wall "
-          "| native CPU (s) | Dask CPU (s) | Dask / native CPU |")
-    print("|---|---|---|---|---|---|---|")
+          "| native CPU (s) | Dask CPU (s) | Dask / native CPU | Dask workers' CPU / native |")
+    print("|---|---|---|---|---|---|---|---|")
     for k in (1, 2):
         nat, dsk = (statistics.median(times[(m, k)]) for m in ("native", "dask"))
         cn, cd = (statistics.median(cpus[(m, k)]) for m in ("native", "dask"))
+        cw = statistics.median(cpus[("dask", k, "work")])
         print(f"| {k} | {a.n / nat:.3f} | {a.n / dsk:.3f} | {dsk / nat:.3f} | {cn:.1f} "
-              f"| {cd:.1f} | {cd / cn:.3f} |")
+              f"| {cd:.1f} | {cd / cn:.3f} | {cw / cn:.3f} |")
     # CPU per scenario: what a dedicated core spends, whatever else shares this machine.
     per = statistics.median(cpus[("native", 1)]) / a.n
     hours = per * 1e6 / 3600
