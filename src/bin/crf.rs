@@ -271,7 +271,8 @@ impl Progress {
             let start = Instant::now();
             std::thread::spawn(move || {
                 loop {
-                    let finished = stop.load(Ordering::Relaxed);
+                    // Acquire: once stop is seen, so is every count stored before it.
+                    let finished = stop.load(Ordering::Acquire);
                     let line = progress::line(done.load(Ordering::Relaxed), total, start.elapsed());
                     eprint!("\r{line}");
                     if finished {
@@ -286,7 +287,7 @@ impl Progress {
     }
 
     fn finish(mut self) {
-        self.stop.store(true, Ordering::Relaxed);
+        self.stop.store(true, Ordering::Release);
         if let Some(t) = self.ticker.take() {
             let _ = t.join();
         }
@@ -345,7 +346,10 @@ fn campaign(args: CampaignArgs) -> Result<(), String> {
     let start = Instant::now();
     let progress = Progress::start(n * config.algorithms.len() as u64);
     let done = progress.done.clone();
-    let records = campaign::run_campaign_with(&config, jobs, &|k| done.store(k, Ordering::Relaxed));
+    let records = campaign::run_campaign_with(&config, jobs, &|k| {
+        // Threads finish out of order: keep the largest count.
+        done.fetch_max(k, Ordering::Relaxed);
+    });
     progress.finish();
     let records = records?;
     let wall = start.elapsed().as_secs_f64();

@@ -108,3 +108,41 @@ def test_a_library_of_another_version_is_refused(tmp_path):
     assert o.returncode == 1 and "CrfVersionError: this worker has libcrf 9.9.9" in o.stderr
     assert f"the driver libcrf {crf.__version__}" in o.stderr
     assert "install the driver's crf wheel on every worker" in o.stderr
+
+
+def _stderr_on_a_terminal(cmd, timeout=300):
+    """Runs cmd with stderr on a pseudo-terminal; what it wrote there."""
+    import os
+    import pty
+
+    master, slave = pty.openpty()
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=slave, cwd=ROOT)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 4096)
+        except OSError:  # EIO: the child closed the terminal
+            break
+        if not data:
+            break
+        chunks.append(data)
+    assert p.wait(timeout=timeout) == 0
+    os.close(master)
+    return b"".join(chunks).decode()
+
+
+@pytest.mark.parametrize("runner", ["crf", "python"])
+def test_a_progress_bar_with_an_eta_on_a_terminal_only(runner, tmp_path):
+    flags = ["--n", "6", "--seed", "1", "--duration", "2", "--out", str(tmp_path)]
+    if runner == "crf":
+        cmd, done = [str(CRF), "campaign", *flags], "18/18 100.0 %"
+    else:
+        cmd, done = [sys.executable, "-m", "crf.campaign", *flags, "--chunk", "2"], \
+            "3/3 chunks 100.0 %"
+    err = _stderr_on_a_terminal(cmd)
+    assert "\r[" in err and "ETA" in err, err
+    assert f"[{'#' * 30}] {done}" in err, err
+    # Off a terminal (the test_the_cli_... test above for Python): no bar.
+    o = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert o.returncode == 0 and "\r" not in o.stderr and "ETA" not in o.stderr
