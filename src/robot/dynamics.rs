@@ -10,7 +10,9 @@ use super::lanes::Lanes4;
 #[cfg(target_arch = "x86_64")]
 use super::lanes::{Avx, Sse};
 use super::params::{MAX_DISKS, RobotParams};
+use super::poly::{Path, ROWS};
 use super::shape::{SERIES_BELOW, ShapeOf, closed_in, series_in, shape_at};
+use super::table::{self, DM11, DM22, FIT_LIMIT, G_A, G_DA, G_DB, M11, M22, Table};
 use crate::trig::sin_cos;
 
 /// One lumped disk at arc length s_j = j L / n, as the coefficients its terms need
@@ -154,6 +156,10 @@ pub struct Dynamics {
     /// Regularising inertia ε (force-equivalent), kg·m.
     eps: f64,
     gravity: [f64; 3],
+    /// The disk sums fitted in θ (docs/model.md §10), used for |θ| ≤ [`FIT_LIMIT`] unless
+    /// `exact`.
+    table: Table,
+    exact: bool,
 }
 
 impl Dynamics {
@@ -209,7 +215,7 @@ impl Dynamics {
             let node = |j: usize| if j < n { nodes[j] } else { pad(j) };
             *pair = NodePair::new(&node(2 * k), &node(2 * k + 1));
         }
-        Self {
+        let mut d = Self {
             nodes,
             pairs,
             n,
@@ -218,21 +224,65 @@ impl Dynamics {
             k_e: p.bending_stiffness() / p.r_norm,
             eps: p.epsilon_gen * scale,
             gravity: p.gravity,
+            table: Table::default(),
+            exact: table::exact(),
+        };
+        let fitted = Table::fit(|theta| d.accurate_sums(theta));
+        d.table = fitted;
+        d
+    }
+
+    /// M, M′ and G at (θ, φ): from the fitted disk sums, or one pass over the disks where
+    /// |θ| > [`FIT_LIMIT`] (docs/model.md §2, §8, §10).
+    #[inline]
+    pub fn terms(&self, theta: f64, phi: f64) -> Terms {
+        self.terms_on(theta, phi, Path::Auto)
+    }
+
+    /// [`Dynamics::terms`] in a chosen register form (all give the same bits).
+    #[inline(always)]
+    pub(crate) fn terms_on(&self, theta: f64, phi: f64, path: Path) -> Terms {
+        // NaN fails the comparison and takes the exact path too.
+        let tabulated = !self.exact && theta.abs() <= FIT_LIMIT;
+        if !tabulated {
+            return self.exact_terms(theta, phi);
+        }
+        let s = self.table.sums(theta, path);
+        let [gx, gy, gz] = self.gravity;
+        let (g_plane, g_perp) = if gx == 0.0 && gy == 0.0 {
+            (0.0, 0.0)
+        } else {
+            let (sp, cp) = sin_cos(phi);
+            (gx * cp + gy * sp, -gx * sp + gy * cp)
+        };
+        Terms {
+            m: [s[M11], self.eps + s[M22]],
+            dm: [s[DM11], s[DM22]],
+            g: [
+                self.k_e * theta - (s[G_DA] * g_plane + s[G_DB] * gz),
+                -s[G_A] * g_perp,
+            ],
         }
     }
 
-    /// M, M′ and G at (θ, φ): one pass over the disks (docs/model.md §2, §8).
-    #[inline]
-    pub fn terms(&self, theta: f64, phi: f64) -> Terms {
-        // The kernel always evaluates two configurations; the second is spare here.
-        self.terms_pair([theta, theta], [phi, phi])[0]
-    }
-
-    /// [`Dynamics::terms`] at two configurations in one pass. Each result is bit for bit what
-    /// the node loop of `terms` gives for its configuration alone (`reference_terms` in the
-    /// tests is that loop, written out scalar): RK4 knows two stage positions at a time.
+    /// [`Dynamics::terms`] at two configurations (the RK4 stages come in pairs).
     #[inline]
     pub fn terms_pair(&self, theta: [f64; 2], phi: [f64; 2]) -> [Terms; 2] {
+        [self.terms(theta[0], phi[0]), self.terms(theta[1], phi[1])]
+    }
+
+    /// M, M′ and G by one pass over the disks, at any θ (docs/model.md §2, §8).
+    #[inline]
+    pub fn exact_terms(&self, theta: f64, phi: f64) -> Terms {
+        // The kernel always evaluates two configurations; the second is spare here.
+        self.exact_terms_pair([theta, theta], [phi, phi])[0]
+    }
+
+    /// [`Dynamics::exact_terms`] at two configurations in one pass. Each result is bit for bit
+    /// what the node loop gives for its configuration alone (`reference_terms` in the tests is
+    /// that loop, written out scalar).
+    #[inline]
+    pub fn exact_terms_pair(&self, theta: [f64; 2], phi: [f64; 2]) -> [Terms; 2] {
         #[cfg(target_arch = "x86_64")]
         {
             if std::arch::is_x86_feature_detected!("avx2") {
@@ -358,6 +408,34 @@ impl Dynamics {
         [terms(0), terms(1)]
     }
 
+    /// The table's sums at θ from the power series of the shape functions, accurate to a few
+    /// ulp for |β| ≤ π where the closed forms lose digits near β = 0 (lanes of `table`; m₂₂
+    /// without ε).
+    pub(crate) fn accurate_sums(&self, theta: f64) -> [f64; ROWS] {
+        self.series_sums(theta, |x| x)
+    }
+
+    /// The same with every term through `t`: |·| gives the scale the sums' rounding (and a
+    /// fit's error) is relative to where a sum changes sign.
+    fn series_sums(&self, theta: f64, t: impl Fn(f64) -> f64) -> [f64; ROWS] {
+        let mut s = [0.0; ROWS];
+        s[M11] = self.eps + self.m11_const;
+        for node in &self.nodes[..self.n] {
+            let x = series_shape(theta * node.frac);
+            s[M11] += t(node.w * (x.da * x.da + x.db * x.db));
+            s[M22] +=
+                t(node.p * x.a * x.a) + t(node.i_a * x.sin * x.sin) + t(node.i_z * x.vers * x.vers);
+            s[DM11] += t(node.dw * x.da * x.dda) + t(node.dw * x.db * x.ddb);
+            s[DM22] += t(node.dp * x.a * x.da)
+                + t(node.di_a * x.sin * (1.0 - x.vers))
+                + t(node.di_z * x.vers * x.sin);
+            s[G_DA] += t(node.g * x.da);
+            s[G_DB] += t(node.g * x.db);
+            s[G_A] += t(node.ms * x.a);
+        }
+        s
+    }
+
     /// Potential energy U(q) = ½ K_e θ² − Σ m_j g·p_j (force-equivalent, J per m of lever arm).
     pub fn potential(&self, theta: f64, phi: f64) -> f64 {
         let (sp, cp) = sin_cos(phi);
@@ -386,6 +464,57 @@ impl Dynamics {
     pub fn epsilon(&self) -> f64 {
         self.eps
     }
+}
+
+/// Shape functions with sin β and vers β, summed from their power series (the fit's data).
+struct SeriesShape {
+    a: f64,
+    da: f64,
+    dda: f64,
+    db: f64,
+    ddb: f64,
+    sin: f64,
+    vers: f64,
+}
+
+/// With p_k = β^k / k!: A = Σ ∓p_{k−1}/k, A′ = Σ ∓p_{k−2}/k, A″ = Σ ∓p_{k−3}/k over even k ≥ 2
+/// (sign −(−1)^{k/2}), and B, B′, B″ the same over odd k (sign (−1)^{(k−1)/2}). At |β| ≤ π the
+/// terms stay below 5 and are below 1e-40 by k = 60.
+fn series_shape(beta: f64) -> SeriesShape {
+    let mut p = [0.0; 64];
+    p[0] = 1.0;
+    for k in 1..p.len() {
+        p[k] = p[k - 1] * beta / k as f64;
+    }
+    let mut x = SeriesShape {
+        a: 0.0,
+        da: 0.0,
+        dda: 0.0,
+        db: 0.0,
+        ddb: 0.0,
+        sin: 0.0,
+        vers: 0.0,
+    };
+    for k in (1..p.len()).rev() {
+        let kf = k as f64;
+        if k % 2 == 0 {
+            let sign = if k % 4 == 0 { -1.0 } else { 1.0 };
+            x.vers += sign * p[k];
+            x.a += sign * p[k - 1] / kf;
+            x.da += sign * p[k - 2] / kf;
+            if k >= 4 {
+                x.dda += sign * p[k - 3] / kf;
+            }
+        } else {
+            let sign = if k % 4 == 1 { 1.0 } else { -1.0 };
+            x.sin += sign * p[k];
+            if k >= 3 {
+                x.db += sign * p[k - 2] / kf;
+                x.ddb += sign * p[k - 3] / kf;
+            }
+        }
+    }
+    x
 }
 
 #[cfg(test)]
@@ -471,7 +600,7 @@ mod tests {
             for (i, &a) in th.iter().enumerate() {
                 let b = th[(i * 7 + 3) % th.len()];
                 let (pa, pb) = (0.3 * i as f64, -1.1);
-                let [ta, tb] = d.terms_pair([a, b], [pa, pb]);
+                let [ta, tb] = d.exact_terms_pair([a, b], [pa, pb]);
                 assert_eq!(
                     bits(&ta),
                     bits(&d.reference_terms(a, pa)),
@@ -484,7 +613,57 @@ mod tests {
                     "{} disks, θ {b}",
                     p.disks
                 );
-                assert_eq!(bits(&d.terms(a, pa)), bits(&ta));
+                assert_eq!(bits(&d.exact_terms(a, pa)), bits(&ta));
+            }
+        }
+    }
+
+    /// Largest |table − series| / Σ|terms| per sum over θ ∈ [−π, π], and where. A sum of one
+    /// disk has isolated zeros (A′(β) = 0 at β ≈ 2.33), where no relative bound exists, so
+    /// Σ|terms| is floored at 1 % of its largest value over the range. Every register form of
+    /// the table must give the same bits.
+    fn table_errors(d: &Dynamics) -> [(f64, f64); ROWS] {
+        let mut grid: Vec<f64> = (-3000..=3000)
+            .map(|i| i as f64 * FIT_LIMIT / 3000.0)
+            .collect();
+        grid.extend([
+            1e-300, -1e-300, 1e-9, 0.0999, 0.1, 0.1001, 2.3311, FIT_LIMIT,
+        ]);
+        let scales: Vec<_> = grid.iter().map(|&t| d.series_sums(t, f64::abs)).collect();
+        let mut floor = [0.0_f64; ROWS];
+        for s in &scales {
+            (0..ROWS).for_each(|r| floor[r] = floor[r].max(1e-2 * s[r]));
+        }
+        let mut worst = [(0.0, 0.0); ROWS];
+        for (&theta, scale) in grid.iter().zip(&scales) {
+            let got = d.table.sums(theta, Path::Plain);
+            for path in Path::available() {
+                let other = d.table.sums(theta, path).map(f64::to_bits);
+                assert_eq!(other, got.map(f64::to_bits), "{path:?} at θ {theta}");
+            }
+            let want = d.accurate_sums(theta);
+            for r in 0..7 {
+                let err = (got[r] - want[r]).abs() / scale[r].max(floor[r]);
+                if err > worst[r].0 {
+                    worst[r] = (err, theta);
+                }
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn table_is_within_1e_12_of_the_disk_sums() {
+        for p in robots() {
+            for mass in [1.0, 1.2] {
+                let d = Dynamics::new(&p, mass);
+                for (r, (err, theta)) in table_errors(&d).iter().enumerate() {
+                    assert!(
+                        *err <= 1e-12,
+                        "{} disks, sum {r}: {err:e} at θ {theta}",
+                        p.disks
+                    );
+                }
             }
         }
     }
@@ -497,7 +676,7 @@ mod tests {
             for &a in &thetas() {
                 let (th, ph) = ([a, 0.5 * a + 0.01], [0.2, -a]);
                 let want = d.kernel::<crate::robot::lanes::F4>(th, ph);
-                let got = d.terms_pair(th, ph);
+                let got = d.exact_terms_pair(th, ph);
                 #[cfg(target_arch = "x86_64")]
                 {
                     let sse = d.kernel::<Sse>(th, ph);

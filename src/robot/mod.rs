@@ -9,7 +9,9 @@ pub mod friction;
 mod lanes;
 pub mod params;
 pub mod plant;
+mod poly;
 pub mod shape;
+pub mod table;
 
 pub use dynamics::{Dynamics, Terms};
 pub use params::RobotParams;

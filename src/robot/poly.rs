@@ -1,0 +1,286 @@
+//! Eight polynomials of one variable evaluated at once, lane by lane (the table of the disk sums,
+//! `super::table`), in four interchangeable register forms: plain f64 (other targets and the
+//! tests' reference), SSE2, AVX2 and AVX-512, the widest the CPU has chosen at run time. Each
+//! does the same element-wise IEEE multiplications and additions in the same order (Estrin's
+//! scheme, no fused multiply-add), so every form gives every lane the same bits.
+
+use std::ops::{Add, Mul};
+
+/// Coefficients per polynomial (degree + 1); Estrin's scheme below is written for 16.
+pub(crate) const TERMS: usize = 16;
+/// Polynomials per table row.
+pub(crate) const ROWS: usize = 8;
+
+/// Coefficient k of all eight polynomials side by side, one cache line.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(align(64))]
+pub(crate) struct Row(pub [f64; ROWS]);
+
+/// A register of `N` f64 lanes.
+pub(crate) trait Vf: Copy + Add<Output = Self> + Mul<Output = Self> {
+    const N: usize;
+    fn splat(x: f64) -> Self;
+    /// Lanes `at .. at + N` of a row.
+    fn load(row: &Row, at: usize) -> Self;
+    fn store(self, out: &mut [f64; ROWS], at: usize);
+}
+
+impl Vf for f64 {
+    const N: usize = 1;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn load(row: &Row, at: usize) -> Self {
+        row.0[at]
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f64; ROWS], at: usize) {
+        out[at] = self;
+    }
+}
+
+/// Σₖ cₖ uᵏ for the eight polynomials of `c`, by Estrin's scheme: the pairs, then the pairs of
+/// pairs with u², u⁴, u⁸, a dependency chain of four multiply-adds instead of Horner's fifteen
+/// (the plant's RK4 stages wait on it).
+#[inline(always)]
+pub(crate) fn estrin<V: Vf>(c: &[Row; TERMS], u: f64) -> [f64; ROWS] {
+    let u1 = V::splat(u);
+    let u2 = u1 * u1;
+    let u4 = u2 * u2;
+    let u8 = u4 * u4;
+    let mut out = [0.0; ROWS];
+    let mut at = 0;
+    // No closures here: they would not inherit the caller's target features, and the
+    // intrinsics inside them would become calls.
+    while at < ROWS {
+        let mut p = [V::splat(0.0); TERMS / 2];
+        for (i, pi) in p.iter_mut().enumerate() {
+            *pi = V::load(&c[2 * i], at) + V::load(&c[2 * i + 1], at) * u1;
+        }
+        let q = [
+            p[0] + p[1] * u2,
+            p[2] + p[3] * u2,
+            p[4] + p[5] * u2,
+            p[6] + p[7] * u2,
+        ];
+        let r = [q[0] + q[1] * u4, q[2] + q[3] * u4];
+        (r[0] + r[1] * u8).store(&mut out, at);
+        at += V::N;
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use x86::{Avx, Avx512, Sse};
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::{ROWS, Row, Vf};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, Mul};
+
+    /// Two lanes, SSE2 (every x86-64 CPU; `SAFETY: SSE2` below refers to that).
+    #[derive(Clone, Copy)]
+    pub(crate) struct Sse(__m128d);
+    /// Four lanes. Only created inside functions compiled with `target_feature(enable =
+    /// "avx2")` that run after the CPU was found to have it (`SAFETY: AVX`), as `Avx` of
+    /// `super::super::lanes`.
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx(__m256d);
+    /// Eight lanes, likewise behind `target_feature(enable = "avx512f")` (`SAFETY: AVX-512`).
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx512(__m512d);
+
+    macro_rules! vf {
+        ($t:ident, $n:literal, $raw:ty, $add:ident, $mul:ident, $set1:ident, $load:ident, $store:ident) => {
+            impl Add for $t {
+                type Output = $t;
+                #[inline(always)]
+                fn add(self, o: $t) -> $t {
+                    // SAFETY: see the type's documentation.
+                    $t(unsafe { $add(self.0, o.0) })
+                }
+            }
+            impl Mul for $t {
+                type Output = $t;
+                #[inline(always)]
+                fn mul(self, o: $t) -> $t {
+                    // SAFETY: see the type's documentation.
+                    $t(unsafe { $mul(self.0, o.0) })
+                }
+            }
+            impl Vf for $t {
+                const N: usize = $n;
+                #[inline(always)]
+                fn splat(x: f64) -> Self {
+                    // SAFETY: see the type's documentation.
+                    $t(unsafe { $set1(x) })
+                }
+                #[inline(always)]
+                fn load(row: &Row, at: usize) -> Self {
+                    assert!(at + $n <= ROWS);
+                    // SAFETY: see the type's documentation; lanes at..at + N are in the row.
+                    $t(unsafe { $load(row.0.as_ptr().add(at)) })
+                }
+                #[inline(always)]
+                fn store(self, out: &mut [f64; ROWS], at: usize) {
+                    assert!(at + $n <= ROWS);
+                    // SAFETY: as for `load`.
+                    unsafe { $store(out.as_mut_ptr().add(at), self.0) }
+                }
+            }
+        };
+    }
+    vf!(
+        Sse,
+        2,
+        __m128d,
+        _mm_add_pd,
+        _mm_mul_pd,
+        _mm_set1_pd,
+        _mm_loadu_pd,
+        _mm_storeu_pd
+    );
+    vf!(
+        Avx,
+        4,
+        __m256d,
+        _mm256_add_pd,
+        _mm256_mul_pd,
+        _mm256_set1_pd,
+        _mm256_loadu_pd,
+        _mm256_storeu_pd
+    );
+    vf!(
+        Avx512,
+        8,
+        __m512d,
+        _mm512_add_pd,
+        _mm512_mul_pd,
+        _mm512_set1_pd,
+        _mm512_loadu_pd,
+        _mm512_storeu_pd
+    );
+}
+
+/// Which register form [`eval`] uses; `Auto` is the widest this CPU has. Only the tests force
+/// the others.
+#[cfg_attr(not(test), allow(dead_code))]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Path {
+    Auto,
+    Plain,
+    #[cfg(target_arch = "x86_64")]
+    Sse2,
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Path {
+    /// The paths this CPU can run, `Plain` first.
+    #[cfg(test)]
+    pub(crate) fn available() -> Vec<Path> {
+        let mut v = vec![Path::Plain];
+        #[cfg(target_arch = "x86_64")]
+        {
+            v.push(Path::Sse2);
+            if std::arch::is_x86_feature_detected!("avx2") {
+                v.push(Path::Avx2);
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                v.push(Path::Avx512);
+            }
+        }
+        v
+    }
+}
+
+/// [`estrin`] in the form `path` names (a form the CPU lacks falls back to the next narrower).
+#[inline]
+pub(crate) fn eval(c: &[Row; TERMS], u: f64, path: Path) -> [f64; ROWS] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let avx512 = || std::arch::is_x86_feature_detected!("avx512f");
+        let avx2 = || std::arch::is_x86_feature_detected!("avx2");
+        match path {
+            Path::Plain => estrin::<f64>(c, u),
+            Path::Auto | Path::Avx512 if avx512() => {
+                // SAFETY: the CPU has AVX-512F, checked just above.
+                unsafe { eval_avx512(c, u) }
+            }
+            Path::Auto | Path::Avx512 | Path::Avx2 if avx2() => {
+                // SAFETY: the CPU has AVX2, checked just above.
+                unsafe { eval_avx2(c, u) }
+            }
+            _ => estrin::<Sse>(c, u),
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = path;
+        estrin::<f64>(c, u)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn eval_avx512(c: &[Row; TERMS], u: f64) -> [f64; ROWS] {
+    estrin::<Avx512>(c, u)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn eval_avx2(c: &[Row; TERMS], u: f64) -> [f64; ROWS] {
+    estrin::<Avx>(c, u)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows() -> [Row; TERMS] {
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        std::array::from_fn(|_| {
+            Row(std::array::from_fn(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            }))
+        })
+    }
+
+    #[test]
+    fn estrin_is_the_polynomial() {
+        let c = rows();
+        for u in [-1.0, -0.3, 0.0, 0.7, 1.0] {
+            let got = eval(&c, u, Path::Plain);
+            for (lane, g) in got.iter().enumerate() {
+                let horner = c.iter().rev().fold(0.0, |acc, r| acc * u + r.0[lane]);
+                assert!(
+                    (g - horner).abs() < 1e-14,
+                    "u {u} lane {lane}: {g} vs {horner}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_register_form_gives_the_same_bits() {
+        let c = rows();
+        let paths = Path::available();
+        assert!(paths.len() >= 2 || !cfg!(target_arch = "x86_64"));
+        for i in -1000..=1000 {
+            let u = i as f64 * 1.0e-3 + 1e-7;
+            let want = eval(&c, u, Path::Plain).map(f64::to_bits);
+            for &p in &paths {
+                assert_eq!(eval(&c, u, p).map(f64::to_bits), want, "{p:?} at u {u}");
+            }
+            assert_eq!(eval(&c, u, Path::Auto).map(f64::to_bits), want);
+        }
+    }
+}

@@ -1,0 +1,91 @@
+//! The tabulated disk sums (docs/model.md §10) against the exact disk loop over whole runs: the
+//! paper scenario's e₁ within 1e-9 rad of the exact path at every sample for AFTC and PID; the
+//! exact path still today's trajectory bit for bit (fingerprints of the e₁ sequences taken from
+//! the code before the table); same bits on repeated runs and on other threads. AFFTC leaves its
+//! bounds and amplifies any rounding (a 1e-15 rad change of θ(0) moves its e₁ by 5e-3 rad), so
+//! there the table may move e₁ no more than that change of θ(0) does.
+
+use crf::control::Algorithm;
+use crf::robot::table::set_exact;
+use crf::sim::{self, Scenario};
+
+/// FNV-1a over the bits of e₁ at every sample, and the e₁ sequence itself.
+fn run(algorithm: Algorithm) -> (u64, Vec<[f64; 2]>) {
+    run_from(algorithm, 0.0)
+}
+
+fn run_from(algorithm: Algorithm, theta0: f64) -> (u64, Vec<[f64; 2]>) {
+    let mut s = Scenario::default();
+    s.controller.algorithm = algorithm;
+    s.plant.q0[0] = theta0;
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut e1 = Vec::with_capacity(60_001);
+    sim::run(&s, |row| {
+        for x in [row.control.e1[0], row.control.e1[1]] {
+            for b in x.to_bits().to_le_bytes() {
+                h = (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
+            }
+        }
+        e1.push([row.control.e1[0], row.control.e1[1]]);
+    })
+    .unwrap();
+    (h, e1)
+}
+
+/// e₁ fingerprints of the paper scenario (60 001 samples) from the exact disk loop as it was
+/// before the table (commit ed8eddd).
+const BEFORE: [(Algorithm, u64); 3] = [
+    (Algorithm::Aftc, 0x3cc9_82cf_7925_f1af),
+    (Algorithm::Pid, 0x4eb9_0cf8_b5bf_f91c),
+    (Algorithm::Afftc, 0xb0e2_1c03_4b49_80f2),
+];
+
+fn max_diff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
+    a.iter()
+        .zip(b)
+        .flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()])
+        .fold(0.0, f64::max)
+}
+
+// One test: `set_exact` is process-wide, so the two modes must not run side by side.
+#[test]
+fn table_keeps_e1_within_1e_9_rad_of_the_exact_disk_loop() {
+    for (algorithm, before) in BEFORE {
+        set_exact(true);
+        let (exact_hash, exact) = run(algorithm);
+        set_exact(false);
+        assert_eq!(
+            exact_hash,
+            before,
+            "{}: the exact path no longer gives the old trajectory",
+            algorithm.name()
+        );
+        let (hash, table) = run(algorithm);
+        assert_ne!(hash, exact_hash, "the table path was not taken");
+        assert_eq!(table.len(), exact.len());
+        let worst = max_diff(&exact, &table);
+        eprintln!("{}: max |Δe₁| = {worst:e} rad", algorithm.name());
+        if algorithm == Algorithm::Afftc {
+            set_exact(true);
+            let nudged = max_diff(&exact, &run_from(algorithm, 1e-15).1);
+            set_exact(false);
+            eprintln!("  exact path with θ(0) = 1e-15 rad: max |Δe₁| = {nudged:e} rad");
+            assert!(
+                nudged > 1e-6,
+                "AFFTC no longer amplifies rounding: test it to 1e-9"
+            );
+            assert!(worst <= 2.0 * nudged, "AFFTC: {worst:e} against {nudged:e}");
+        } else {
+            assert!(
+                worst <= 1e-9,
+                "{}: max |Δe₁| = {worst:e} rad",
+                algorithm.name()
+            );
+        }
+
+        // Repeated and on another thread: the same bits.
+        assert_eq!(run(algorithm).0, hash, "{}: repeated run", algorithm.name());
+        let other = std::thread::spawn(move || run(algorithm).0).join().unwrap();
+        assert_eq!(other, hash, "{}: other thread", algorithm.name());
+    }
+}
