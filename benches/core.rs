@@ -5,6 +5,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use crf::control::{Algorithm, ControlUnit, ControllerParams};
+use crf::robot::table::set_exact;
 use crf::robot::{Dynamics, Plant, PlantParams, RobotParams};
 use crf::sim::{self, Scenario};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -33,37 +34,49 @@ fn controller_sample(c: &mut Criterion) {
     group.finish();
 }
 
+/// Plant and dynamics built with the disk-sum table and, for comparison in the same run, with
+/// the exact disk loop (`table::set_exact`, the code before the table).
 fn plant_step(c: &mut Criterion) {
-    let mut plant = Plant::new(PlantParams::default()).unwrap();
-    plant.step(0.0, 1e-3, Vector2::zeros());
-    let mut t = 0.0;
-    c.bench_function("plant 1 ms step (10 RK4 steps)", |b| {
-        b.iter(|| {
-            if t > 50.0 {
-                plant.reset();
-                t = 0.0;
-            }
-            plant.step(black_box(t), 1e-3, black_box(Vector2::new(3.0, 1.0)));
-            t += 1e-3;
-        })
-    });
-    let dynamics = Dynamics::new(&RobotParams::default(), 1.2);
-    c.bench_function("dynamics terms (M, M', G)", |b| {
-        b.iter(|| black_box(dynamics.terms(black_box(1.3), black_box(0.4))))
-    });
+    for (exact, suffix) in [(false, ""), (true, ", exact disk loop")] {
+        set_exact(exact);
+        let mut plant = Plant::new(PlantParams::default()).unwrap();
+        let dynamics = Dynamics::new(&RobotParams::default(), 1.2);
+        set_exact(false);
+        plant.step(0.0, 1e-3, Vector2::zeros());
+        let mut t = 0.0;
+        c.bench_function(&format!("plant 1 ms step (10 RK4 steps){suffix}"), |b| {
+            b.iter(|| {
+                if t > 50.0 {
+                    plant.reset();
+                    t = 0.0;
+                }
+                plant.step(black_box(t), 1e-3, black_box(Vector2::new(3.0, 1.0)));
+                t += 1e-3;
+            })
+        });
+        c.bench_function(&format!("dynamics terms (M, M', G){suffix}"), |b| {
+            b.iter(|| black_box(dynamics.terms(black_box(1.3), black_box(0.4))))
+        });
+    }
 }
 
+/// The 60 s scenario with the table, then with the exact disk loop everywhere (plant and
+/// controller), for the before/after in one run.
 fn scenario(c: &mut Criterion) {
     let mut group = c.benchmark_group("paper scenario 60 s");
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(10));
-    for algorithm in Algorithm::ALL {
-        let mut s = Scenario::default();
-        s.controller.algorithm = algorithm;
-        group.bench_function(algorithm.name(), |b| {
-            b.iter(|| black_box(sim::run(&s, |_| {}).unwrap()))
-        });
+    for (exact, suffix) in [(false, ""), (true, ", exact disk loop")] {
+        for algorithm in Algorithm::ALL {
+            let mut s = Scenario::default();
+            s.controller.algorithm = algorithm;
+            group.bench_function(format!("{}{suffix}", algorithm.name()), |b| {
+                set_exact(exact);
+                b.iter(|| black_box(sim::run(&s, |_| {}).unwrap()));
+                set_exact(false);
+            });
+        }
     }
     group.finish();
 }

@@ -10,7 +10,7 @@ use super::lanes::Lanes4;
 #[cfg(target_arch = "x86_64")]
 use super::lanes::{Avx, Sse};
 use super::params::{MAX_DISKS, RobotParams};
-use super::poly::{Path, ROWS};
+use super::poly::{ROWS, Simd};
 use super::shape::{SERIES_BELOW, ShapeOf, closed_in, series_in, shape_at};
 use super::table::{self, DM11, DM22, FIT_LIMIT, G_A, G_DA, G_DB, M11, M22, Table};
 use crate::trig::sin_cos;
@@ -160,6 +160,8 @@ pub struct Dynamics {
     /// `exact`.
     table: Table,
     exact: bool,
+    /// The table's register form, chosen once.
+    simd: Simd,
 }
 
 impl Dynamics {
@@ -226,6 +228,7 @@ impl Dynamics {
             gravity: p.gravity,
             table: Table::default(),
             exact: table::exact(),
+            simd: Simd::best(),
         };
         let fitted = Table::fit(|theta| d.accurate_sums(theta));
         d.table = fitted;
@@ -236,18 +239,18 @@ impl Dynamics {
     /// |θ| > [`FIT_LIMIT`] (docs/model.md §2, §8, §10).
     #[inline]
     pub fn terms(&self, theta: f64, phi: f64) -> Terms {
-        self.terms_on(theta, phi, Path::Auto)
+        self.terms_on(theta, phi, self.simd)
     }
 
     /// [`Dynamics::terms`] in a chosen register form (all give the same bits).
     #[inline(always)]
-    pub(crate) fn terms_on(&self, theta: f64, phi: f64, path: Path) -> Terms {
+    pub(crate) fn terms_on(&self, theta: f64, phi: f64, simd: Simd) -> Terms {
         // NaN fails the comparison and takes the exact path too.
         let tabulated = !self.exact && theta.abs() <= FIT_LIMIT;
         if !tabulated {
             return self.exact_terms(theta, phi);
         }
-        let s = self.table.sums(theta, path);
+        let s = self.table.sums(theta, simd);
         let [gx, gy, gz] = self.gravity;
         let (g_plane, g_perp) = if gx == 0.0 && gy == 0.0 {
             (0.0, 0.0)
@@ -479,9 +482,9 @@ struct SeriesShape {
 
 /// With p_k = β^k / k!: A = Σ ∓p_{k−1}/k, A′ = Σ ∓p_{k−2}/k, A″ = Σ ∓p_{k−3}/k over even k ≥ 2
 /// (sign −(−1)^{k/2}), and B, B′, B″ the same over odd k (sign (−1)^{(k−1)/2}). At |β| ≤ π the
-/// terms stay below 5 and are below 1e-40 by k = 60.
+/// terms stay below 5 and p_k < 1e-20 from k = 36 on.
 fn series_shape(beta: f64) -> SeriesShape {
-    let mut p = [0.0; 64];
+    let mut p = [0.0; 40];
     p[0] = 1.0;
     for k in 1..p.len() {
         p[k] = p[k - 1] * beta / k as f64;
@@ -636,8 +639,8 @@ mod tests {
         }
         let mut worst = [(0.0, 0.0); ROWS];
         for (&theta, scale) in grid.iter().zip(&scales) {
-            let got = d.table.sums(theta, Path::Plain);
-            for path in Path::available() {
+            let got = d.table.sums(theta, Simd::plain());
+            for path in Simd::all() {
                 let other = d.table.sums(theta, path).map(f64::to_bits);
                 assert_eq!(other, got.map(f64::to_bits), "{path:?} at θ {theta}");
             }

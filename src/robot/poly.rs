@@ -165,12 +165,11 @@ mod x86 {
     );
 }
 
-/// Which register form [`eval`] uses; `Auto` is the widest this CPU has. Only the tests force
-/// the others.
-#[cfg_attr(not(test), allow(dead_code))]
+/// The register forms.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Path {
-    Auto,
+enum Form {
+    /// Other targets, and the tests' reference.
+    #[cfg_attr(all(target_arch = "x86_64", not(test)), allow(dead_code))]
     Plain,
     #[cfg(target_arch = "x86_64")]
     Sse2,
@@ -180,49 +179,64 @@ pub(crate) enum Path {
     Avx512,
 }
 
-impl Path {
-    /// The paths this CPU can run, `Plain` first.
-    #[cfg(test)]
-    pub(crate) fn available() -> Vec<Path> {
-        let mut v = vec![Path::Plain];
+/// A register form this CPU can run: made only by [`Simd::best`] and (tests) [`Simd::all`],
+/// which ask the CPU, so [`eval`] need not ask again on every call.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Simd(Form);
+
+impl Simd {
+    /// The widest form.
+    pub(crate) fn best() -> Self {
         #[cfg(target_arch = "x86_64")]
         {
-            v.push(Path::Sse2);
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Simd(Form::Avx512);
+            }
             if std::arch::is_x86_feature_detected!("avx2") {
-                v.push(Path::Avx2);
+                return Simd(Form::Avx2);
+            }
+            Simd(Form::Sse2)
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        Simd(Form::Plain)
+    }
+
+    /// Every form this CPU can run, `Plain` first.
+    #[cfg(test)]
+    pub(crate) fn all() -> Vec<Self> {
+        let mut v = vec![Simd(Form::Plain)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            v.push(Simd(Form::Sse2));
+            if std::arch::is_x86_feature_detected!("avx2") {
+                v.push(Simd(Form::Avx2));
             }
             if std::arch::is_x86_feature_detected!("avx512f") {
-                v.push(Path::Avx512);
+                v.push(Simd(Form::Avx512));
             }
         }
         v
     }
+
+    #[cfg(test)]
+    pub(crate) fn plain() -> Self {
+        Simd(Form::Plain)
+    }
 }
 
-/// [`estrin`] in the form `path` names (a form the CPU lacks falls back to the next narrower).
-#[inline]
-pub(crate) fn eval(c: &[Row; TERMS], u: f64, path: Path) -> [f64; ROWS] {
-    #[cfg(target_arch = "x86_64")]
-    {
-        let avx512 = || std::arch::is_x86_feature_detected!("avx512f");
-        let avx2 = || std::arch::is_x86_feature_detected!("avx2");
-        match path {
-            Path::Plain => estrin::<f64>(c, u),
-            Path::Auto | Path::Avx512 if avx512() => {
-                // SAFETY: the CPU has AVX-512F, checked just above.
-                unsafe { eval_avx512(c, u) }
-            }
-            Path::Auto | Path::Avx512 | Path::Avx2 if avx2() => {
-                // SAFETY: the CPU has AVX2, checked just above.
-                unsafe { eval_avx2(c, u) }
-            }
-            _ => estrin::<Sse>(c, u),
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = path;
-        estrin::<f64>(c, u)
+/// [`estrin`] in the form `simd` names.
+#[inline(always)]
+pub(crate) fn eval(c: &[Row; TERMS], u: f64, simd: Simd) -> [f64; ROWS] {
+    match simd.0 {
+        Form::Plain => estrin::<f64>(c, u),
+        #[cfg(target_arch = "x86_64")]
+        Form::Sse2 => estrin::<Sse>(c, u),
+        // SAFETY: a `Simd` names AVX-512F only where the CPU has it (`Simd::best`, `Simd::all`).
+        #[cfg(target_arch = "x86_64")]
+        Form::Avx512 => unsafe { eval_avx512(c, u) },
+        // SAFETY: likewise for AVX2.
+        #[cfg(target_arch = "x86_64")]
+        Form::Avx2 => unsafe { eval_avx2(c, u) },
     }
 }
 
@@ -258,7 +272,7 @@ mod tests {
     fn estrin_is_the_polynomial() {
         let c = rows();
         for u in [-1.0, -0.3, 0.0, 0.7, 1.0] {
-            let got = eval(&c, u, Path::Plain);
+            let got = eval(&c, u, Simd::plain());
             for (lane, g) in got.iter().enumerate() {
                 let horner = c.iter().rev().fold(0.0, |acc, r| acc * u + r.0[lane]);
                 assert!(
@@ -272,15 +286,15 @@ mod tests {
     #[test]
     fn every_register_form_gives_the_same_bits() {
         let c = rows();
-        let paths = Path::available();
+        let paths = Simd::all();
         assert!(paths.len() >= 2 || !cfg!(target_arch = "x86_64"));
+        assert!(paths.contains(&Simd::best()));
         for i in -1000..=1000 {
             let u = i as f64 * 1.0e-3 + 1e-7;
-            let want = eval(&c, u, Path::Plain).map(f64::to_bits);
+            let want = eval(&c, u, Simd::plain()).map(f64::to_bits);
             for &p in &paths {
                 assert_eq!(eval(&c, u, p).map(f64::to_bits), want, "{p:?} at u {u}");
             }
-            assert_eq!(eval(&c, u, Path::Auto).map(f64::to_bits), want);
         }
     }
 }

@@ -6,7 +6,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use super::poly::{self, Path, ROWS, Row, TERMS};
+use super::poly::{self, ROWS, Row, Simd, TERMS};
 
 /// The fitted range of |θ|, rad: every β_j then lies in [−π, π].
 pub const FIT_LIMIT: f64 = std::f64::consts::PI;
@@ -94,10 +94,10 @@ impl Table {
 
     /// The seven sums at θ, |θ| ≤ [`FIT_LIMIT`], each with its θ power applied.
     #[inline(always)]
-    pub(crate) fn sums(&self, theta: f64, path: Path) -> [f64; ROWS] {
+    pub(crate) fn sums(&self, theta: f64, simd: Simd) -> [f64; ROWS] {
         let x = theta * theta;
         let u = x * (2.0 / (FIT_LIMIT * FIT_LIMIT)) - 1.0;
-        let p = poly::eval(&self.c, u, path);
+        let p = poly::eval(&self.c, u, simd);
         let power = [1.0, theta, x];
         std::array::from_fn(|r| p[r] * power[THETA_POWER[r] as usize])
     }
