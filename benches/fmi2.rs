@@ -6,7 +6,8 @@
 //! `CRF_MEDIANS=1 cargo bench --bench fmi2` prints batch medians instead (see `medians`).
 //! `CRF_IR=NAME:REPS cargo bench --bench fmi2` runs one loop REPS times, untimed, instead of
 //! criterion: under callgrind, (Ir at 2·REPS − Ir at REPS) / REPS is instructions per call,
-//! independent of the machine's load (benches/fmi_callgrind.sh).
+//! independent of the machine's load (benches/fmi_callgrind.sh). With `CRF_EXACT=1` the
+//! models use the exact disk loop instead of the disk-sum table.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -290,6 +291,9 @@ fn medians() {
 }
 
 fn main() {
+    // CRF_EXACT=1: every Dynamics evaluates the disks exactly, as before the table (issue 14),
+    // for before/after instruction counts from one binary.
+    crf::robot::table::set_exact(std::env::var("CRF_EXACT").is_ok_and(|v| v == "1"));
     if let Ok(spec) = std::env::var("CRF_IR") {
         let (name, reps) = spec.rsplit_once(':').expect("CRF_IR=NAME:REPS");
         let reps: u64 = reps.parse().expect("REPS is a number");

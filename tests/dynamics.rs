@@ -322,3 +322,28 @@ fn energy_is_conserved_by_the_free_plant() {
         println!("q0 {q0:?} qd0 {qd0:?} h {h}: E0 = {e0:.4}, drift {worst:.2e}");
     }
 }
+
+#[test]
+fn outside_the_table_the_disks_are_evaluated_exactly() {
+    // docs/model.md §10: |θ| ≤ π from the fitted sums, beyond it (and NaN) the disk loop.
+    let d = nominal();
+    let bits = |t: crf::robot::Terms| [t.m, t.dm, t.g].map(|x| x.map(f64::to_bits));
+    for theta in [3.1416, -3.2, 7.0, -12.0, 100.0, f64::NAN] {
+        assert_eq!(
+            bits(d.terms(theta, 0.4)),
+            bits(d.exact_terms(theta, 0.4)),
+            "θ {theta}"
+        );
+    }
+    // Inside, the table: close to the disk loop, but not the same computation.
+    let (a, b) = (d.terms(1.3, 0.4), d.exact_terms(1.3, 0.4));
+    assert_ne!(bits(a), bits(b));
+    for (x, y) in [
+        (a.m[0], b.m[0]),
+        (a.m[1], b.m[1]),
+        (a.dm[1], b.dm[1]),
+        (a.g[0], b.g[0]),
+    ] {
+        assert!((x - y).abs() <= 1e-13 * y.abs(), "{x} vs {y}");
+    }
+}

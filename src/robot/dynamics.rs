@@ -248,7 +248,7 @@ impl Dynamics {
         // NaN fails the comparison and takes the exact path too.
         let tabulated = !self.exact && theta.abs() <= FIT_LIMIT;
         if !tabulated {
-            return self.exact_terms(theta, phi);
+            return self.exact_pair_out_of_line([theta, theta], [phi, phi])[0];
         }
         let s = self.table.sums(theta, simd);
         let [gx, gy, gz] = self.gravity;
@@ -271,7 +271,19 @@ impl Dynamics {
     /// [`Dynamics::terms`] at two configurations (the RK4 stages come in pairs).
     #[inline]
     pub fn terms_pair(&self, theta: [f64; 2], phi: [f64; 2]) -> [Terms; 2] {
+        if self.exact {
+            // Both in one pass of the disk loop, as before the table.
+            return self.exact_pair_out_of_line(theta, phi);
+        }
         [self.terms(theta[0], phi[0]), self.terms(theta[1], phi[1])]
+    }
+
+    /// The disk loop kept out of the table's hot path (|θ| > π, or `table::set_exact`), so that
+    /// the path stays small enough to inline into the RK4 stages.
+    #[cold]
+    #[inline(never)]
+    fn exact_pair_out_of_line(&self, theta: [f64; 2], phi: [f64; 2]) -> [Terms; 2] {
+        self.exact_terms_pair(theta, phi)
     }
 
     /// M, M′ and G by one pass over the disks, at any θ (docs/model.md §2, §8).
