@@ -99,7 +99,7 @@ fn the_paper_scenario_never_reaches_the_limit_with_aftc_or_pid_and_is_unchanged(
 
 #[test]
 fn afftc_reaches_the_limit_in_the_paper_scenario_but_the_robot_moves_the_same() {
-    // AFFTC chatters to ~3·10⁷ N on φ (2005 samples from 0.37 s); the plant always clamped that at
+    // AFFTC chatters to ~3·10⁷ N on φ (2007 samples from 0.40 s); the plant always clamped that at
     // 50 N, so limiting the output at 50 N leaves the motion bit-identical and only changes the
     // number the controller hands over (and ξ, which is defined against that number).
     let (on, rows_on) = run(&paper(Algorithm::Afftc, true));
