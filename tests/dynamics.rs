@@ -328,7 +328,14 @@ fn outside_the_table_the_disks_are_evaluated_exactly() {
     // docs/model.md §10: |θ| ≤ π from the fitted sums, beyond it (and NaN) the disk loop.
     let d = nominal();
     let bits = |t: crf::robot::Terms| [t.m, t.dm, t.g].map(|x| x.map(f64::to_bits));
-    for theta in [3.1416, -3.2, 7.0, -12.0, 100.0, f64::NAN] {
+    for theta in [
+        std::f64::consts::PI.next_up(),
+        -3.2,
+        7.0,
+        -12.0,
+        100.0,
+        f64::NAN,
+    ] {
         assert_eq!(
             bits(d.terms(theta, 0.4)),
             bits(d.exact_terms(theta, 0.4)),
