@@ -251,13 +251,8 @@ impl Dynamics {
             return self.exact_pair_out_of_line([theta, theta], [phi, phi])[0];
         }
         let s = self.table.sums(theta, simd);
-        let [gx, gy, gz] = self.gravity;
-        let (g_plane, g_perp) = if gx == 0.0 && gy == 0.0 {
-            (0.0, 0.0)
-        } else {
-            let (sp, cp) = sin_cos(phi);
-            (gx * cp + gy * sp, -gx * sp + gy * cp)
-        };
+        let gz = self.gravity[2];
+        let (g_plane, g_perp) = self.gravity_plane(phi);
         Terms {
             m: [s[M11], self.eps + s[M22]],
             dm: [s[DM11], s[DM22]],
@@ -276,6 +271,19 @@ impl Dynamics {
             return self.exact_pair_out_of_line(theta, phi);
         }
         [self.terms(theta[0], phi[0]), self.terms(theta[1], phi[1])]
+    }
+
+    /// Gravity's components in the bending plane at φ and across it (g_x cos φ + g_y sin φ,
+    /// −g_x sin φ + g_y cos φ); no sin/cos for the upright robot.
+    #[inline(always)]
+    fn gravity_plane(&self, phi: f64) -> (f64, f64) {
+        let [gx, gy, _] = self.gravity;
+        if gx == 0.0 && gy == 0.0 {
+            (0.0, 0.0)
+        } else {
+            let (sp, cp) = sin_cos(phi);
+            (gx * cp + gy * sp, -gx * sp + gy * cp)
+        }
     }
 
     /// The disk loop kept out of the table's hot path (|θ| > π, or `table::set_exact`), so that
@@ -352,16 +360,8 @@ impl Dynamics {
         let (sd1, cd1) = sin_cos(0.5 * beta1[1]);
         let (sd, cd) = (V::half([sd0, sd1]), V::half([cd0, cd1]));
         let rotate = |s: V::Half, c: V::Half| (s * cd + c * sd, c * cd - s * sd);
-        let [gx, gy, gz] = self.gravity;
-        let plane = |p: f64| {
-            if gx == 0.0 && gy == 0.0 {
-                (0.0, 0.0)
-            } else {
-                let (sp, cp) = sin_cos(p);
-                (gx * cp + gy * sp, -gx * sp + gy * cp)
-            }
-        };
-        let plane = [plane(phi[0]), plane(phi[1])];
+        let gz = self.gravity[2];
+        let plane = [self.gravity_plane(phi[0]), self.gravity_plane(phi[1])];
         let both = |x: [f64; 2]| V::from_array([x[0], x[1], x[0], x[1]]);
         let (b1, ib1) = (both(beta1), both(inv_beta1));
         let g_plane = both([plane[0].0, plane[1].0]);
@@ -544,13 +544,8 @@ mod tests {
             let inv_beta1 = 1.0 / beta1;
             let (sd, cd) = sin_cos(0.5 * beta1);
             let (mut sh, mut ch) = (sd, cd);
-            let [gx, gy, gz] = self.gravity;
-            let (g_plane, g_perp) = if gx == 0.0 && gy == 0.0 {
-                (0.0, 0.0)
-            } else {
-                let (sp, cp) = sin_cos(phi);
-                (gx * cp + gy * sp, -gx * sp + gy * cp)
-            };
+            let gz = self.gravity[2];
+            let (g_plane, g_perp) = self.gravity_plane(phi);
             let (mut m11, mut m22) = (self.eps + self.m11_const, self.eps);
             let (mut dm11, mut dm22) = (0.0, 0.0);
             let (mut g_theta, mut g_phi) = (self.k_e * theta, 0.0);
