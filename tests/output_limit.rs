@@ -89,10 +89,15 @@ fn the_paper_scenario_never_reaches_the_limit_with_aftc_or_pid_and_is_unchanged(
             assert_eq!(bits(a, true), bits(b, true), "{algorithm:?} at t = {}", a.t);
         }
         assert_eq!(on.results, off.results, "{algorithm:?}");
-        // And equal to the last bit to what the code printed before the limit existed.
+        // And what the code printed before the limit existed: to the last bit until the plant's
+        // disk-sum table (issue 14; tests/plant_table.rs holds the exact disk loop to the old
+        // bits), within 1e-12 since.
         for (k, want) in before.iter().enumerate() {
             let got = [r.rmse_theta, r.rmse_phi, r.peak_u_f[0], r.peak_u_f[1]][k];
-            assert_eq!(got.to_bits(), want.to_bits(), "{algorithm:?} [{k}]: {got}");
+            assert!(
+                (got - want).abs() <= 1e-12 * want,
+                "{algorithm:?} [{k}]: {got}"
+            );
         }
     }
 }
