@@ -50,7 +50,7 @@ lint:
 
 rust-test:
 	$(CARGO) test
-	$(CARGO) test --features fault-injection --test fmi2_panic
+	$(CARGO) test --features fault-injection --test fmi2_panic --test fmi3_panic
 
 py-test: fmu dist venv interop
 	$(PY) -m pytest -q tests/python

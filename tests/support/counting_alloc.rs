@@ -1,6 +1,8 @@
-//! A global allocator that counts allocations per thread, for the no-allocation tests. Counting
-//! per thread keeps the test harness's own threads (which may allocate at any moment while a
-//! test runs) out of the count: only the measuring thread's step path is judged.
+//! A global allocator that counts allocations and live bytes per thread, for the no-allocation
+//! tests and for checking that a free releases memory (the panic tests). Counting per thread
+//! keeps the test harness's own threads (which may allocate at any moment while a test runs)
+//! out of the count: only the measuring thread's path is judged.
+#![allow(dead_code)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -10,10 +12,14 @@ pub struct Counting;
 thread_local! {
     // const-initialised and without Drop: reading it never allocates or registers a destructor.
     static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+    /// Bytes allocated minus bytes freed by this thread (negative when it frees what another
+    /// thread allocated).
+    static LIVE: Cell<isize> = const { Cell::new(0) };
 }
 
-fn count() {
-    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+fn count(allocated: usize, freed: usize) {
+    let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + usize::from(allocated > 0)));
+    let _ = LIVE.try_with(|n| n.set(n.get() + allocated as isize - freed as isize));
 }
 
 /// Allocations and reallocations made so far by the calling thread.
@@ -21,16 +27,22 @@ pub fn allocations() -> usize {
     ALLOCATIONS.with(Cell::get)
 }
 
+/// Bytes the calling thread holds: allocated minus freed.
+pub fn live_bytes() -> isize {
+    LIVE.with(Cell::get)
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
+        count(layout.size(), 0);
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        count(0, layout.size());
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
+        count(new_size, layout.size());
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }

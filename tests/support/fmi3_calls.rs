@@ -1,0 +1,250 @@
+//! Every FMI 3.0 instance function called with valid arguments, for the tests that need each
+//! one called in a given state: the calling-sequence matrix (`tests/fmi3_sequence.rs`) and the
+//! panic test (`tests/fmi3_panic.rs`). The including test mounts `support/fmi3.rs` as `host3`.
+#![allow(dead_code)]
+
+use std::ptr::{null, null_mut};
+
+use crf::fmi::model::ModelDescription;
+use crf::fmi::state::State;
+use crf::fmi::variables::{Causality, VarType};
+use crf::fmi3::exports::*;
+use crf::fmi3::types::*;
+
+use crate::host3::Host3;
+
+/// An FMU state of the model in Step Mode at t = 1 ms, owned by a helper instance, and its
+/// bytes.
+pub struct StateArgs {
+    pub helper: Host3,
+    pub bytes: Vec<u8>,
+}
+
+impl StateArgs {
+    pub fn new(desc: &'static ModelDescription) -> Self {
+        let helper = Host3::new(desc, "helper");
+        helper.init();
+        assert_eq!(helper.step(0.0, 1e-3).0, fmi3OK);
+        let bytes = helper.serialize().unwrap();
+        Self { helper, bytes }
+    }
+
+    pub fn fresh(&self) -> fmi3FMUState {
+        let mut s: fmi3FMUState = null_mut();
+        // SAFETY: the helper is live, in Step Mode.
+        assert_eq!(unsafe { fmi3GetFMUState(self.helper.c, &mut s) }, fmi3OK);
+        s
+    }
+}
+
+pub fn first(desc: &ModelDescription, ty: VarType, causality: Causality) -> u32 {
+    let kind = std::mem::discriminant(&ty);
+    desc.variables
+        .iter()
+        .find(|v| std::mem::discriminant(&v.ty) == kind && v.causality == causality)
+        .unwrap_or_else(|| panic!("{}: no {ty:?} {causality:?}", desc.model_name))
+        .vr
+}
+
+/// How many dependencies an output has in `state` by the model description's rules (FMI 3.0
+/// §2.4.8): its `<Output dependencies>` once initialised; before, as an `<InitialUnknown>`
+/// without the attribute, every known of Initialization Mode (inputs, initial = exact, time).
+pub fn dependency_count(desc: &ModelDescription, output: u32, state: State) -> usize {
+    if matches!(state, State::Instantiated | State::InitializationMode) {
+        let knowns = desc
+            .variables
+            .iter()
+            .filter(|v| v.causality != Causality::Output);
+        knowns.count() + 1
+    } else {
+        desc.variable(output).unwrap().depends_on.len()
+    }
+}
+
+/// Calls `function` with valid arguments (a variable of its type where the model has one, else
+/// nvr = 0, a valid no-op) on an instance in `state` at time `t`; returns its status (None for
+/// fmi3FreeInstance) and any FMU state it created.
+///
+/// # Safety
+/// `c` is a live instance, freed by this very call for fmi3FreeInstance.
+pub unsafe fn call_valid(
+    function: &str,
+    c: fmi3Instance,
+    desc: &ModelDescription,
+    t: f64,
+    state: State,
+    args: &StateArgs,
+) -> (Option<fmi3Status>, Option<fmi3FMUState>) {
+    let input = first(desc, VarType::Real, Causality::Input);
+    let output = first(desc, VarType::Real, Causality::Output);
+    let int32 = first(desc, VarType::Integer, Causality::Parameter);
+    let boolean = first(desc, VarType::Boolean, Causality::Parameter);
+    let enumeration = desc
+        .variables
+        .iter()
+        .find(|v| matches!(v.ty, VarType::Enumeration(_)))
+        .map(|v| v.vr);
+    let vr = [output];
+    let (mut x, mut xs) = (0.0f64, [0.0f64; 4]);
+    let (mut n, mut ns) = (0usize, [0usize; 4]);
+    let (mut b, mut b2, mut b3, mut b4, mut b5) = (false, false, false, false, false);
+    let (mut u, mut u2) = (0u64, 0u64);
+    let mut q: fmi3IntervalQualifier = 0;
+    let mut created = None;
+    let mut take = |s: fmi3FMUState| {
+        if !s.is_null() {
+            created = Some(s);
+        }
+    };
+    // SAFETY: every pointer points to live, sized, aligned local data.
+    let status = unsafe {
+        match function {
+            "fmi3SetDebugLogging" => fmi3SetDebugLogging(c, false, 0, null()),
+            "fmi3FreeInstance" => {
+                fmi3FreeInstance(c);
+                return (None, None);
+            }
+            "fmi3Reset" => fmi3Reset(c),
+            "fmi3EnterInitializationMode" => {
+                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0)
+            }
+            "fmi3ExitInitializationMode" => fmi3ExitInitializationMode(c),
+            "fmi3EnterEventMode" => fmi3EnterEventMode(c),
+            "fmi3Terminate" => fmi3Terminate(c),
+            "fmi3DoStep" => {
+                let (mut e, mut s, mut r, mut l) = (false, false, false, 0.0);
+                fmi3DoStep(c, t, 1e-3, false, &mut e, &mut s, &mut r, &mut l)
+            }
+            "fmi3EnterStepMode" => fmi3EnterStepMode(c),
+            "fmi3EnterConfigurationMode" => fmi3EnterConfigurationMode(c),
+            "fmi3ExitConfigurationMode" => fmi3ExitConfigurationMode(c),
+            "fmi3GetFMUState" => {
+                let mut s: fmi3FMUState = null_mut();
+                let st = fmi3GetFMUState(c, &mut s);
+                take(s);
+                st
+            }
+            "fmi3SetFMUState" => {
+                let s = args.fresh();
+                take(s);
+                fmi3SetFMUState(c, s)
+            }
+            "fmi3FreeFMUState" => {
+                let mut s = args.fresh();
+                let st = fmi3FreeFMUState(c, &mut s);
+                take(s);
+                st
+            }
+            "fmi3SerializedFMUStateSize" => {
+                let s = args.fresh();
+                take(s);
+                fmi3SerializedFMUStateSize(c, s, &mut n)
+            }
+            "fmi3SerializeFMUState" => {
+                let s = args.fresh();
+                take(s);
+                let mut buf = vec![0u8; args.bytes.len()];
+                fmi3SerializeFMUState(c, s, buf.as_mut_ptr(), buf.len())
+            }
+            "fmi3DeserializeFMUState" => {
+                let mut s: fmi3FMUState = null_mut();
+                let st = fmi3DeserializeFMUState(c, args.bytes.as_ptr(), args.bytes.len(), &mut s);
+                take(s);
+                st
+            }
+            "fmi3GetNumberOfVariableDependencies" => {
+                fmi3GetNumberOfVariableDependencies(c, output, &mut n)
+            }
+            "fmi3GetVariableDependencies" => {
+                let k = dependency_count(desc, output, state);
+                let (mut ed, mut ind, mut ei) = (vec![9; k], vec![0; k], vec![9; k]);
+                let mut kinds = vec![0; k];
+                fmi3GetVariableDependencies(
+                    c,
+                    output,
+                    ed.as_mut_ptr(),
+                    ind.as_mut_ptr(),
+                    ei.as_mut_ptr(),
+                    kinds.as_mut_ptr(),
+                    k,
+                )
+            }
+            "fmi3GetDirectionalDerivative" => {
+                fmi3GetDirectionalDerivative(c, &output, 1, &input, 1, &1.0, 1, &mut x, 1)
+            }
+            "fmi3GetAdjointDerivative" => {
+                fmi3GetAdjointDerivative(c, &output, 1, &input, 1, &1.0, 1, &mut x, 1)
+            }
+            "fmi3GetOutputDerivatives" => {
+                fmi3GetOutputDerivatives(c, vr.as_ptr(), 1, &1, &mut x, 1)
+            }
+            "fmi3GetIntervalDecimal" => fmi3GetIntervalDecimal(c, &0, 1, &mut x, &mut q),
+            "fmi3GetIntervalFraction" => fmi3GetIntervalFraction(c, &0, 1, &mut u, &mut u2, &mut q),
+            "fmi3GetShiftDecimal" => fmi3GetShiftDecimal(c, &0, 1, &mut x),
+            "fmi3GetShiftFraction" => fmi3GetShiftFraction(c, &0, 1, &mut u, &mut u2),
+            "fmi3SetIntervalDecimal" => fmi3SetIntervalDecimal(c, &0, 1, &1.0),
+            "fmi3SetIntervalFraction" => fmi3SetIntervalFraction(c, &0, 1, &1, &1000),
+            "fmi3SetShiftDecimal" => fmi3SetShiftDecimal(c, &0, 1, &0.0),
+            "fmi3SetShiftFraction" => fmi3SetShiftFraction(c, &0, 1, &0, &1000),
+            "fmi3GetClock" => fmi3GetClock(c, &0, 1, &mut b),
+            "fmi3SetClock" => fmi3SetClock(c, &0, 1, &true),
+            "fmi3EvaluateDiscreteStates" => fmi3EvaluateDiscreteStates(c),
+            "fmi3UpdateDiscreteStates" => {
+                fmi3UpdateDiscreteStates(c, &mut b, &mut b2, &mut b3, &mut b4, &mut b5, &mut x)
+            }
+            "fmi3EnterContinuousTimeMode" => fmi3EnterContinuousTimeMode(c),
+            "fmi3CompletedIntegratorStep" => fmi3CompletedIntegratorStep(c, false, &mut b, &mut b2),
+            "fmi3SetTime" => fmi3SetTime(c, t),
+            "fmi3SetContinuousStates" => fmi3SetContinuousStates(c, xs.as_ptr(), 4),
+            "fmi3GetContinuousStateDerivatives" => {
+                fmi3GetContinuousStateDerivatives(c, xs.as_mut_ptr(), 4)
+            }
+            "fmi3GetEventIndicators" => fmi3GetEventIndicators(c, xs.as_mut_ptr(), 4),
+            "fmi3GetContinuousStates" => fmi3GetContinuousStates(c, xs.as_mut_ptr(), 4),
+            "fmi3GetNominalsOfContinuousStates" => {
+                fmi3GetNominalsOfContinuousStates(c, xs.as_mut_ptr(), 4)
+            }
+            "fmi3GetNumberOfEventIndicators" => fmi3GetNumberOfEventIndicators(c, &mut ns[0]),
+            "fmi3GetNumberOfContinuousStates" => fmi3GetNumberOfContinuousStates(c, &mut ns[1]),
+            "fmi3ActivateModelPartition" => fmi3ActivateModelPartition(c, 0, t),
+            "fmi3GetFloat64" => fmi3GetFloat64(c, &output, 1, &mut x, 1),
+            "fmi3SetFloat64" => fmi3SetFloat64(c, &input, 1, &0.25, 1),
+            "fmi3GetInt32" => {
+                let mut i = 0;
+                fmi3GetInt32(c, &int32, 1, &mut i, 1)
+            }
+            "fmi3GetBoolean" => fmi3GetBoolean(c, &boolean, 1, &mut b, 1),
+            "fmi3GetInt64" => {
+                let mut i = 0;
+                match enumeration {
+                    Some(e) => fmi3GetInt64(c, &e, 1, &mut i, 1),
+                    None => fmi3GetInt64(c, null(), 0, null_mut(), 0),
+                }
+            }
+            // The other types name no variable of ours; nvr = 0 exercises the state check.
+            "fmi3GetFloat32" => fmi3GetFloat32(c, null(), 0, null_mut(), 0),
+            "fmi3GetInt8" => fmi3GetInt8(c, null(), 0, null_mut(), 0),
+            "fmi3GetUInt8" => fmi3GetUInt8(c, null(), 0, null_mut(), 0),
+            "fmi3GetInt16" => fmi3GetInt16(c, null(), 0, null_mut(), 0),
+            "fmi3GetUInt16" => fmi3GetUInt16(c, null(), 0, null_mut(), 0),
+            "fmi3GetUInt32" => fmi3GetUInt32(c, null(), 0, null_mut(), 0),
+            "fmi3GetUInt64" => fmi3GetUInt64(c, null(), 0, null_mut(), 0),
+            "fmi3GetString" => fmi3GetString(c, null(), 0, null_mut(), 0),
+            "fmi3GetBinary" => fmi3GetBinary(c, null(), 0, null_mut(), null_mut(), 0),
+            "fmi3SetFloat32" => fmi3SetFloat32(c, null(), 0, null(), 0),
+            "fmi3SetInt8" => fmi3SetInt8(c, null(), 0, null(), 0),
+            "fmi3SetUInt8" => fmi3SetUInt8(c, null(), 0, null(), 0),
+            "fmi3SetInt16" => fmi3SetInt16(c, null(), 0, null(), 0),
+            "fmi3SetUInt16" => fmi3SetUInt16(c, null(), 0, null(), 0),
+            "fmi3SetInt32" => fmi3SetInt32(c, null(), 0, null(), 0),
+            "fmi3SetUInt32" => fmi3SetUInt32(c, null(), 0, null(), 0),
+            "fmi3SetInt64" => fmi3SetInt64(c, null(), 0, null(), 0),
+            "fmi3SetUInt64" => fmi3SetUInt64(c, null(), 0, null(), 0),
+            "fmi3SetBoolean" => fmi3SetBoolean(c, null(), 0, null(), 0),
+            "fmi3SetString" => fmi3SetString(c, null(), 0, null(), 0),
+            "fmi3SetBinary" => fmi3SetBinary(c, null(), 0, null(), null(), 0),
+            other => panic!("no call for {other}"),
+        }
+    };
+    (Some(status), created)
+}
