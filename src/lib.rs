@@ -16,6 +16,7 @@ pub mod fmi;
 pub mod fmi2;
 pub mod fmi3;
 pub mod fmus;
+mod panic;
 pub mod params;
 pub mod robot;
 pub mod sim;

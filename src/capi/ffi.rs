@@ -21,13 +21,7 @@ pub(crate) fn fail(status: CrfStatus, args: fmt::Arguments<'_>) -> Error {
 }
 
 pub(crate) fn panic_message(payload: &(dyn Any + Send)) -> &str {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s
-    } else {
-        "(no message)"
-    }
+    crate::panic::message(payload).unwrap_or("(no message)")
 }
 
 /// Runs an exported function's body; a panic becomes `CRF_ERR_PANIC` with its message.

@@ -96,12 +96,8 @@ pub(crate) fn call<F: Api>(
 }
 
 /// The text of a caught panic.
-pub fn panic_text(panic: &(dyn std::any::Any + Send)) -> String {
-    panic
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| panic.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
+pub fn panic_text(panic: &(dyn std::any::Any + Send)) -> &str {
+    crate::panic::message(panic).unwrap_or("unknown panic")
 }
 
 /// # Safety

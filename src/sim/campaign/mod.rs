@@ -67,22 +67,15 @@ pub fn record(config: &Config, index: u64, algorithm: Algorithm) -> Record {
     let outcome = match catch_unwind(AssertUnwindSafe(|| run(&scenario, |_| {}))) {
         Ok(Ok(summary)) => Ok(summary.results),
         Ok(Err(e)) => Err(format!("scenario: {e}")),
-        Err(payload) => Err(format!("panic: {}", panic_text(&*payload))),
+        Err(payload) => Err(format!(
+            "panic: {}",
+            crate::panic::message(&*payload).unwrap_or("(no message)")
+        )),
     };
     Record {
         draw,
         algorithm,
         outcome,
-    }
-}
-
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> &str {
-    if let Some(s) = payload.downcast_ref::<&str>() {
-        s
-    } else if let Some(s) = payload.downcast_ref::<String>() {
-        s
-    } else {
-        "(no message)"
     }
 }
 
