@@ -1,10 +1,12 @@
-//! Speed goals of the core (issue 2): AFTC sample ≤ 0.3 µs, plant 1 ms step (10 RK4 steps)
-//! ≤ 2.5 µs, the 60 s AFTC paper scenario ≤ 0.15 s on one core. Medians go into docs/performance.md §1.
+//! Speed goals of the core (issues 2 and 14): AFTC sample ≤ 0.3 µs, plant 1 ms step ≤ 1.0 µs,
+//! the 60 s AFTC paper scenario ≤ 0.08 s on one core, each beside the code before issue 14 (exact
+//! disk loop, RK4 at 0.1 ms) in the same run. Medians go into docs/performance.md.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use crf::control::{Algorithm, ControlUnit, ControllerParams};
+use crf::robot::integrator::Integrator;
 use crf::robot::table::set_exact;
 use crf::robot::{Dynamics, Plant, PlantParams, RobotParams};
 use crf::sim::{self, Scenario};
@@ -34,17 +36,28 @@ fn controller_sample(c: &mut Criterion) {
     group.finish();
 }
 
-/// Plant and dynamics built with the disk-sum table and, for comparison in the same run, with
-/// the exact disk loop (`table::set_exact`, the code before the table).
+/// Today's plant, and the plant as it was before issue 14: the exact disk loop
+/// (`table::set_exact`) and RK4 at 0.1 ms.
+const CONFIGS: [(bool, &str); 2] = [(false, ""), (true, ", before (disk loop, RK4 0.1 ms)")];
+
+fn configure(p: &mut PlantParams, before: bool) {
+    if before {
+        p.integrator = Integrator::Rk4;
+        p.internal_step = 1e-4;
+    }
+}
+
 fn plant_step(c: &mut Criterion) {
-    for (exact, suffix) in [(false, ""), (true, ", exact disk loop")] {
+    for (exact, suffix) in CONFIGS {
         set_exact(exact);
-        let mut plant = Plant::new(PlantParams::default()).unwrap();
+        let mut params = PlantParams::default();
+        configure(&mut params, exact);
+        let mut plant = Plant::new(params).unwrap();
         let dynamics = Dynamics::new(&RobotParams::default(), 1.2);
         set_exact(false);
         plant.step(0.0, 1e-3, Vector2::zeros());
         let mut t = 0.0;
-        c.bench_function(&format!("plant 1 ms step (10 RK4 steps){suffix}"), |b| {
+        c.bench_function(&format!("plant 1 ms step{suffix}"), |b| {
             b.iter(|| {
                 if t > 50.0 {
                     plant.reset();
@@ -60,17 +73,18 @@ fn plant_step(c: &mut Criterion) {
     }
 }
 
-/// The 60 s scenario with the table, then with the exact disk loop everywhere (plant and
-/// controller), for the before/after in one run.
+/// The 60 s scenario today, then as before issue 14 (exact disk loop in plant and controller,
+/// RK4 at 0.1 ms), for the before/after in one run.
 fn scenario(c: &mut Criterion) {
     let mut group = c.benchmark_group("paper scenario 60 s");
     group
         .sample_size(10)
         .measurement_time(Duration::from_secs(10));
-    for (exact, suffix) in [(false, ""), (true, ", exact disk loop")] {
+    for (exact, suffix) in CONFIGS {
         for algorithm in Algorithm::ALL {
             let mut s = Scenario::default();
             s.controller.algorithm = algorithm;
+            configure(&mut s.plant, exact);
             group.bench_function(format!("{}{suffix}", algorithm.name()), |b| {
                 set_exact(exact);
                 b.iter(|| black_box(sim::run(&s, |_| {}).unwrap()));

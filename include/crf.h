@@ -42,7 +42,7 @@
  * Version of the C API this header describes; bumped on every incompatible change of a
  * function, struct or constant. Compare with `crf_api_version()` at start-up.
  */
-#define CRF_API_VERSION 2
+#define CRF_API_VERSION 3
 
 /**
  * Result of a `crf_*` call: `CRF_OK` (0) or a negative error code. The message of the failure is
@@ -766,9 +766,13 @@ typedef struct CrfPlantParams {
      */
     double q_dot0[2];
     /**
-     * Largest RK4 step inside one `crf_plant_step`, s (> 0).
+     * Largest integrator step inside one `crf_plant_step`, s (> 0).
      */
     double internal_step;
+    /**
+     * A `CrfIntegrator` value.
+     */
+    int32_t integrator;
 } CrfPlantParams;
 
 /**

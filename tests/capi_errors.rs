@@ -282,14 +282,14 @@ fn nan_and_inf_inputs_are_rejected_and_a_failed_sample_is_not_committed() {
             crf_plant_step(p, 0.0, 0.0, ok.as_ptr(), null_mut()),
             CRF_ERR_INVALID_ARGUMENT
         );
-        // Refused up front, not ⌈1e300 / 1e-4⌉ RK4 steps that never end.
+        // Refused up front, not ⌈1e300 / 1e-3⌉ RK4 steps that never end.
         assert_eq!(
             crf_plant_step(p, 0.0, 1e300, ok.as_ptr(), null_mut()),
             CRF_ERR_INVALID_ARGUMENT
         );
         assert!(
             text(crf_plant_last_error(p))
-                .starts_with("h = 1e300: a step of 1e300 s needs 1.000e304 internal steps"),
+                .starts_with("h = 1e300: a step of 1e300 s needs 1.000e303 internal steps"),
             "{}",
             text(crf_plant_last_error(p))
         );

@@ -91,7 +91,8 @@ fn the_paper_scenario_never_reaches_the_limit_with_aftc_or_pid_and_is_unchanged(
         assert_eq!(on.results, off.results, "{algorithm:?}");
         // And what the code printed before the limit existed: to the last bit until the plant's
         // disk-sum table (issue 14; tests/plant_table.rs holds the exact disk loop to the old
-        // bits), within 1e-12 since.
+        // bits), within 1e-12 since (measured 8.3e-13 after the RK4 at 0.1 ms gave way to RK6 at
+        // 1 ms, tests/integrator.rs).
         for (k, want) in before.iter().enumerate() {
             let got = [r.rmse_theta, r.rmse_phi, r.peak_u_f[0], r.peak_u_f[1]][k];
             assert!(

@@ -3,9 +3,11 @@
 //! exact path still today's trajectory bit for bit (fingerprints of the e₁ sequences taken from
 //! the code before the table); same bits on repeated runs and on other threads. AFFTC leaves its
 //! bounds and amplifies any rounding (a 1e-15 rad change of θ(0) moves its e₁ by 5e-3 rad), so
-//! there the table may move e₁ no more than that change of θ(0) does.
+//! there the table may move e₁ no more than that change of θ(0) does. All with the 0.1 ms RK4 the
+//! fingerprints were taken with; the default scheme is tested in tests/integrator.rs.
 
 use crf::control::Algorithm;
+use crf::robot::integrator::Integrator;
 use crf::robot::table::set_exact;
 use crf::sim::{self, Scenario};
 
@@ -18,6 +20,8 @@ fn run_from(algorithm: Algorithm, theta0: f64) -> (u64, Vec<[f64; 2]>) {
     let mut s = Scenario::default();
     s.controller.algorithm = algorithm;
     s.plant.q0[0] = theta0;
+    s.plant.integrator = Integrator::Rk4;
+    s.plant.internal_step = 1e-4;
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     let mut e1 = Vec::with_capacity(60_001);
     sim::run(&s, |row| {

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ContinuumRobot" instantiationToken="{82a3ee15-b876-b82a-31a9-2d1e911204f5}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ContinuumRobot" instantiationToken="{2fb5e577-1809-d7e2-c526-d73377e46b05}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.1.0" generationTool="crf 0.1.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ContinuumRobot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
@@ -16,6 +16,12 @@
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="s/rad"><BaseUnit s="1" rad="-1"/></Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="Integrator" description="The plant&apos;s fixed-step scheme inside a communication step (docs/model.md §6)">
+      <Item name="RK6" value="1" description="Butcher&apos;s 7-stage sixth-order Runge-Kutta (the default, 1 ms)"/>
+      <Item name="RK4" value="2" description="Classical RK4, the scheme before API version 3 (at 0.1 ms)"/>
+    </EnumerationType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: bad arguments, illegal call sequences, failed steps"/>
     <Category name="logStatusWarning" description="Warnings"/>
@@ -100,8 +106,9 @@
     <Float64 name="phi0" valueReference="73" description="Initial phi" causality="parameter" variability="fixed" initial="exact" unit="rad" start="0.0"/>
     <Float64 name="theta_dot0" valueReference="74" description="Initial theta rate" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.0"/>
     <Float64 name="phi_dot0" valueReference="75" description="Initial phi rate" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.0"/>
-    <Float64 name="internal_step" valueReference="76" description="Largest RK4 step inside a communication step" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-9" start="0.0001"/>
-    <Float64 name="time" valueReference="77" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
+    <Enumeration name="integrator" valueReference="76" description="Integration scheme: RK6 = 1, RK4 = 2" causality="parameter" variability="fixed" initial="exact" declaredType="Integrator" start="1"/>
+    <Float64 name="internal_step" valueReference="77" description="Largest integrator step inside a communication step" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-9" start="0.001"/>
+    <Float64 name="time" valueReference="78" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="2" dependencies=""/>

@@ -1,7 +1,7 @@
 //! `CrfPlantParams`: robot model, mass factor, friction, disturbance, actuator faults and limit,
-//! initial state and internal step. Mirrors `crf::robot::PlantParams`.
+//! initial state, integrator and internal step. Mirrors `crf::robot::PlantParams`.
 
-use super::convert::{flag, from_flag};
+use super::convert::{choice, flag, from_flag};
 use super::ffi;
 use super::robot_params::CrfRobotParams;
 use super::status::CrfStatus;
@@ -10,6 +10,31 @@ use crate::robot::PlantParams;
 use crate::robot::disturbance::{DisturbanceParams, HARMONICS, Harmonic};
 use crate::robot::faults::FaultParams;
 use crate::robot::friction::FrictionParams;
+use crate::robot::integrator::Integrator;
+
+/// The plant's integration scheme; `CrfPlantParams::integrator`.
+#[allow(non_camel_case_types)]
+#[repr(i32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CrfIntegrator {
+    /// Butcher's 7-stage sixth-order Runge-Kutta (the default, internal_step 1 ms).
+    CRF_INTEGRATOR_RK6 = 1,
+    /// Classical RK4, the only scheme before API version 3 (at internal_step 1e-4 s: the old results).
+    CRF_INTEGRATOR_RK4 = 2,
+}
+
+const INTEGRATORS: [(Integrator, i32, &str); 2] = [
+    (
+        Integrator::Rk6,
+        CrfIntegrator::CRF_INTEGRATOR_RK6 as i32,
+        "CRF_INTEGRATOR_RK6",
+    ),
+    (
+        Integrator::Rk4,
+        CrfIntegrator::CRF_INTEGRATOR_RK4 as i32,
+        "CRF_INTEGRATOR_RK4",
+    ),
+];
 
 /// Friction F_b = [c1 dtheta + a1 sin(w1 theta), c2 dphi + a2 cos(w2 dtheta)], N.
 #[repr(C)]
@@ -105,8 +130,10 @@ pub struct CrfPlantParams {
     pub q0: [f64; 2],
     /// Initial [dtheta/dt, dphi/dt], rad/s.
     pub q_dot0: [f64; 2],
-    /// Largest RK4 step inside one `crf_plant_step`, s (> 0).
+    /// Largest integrator step inside one `crf_plant_step`, s (> 0).
     pub internal_step: f64,
+    /// A `CrfIntegrator` value.
+    pub integrator: i32,
 }
 
 fn harmonics(h: &[Harmonic; HARMONICS]) -> [CrfHarmonic; 2] {
@@ -160,6 +187,7 @@ impl From<&PlantParams> for CrfPlantParams {
             q0: p.q0,
             q_dot0: p.q_dot0,
             internal_step: p.internal_step,
+            integrator: p.integrator as i32,
         }
     }
 }
@@ -209,6 +237,7 @@ impl CrfPlantParams {
             actuator_limit: self.actuator_limit,
             q0: self.q0,
             q_dot0: self.q_dot0,
+            integrator: choice(prefix, "integrator", self.integrator, &INTEGRATORS)?,
             internal_step: self.internal_step,
         })
     }

@@ -4,7 +4,7 @@ use std::ffi::c_char;
 
 /// Version of the C API this header describes; bumped on every incompatible change of a
 /// function, struct or constant. Compare with `crf_api_version()` at start-up.
-pub const CRF_API_VERSION: u32 = 2;
+pub const CRF_API_VERSION: u32 = 3;
 
 const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");
 

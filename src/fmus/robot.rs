@@ -7,7 +7,9 @@ use nalgebra::Vector2;
 
 use super::{Events, bind, joint_name};
 use crate::fmi::model::{BuildError, ModelDescription, Slave};
-use crate::fmi::variables::{Variable, flag, input, integer, numbered, output, param};
+use crate::fmi::variables::{
+    EnumType, Variable, choice, flag, input, integer, numbered, output, param,
+};
 use crate::robot::faults::FaultState;
 use crate::robot::{Plant, PlantParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
@@ -115,8 +117,26 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("phi0", "q0[1]", 0.0, "rad", "Initial phi"),
     param("theta_dot0", "q_dot0[0]", 0.0, "rad/s", "Initial theta rate"),
     param("phi_dot0", "q_dot0[1]", 0.0, "rad/s", "Initial phi rate"),
-    param("internal_step", "internal_step", 1e-4, "s", "Largest RK4 step inside a communication step").min(1e-9),
+    choice("integrator", "integrator", &INTEGRATOR, 1, "Integration scheme: RK6 = 1, RK4 = 2"),
+    param("internal_step", "internal_step", 1e-3, "s", "Largest integrator step inside a communication step").min(1e-9),
 ]);
+
+pub static INTEGRATOR: EnumType = EnumType {
+    name: "Integrator",
+    description: "The plant's fixed-step scheme inside a communication step (docs/model.md §6)",
+    items: &[
+        (
+            "RK6",
+            1,
+            "Butcher's 7-stage sixth-order Runge-Kutta (the default, 1 ms)",
+        ),
+        (
+            "RK4",
+            2,
+            "Classical RK4, the scheme before API version 3 (at 0.1 ms)",
+        ),
+    ],
+};
 
 pub static DESCRIPTION: ModelDescription = ModelDescription {
     model_name: "ContinuumRobot",
@@ -125,7 +145,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
                   mass uncertainty, friction, disturbance and actuator faults, after Xu, \
                   Actuators 2024, 13(7), 267",
     variables: VARIABLES,
-    enumerations: &[],
+    enumerations: &[&INTEGRATOR],
     default_experiment: (0.0, 60.0, 0.001),
     state_kind: crate::snapshot::kind::FMU_ROBOT,
     build,

@@ -6,6 +6,7 @@ pub mod disturbance;
 pub mod dynamics;
 pub mod faults;
 pub mod friction;
+pub mod integrator;
 mod lanes;
 pub mod params;
 pub mod plant;

@@ -1,5 +1,6 @@
 //! The "true" plant (1)-(2), (6): M q̈ + C q̇ + G + F_b + d = ρ u_F + ς, with M, C, G the nominal
-//! model scaled by a mass factor (ΔM, ΔC, ΔG), integrated by RK4 with the input held (ZOH).
+//! model scaled by a mass factor (ΔM, ΔC, ΔG), integrated by RK6 (or RK4) with the input held
+//! (ZOH).
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -8,11 +9,12 @@ use super::disturbance::{DisturbanceParams, HARMONICS, Harmonic};
 use super::dynamics::{Dynamics, Terms};
 use super::faults::{FaultParams, FaultPhase, FaultState};
 use super::friction::FrictionParams;
+use super::integrator::{Integrator, rk6};
 use super::params::RobotParams;
 use crate::params::{self, ParamError, ParamResult, path};
 
-/// Most RK4 sub-steps one `Plant::step` may take: 100 s at the default 0.1 ms internal step,
-/// about 3 s of CPU.
+/// Most sub-steps one `Plant::step` may take: 1000 s at the default 1 ms internal step, about
+/// 0.5 s of CPU (RK6).
 pub const MAX_SUBSTEPS: f64 = 1e6;
 
 /// A step refused by `Plant::check_step`. Formats without allocating (the C API's error path).
@@ -51,7 +53,9 @@ pub struct PlantParams {
     pub q0: [f64; 2],
     /// Initial [θ̇, φ̇], rad/s.
     pub q_dot0: [f64; 2],
-    /// Largest RK4 step inside one communication step, s.
+    /// Integration scheme (docs/model.md §6).
+    pub integrator: Integrator,
+    /// Largest integrator step inside one communication step, s.
     pub internal_step: f64,
 }
 
@@ -67,7 +71,8 @@ impl Default for PlantParams {
             actuator_limit: [50.0, 50.0],
             q0: [0.0, 0.0],
             q_dot0: [0.0, 0.0],
-            internal_step: 1e-4,
+            integrator: Integrator::Rk6,
+            internal_step: 1e-3,
         }
     }
 }
@@ -355,7 +360,7 @@ impl Plant {
         self.accel(terms, f, &self.params.friction.force(q, q_dot), q_dot)
     }
 
-    /// Whether `step` can take `h` in bounded time: the RK4 takes ⌈h / internal_step⌉ sub-steps,
+    /// Whether `step` can take `h` in bounded time: it takes ⌈h / internal_step⌉ sub-steps,
     /// so an unbounded h (say 1e300) would keep the caller's thread busy for ever. The adapters
     /// (FMU, C API) refuse such a step before anything moves.
     pub fn check_step(&self, h: f64) -> Result<(), StepTooLong> {
@@ -392,6 +397,7 @@ impl Plant {
         self.t = t1;
     }
 
+    /// Equal sub-steps of at most `internal_step` from `ta` to `tb`, in one fault phase.
     fn integrate(&mut self, ta: f64, tb: f64, phase: FaultPhase) {
         let len = tb - ta;
         if len <= 0.0 {
@@ -401,16 +407,82 @@ impl Plant {
             .ceil()
             .max(1.0);
         let hs = len / n;
+        // ρ, ς, d depend on time only: the sub-step's start reuses the last one's end.
+        let tf = self.time_forcing_at(ta, phase);
+        let tf_end = match self.params.integrator {
+            Integrator::Rk6 => self.rk6(ta, hs, n as u64, phase, tf),
+            Integrator::Rk4 => self.rk4(ta, hs, n as u64, phase, tf),
+        };
+        self.last = Some(LastForcing {
+            t: ta + n * hs,
+            phase,
+            at: tf_end,
+        });
+    }
+
+    /// n RK6 steps of `hs` from `ta` (the tableau of `integrator::rk6`); returns the time forcing
+    /// at the end.
+    fn rk6(&mut self, ta: f64, hs: f64, n: u64, phase: FaultPhase, tf: TimeForcing) -> TimeForcing {
+        use rk6::*;
         let (mut q, mut v) = (self.q, self.q_dot);
-        // ρ, ς, d depend on time only: two new evaluations per step, the end one reused.
-        let mut tf_end = self.time_forcing_at(ta, phase);
-        let mut t_end = ta;
+        let mut tf_end = tf;
+        for i in 0..n {
+            let t = ta + i as f64 * hs;
+            // Four new instants per step: c = 1/3, 2/3, 1/2 and 1 (c₄ = c₂, c₆ = c₅).
+            let f1 = self.forcing(&tf_end);
+            let f2 = self.forcing(&self.time_forcing(t + C2 * hs, phase));
+            let f3 = self.forcing(&self.time_forcing(t + C3 * hs, phase));
+            let f5 = self.forcing(&self.time_forcing(t + C5 * hs, phase));
+            tf_end = self.time_forcing(ta + (i + 1) as f64 * hs, phase);
+            let f7 = self.forcing(&tf_end);
+            let at = |f: &Forcing, q: Vector2<f64>, v: Vector2<f64>| {
+                let terms = self.truth.terms(q[0], q[1]);
+                self.stage(&terms, f, &q, &v)
+            };
+            let (q1, v1) = (q, v);
+            let a1 = at(&f1, q1, v1);
+            let (q2, v2) = (q + v1 * (A21 * hs), v + a1 * (A21 * hs));
+            let a2 = at(&f2, q2, v2);
+            let (q3, v3) = (q + v2 * (A32 * hs), v + a2 * (A32 * hs));
+            let a3 = at(&f3, q3, v3);
+            let comb4 = |x1: Vector2<f64>, x2, x3| (x1 * A4[0] + x2 * A4[1] + x3 * A4[2]) * hs;
+            let (q4, v4) = (q + comb4(v1, v2, v3), v + comb4(a1, a2, a3));
+            let a4 = at(&f2, q4, v4);
+            let comb5 = |x1: Vector2<f64>, x2, x3, x4| {
+                (x1 * A5[0] + x2 * A5[1] + x3 * A5[2] + x4 * A5[3]) * hs
+            };
+            let (q5, v5) = (q + comb5(v1, v2, v3, v4), v + comb5(a1, a2, a3, a4));
+            let a5 = at(&f5, q5, v5);
+            let comb6 = |x2: Vector2<f64>, x3, x4, x5| {
+                (x2 * A6[0] + x3 * A6[1] + x4 * A6[2] + x5 * A6[3]) * hs
+            };
+            let (q6, v6) = (q + comb6(v2, v3, v4, v5), v + comb6(a2, a3, a4, a5));
+            let a6 = at(&f5, q6, v6);
+            let comb7 = |x1: Vector2<f64>, x2, x3, x4, x6| {
+                (x1 * A7[0] + x2 * A7[1] + x3 * A7[2] + x4 * A7[3] + x6 * A7[4]) * hs
+            };
+            let (q7, v7) = (q + comb7(v1, v2, v3, v4, v6), v + comb7(a1, a2, a3, a4, a6));
+            let a7 = at(&f7, q7, v7);
+            let weigh = |x1: Vector2<f64>, x3, x4, x5, x6, x7| {
+                ((x1 + x7) * B17 + (x3 + x4) * B34 + (x5 + x6) * B56) * hs
+            };
+            q += weigh(v1, v3, v4, v5, v6, v7);
+            v += weigh(a1, a3, a4, a5, a6, a7);
+        }
+        self.q = q;
+        self.q_dot = v;
+        tf_end
+    }
+
+    /// n classical RK4 steps of `hs` from `ta`; returns the time forcing at the end.
+    fn rk4(&mut self, ta: f64, hs: f64, n: u64, phase: FaultPhase, tf: TimeForcing) -> TimeForcing {
+        let (mut q, mut v) = (self.q, self.q_dot);
+        let mut tf_end = tf;
         let mut f_start = self.forcing(&tf_end);
-        for i in 0..n as u64 {
+        for i in 0..n {
             let t = ta + i as f64 * hs;
             let f_mid = self.forcing(&self.time_forcing(t + 0.5 * hs, phase));
-            t_end = ta + (i + 1) as f64 * hs;
-            tf_end = self.time_forcing(t_end, phase);
+            tf_end = self.time_forcing(ta + (i + 1) as f64 * hs, phase);
             let f_end = self.forcing(&tf_end);
             // M, C, G depend on q only, and RK4 knows the stage positions two at a time:
             // q₁ = q and q₂ = q + v h/2 at once, q₃ and q₄ once a₂ is known.
@@ -429,13 +501,9 @@ impl Plant {
             q += (v + (v2 + v3) * 2.0 + v4) * (hs / 6.0);
             v += (a1 + (a2 + a3) * 2.0 + a4) * (hs / 6.0);
         }
-        self.last = Some(LastForcing {
-            t: t_end,
-            phase,
-            at: tf_end,
-        });
         self.q = q;
         self.q_dot = v;
+        tf_end
     }
 
     /// Applied force, disturbance, friction and the true Δξ at the current time and state.
