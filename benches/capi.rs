@@ -100,7 +100,7 @@ fn plant_step(c: &mut Criterion) {
     };
     let mut t = 0.0;
     let mut x = CrfPlantState::default();
-    c.bench_function("capi plant 1 ms step (one RK6 step)", |b| {
+    c.bench_function("capi plant 1 ms step", |b| {
         b.iter(|| unsafe {
             if t > 50.0 {
                 crf_plant_reset(plant);

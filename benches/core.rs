@@ -71,6 +71,11 @@ fn plant_step(c: &mut Criterion) {
             b.iter(|| black_box(dynamics.terms(black_box(1.3), black_box(0.4))))
         });
     }
+    // What a robot costs to build: the table's fit (16 exact evaluations and a cosine transform
+    // per sum), paid once per Dynamics, three per closed loop.
+    c.bench_function("Dynamics::new (table fit)", |b| {
+        b.iter(|| black_box(Dynamics::new(black_box(&RobotParams::default()), 1.2)))
+    });
 }
 
 /// The 60 s scenario today, then as before issue 14 (exact disk loop in plant and controller,

@@ -37,7 +37,7 @@ for name in "plant fmi2SetReal (u_F, 2 values)" "plant fmi2SetReal (1 value)" \
     "controller fmi2GetReal (u_F, 2 values)" "controller fmi2GetReal (1 value)"; do
     per_call c "$name" 2000
 done
-per_call c "plant fmi2DoStep (1 ms, 10 RK4 steps)" 100
+per_call c "plant fmi2DoStep (1 ms)" 100
 per_call rust "core Plant::step (1 ms)" 100
 per_call c "controller fmi2DoStep (AFTC, 1 ms)" 100
 per_call rust "core ControlUnit sample + advance (AFTC, 1 ms)" 100

@@ -4,6 +4,7 @@
 #
 #   benches/fmi_overhead.sh [--quick]          # target/release/libcrf.so
 #   CRF_LIB=path/to/ContinuumRobot.so benches/fmi_overhead.sh
+#   CRF_LIB=old/libcrf.so CRF_MD=old/modelDescription benches/fmi_overhead.sh
 #   benches/fmi_overhead.sh --from-fmu         # the binary inside fmu/ContinuumRobot.fmu
 set -eu
 cd "$(dirname "$0")/.."
@@ -13,7 +14,9 @@ OUT=${OUT:-target/bench-fmi}
 mkdir -p "$OUT"
 
 headers=$("$PY" -c 'import fmpy, os; print(os.path.join(os.path.dirname(fmpy.__file__), "c-code"))')
-guid() { sed -n 's/.*guid="\([^"]*\)".*/\1/p' "modelDescription/$1.xml" | head -n 1; }
+# CRF_MD: the model descriptions that go with CRF_LIB (an older library has other GUIDs).
+md=${CRF_MD:-modelDescription}
+guid() { sed -n 's/.*guid="\([^"]*\)".*/\1/p' "$md/$1.xml" | head -n 1; }
 
 lib=${CRF_LIB:-target/release/libcrf.so}
 args=""

@@ -282,7 +282,7 @@ fn nan_and_inf_inputs_are_rejected_and_a_failed_sample_is_not_committed() {
             crf_plant_step(p, 0.0, 0.0, ok.as_ptr(), null_mut()),
             CRF_ERR_INVALID_ARGUMENT
         );
-        // Refused up front, not ⌈1e300 / 1e-3⌉ RK4 steps that never end.
+        // Refused up front, not ⌈1e300 / 1e-3⌉ integrator steps that never end.
         assert_eq!(
             crf_plant_step(p, 0.0, 1e300, ok.as_ptr(), null_mut()),
             CRF_ERR_INVALID_ARGUMENT

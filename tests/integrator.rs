@@ -51,6 +51,17 @@ fn default_scheme_is_within_1e_9_rad_of_a_converged_rk4_reference() {
         );
         assert!(err <= 1e-9, "{name}: {err:e} rad");
         assert!(from_before <= 1e-9, "{name}: {from_before:e} rad");
+        // Repeated and on another thread: the same bits.
+        let bits = |e: &[[f64; 2]]| e.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(
+            bits(&e1(algorithm, scheme, h)),
+            bits(&now),
+            "{name}: repeated run"
+        );
+        let other = std::thread::spawn(move || e1(algorithm, scheme, h))
+            .join()
+            .unwrap();
+        assert_eq!(bits(&other), bits(&now), "{name}: other thread");
 
         // The reference is converged far below that: RK4's own error shrinks at fourth order
         // down to it (halving 1 ms gives about 2⁴).

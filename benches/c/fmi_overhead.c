@@ -284,7 +284,7 @@ int main(int argc, char **argv) {
         {"controller fmi2GetReal (u_F, 2 values)", "ns", 10000, ctrl_get_u, ctrl_fresh, &plant,
          &ctrl},
         {"controller fmi2GetReal (1 value)", "ns", 10000, ctrl_get_1, ctrl_fresh, &plant, &ctrl},
-        {"plant fmi2DoStep (1 ms, one RK6 step)", "ns", 50, plant_do_step, plant_prepare,
+        {"plant fmi2DoStep (1 ms)", "ns", 50, plant_do_step, plant_prepare,
          &plant, &ctrl},
         {"controller fmi2DoStep (AFTC, 1 ms)", "ns", 200, ctrl_do_step, ctrl_prepare, &plant,
          &ctrl},
