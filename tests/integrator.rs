@@ -9,7 +9,11 @@ use crf::control::Algorithm;
 use crf::robot::integrator::Integrator;
 use crf::robot::plant::{Plant, PlantParams};
 use crf::sim::{self, Scenario};
+
+#[path = "support/runs.rs"]
+mod runs;
 use nalgebra::Vector2;
+use runs::max_diff;
 
 fn e1(algorithm: Algorithm, integrator: Integrator, internal_step: f64) -> Vec<[f64; 2]> {
     let mut s = Scenario::default();
@@ -19,14 +23,6 @@ fn e1(algorithm: Algorithm, integrator: Integrator, internal_step: f64) -> Vec<[
     let mut e1 = Vec::with_capacity(60_001);
     sim::run(&s, |row| e1.push([row.control.e1[0], row.control.e1[1]])).unwrap();
     e1
-}
-
-fn max_diff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    a.iter()
-        .zip(b)
-        .flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()])
-        .fold(0.0, f64::max)
 }
 
 #[test]

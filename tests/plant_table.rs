@@ -11,6 +11,10 @@ use crf::robot::integrator::Integrator;
 use crf::robot::table::set_exact;
 use crf::sim::{self, Scenario};
 
+#[path = "support/runs.rs"]
+mod runs;
+use runs::max_diff;
+
 /// FNV-1a over the bits of e₁ at every sample, and the e₁ sequence itself.
 fn run(algorithm: Algorithm) -> (u64, Vec<[f64; 2]>) {
     run_from(algorithm, 0.0)
@@ -43,13 +47,6 @@ const BEFORE: [(Algorithm, u64); 3] = [
     (Algorithm::Pid, 0x4eb9_0cf8_b5bf_f91c),
     (Algorithm::Afftc, 0xb0e2_1c03_4b49_80f2),
 ];
-
-fn max_diff(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
-    a.iter()
-        .zip(b)
-        .flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()])
-        .fold(0.0, f64::max)
-}
 
 // One test: `set_exact` is process-wide, so the two modes must not run side by side.
 #[test]
