@@ -7,13 +7,13 @@ would drive the plant over [t_k, t_k+1] with the force of q(t_k-1); interop.lag_
 two such lags per joint, TOL_i = 2 h max|q_dot_i|. Ours orders them by the declared output
 dependencies (measurements first), which is the native runner's Gauss-Seidel order, so the only
 difference left is the clock: the container steps from t_k = k h, the native runner sums
-t += h, 5e-11 s apart at 60 s. That moved e1 by at most 2.3e-11 rad (PID; 5.3e-14 AFTC); we
+t += h, 5e-11 s apart at 60 s. That moved e1 by at most 2.3e-11 rad (PID; 5.1e-14 AFTC); we
 allow CLOCK = 1e-9 rad, 1/50000 of the force lag the SSD's order produces (4.9e-5 rad), so the
 test tells the two orders apart.
 
-AFFTC cannot be compared sample by sample across clocks: from t = 0.245 s its loop amplifies the
+AFFTC cannot be compared sample by sample across clocks: from t = 0.244 s its loop amplifies the
 clock's 1e-13 rad difference by 1e8 within 30 ms (the hand-written FMU3Slave loop of
-test_fmi3.py shows the same 8.2e-3 rad with the clock k h, and 0 with t += h). Its run is
+test_fmi3.py shows the same 4.9e-3 rad with the clock k h, and 0 with t += h). Its run is
 compared by what the paper reports instead: RMSE, samples outside the bounds, first exit."""
 
 import json

@@ -2,8 +2,9 @@
 wine (docs/platforms.md), each LoadLibrary'ing the DLLs taken out of the .fmu files.
 
 (a) tests/c/fmi2_closed_loop.c: the paper scenario (AFTC, 60 s, 1 ms) through the fmi2 calls;
-    e1 agrees with the native Linux runner at every sample to 1e-12 rad (msvcrt's libm rounds
-    differently in the last bits, so not bit for bit) and stays strictly inside the bounds.
+    e1 agrees with the native Linux runner at every sample to 1e-12 rad (msvcrt's libm may round
+    differently in the last bits; measured bit for bit since the RK6 plant) and stays strictly
+    inside the bounds.
 (a') tests/c/fmi3_closed_loop.c on the x86_64-windows DLLs of fmu/fmi3/*.fmu: the same through
     the fmi3 calls, for AFTC, PID and AFFTC (bounds for AFTC).
 (b) tests/c/hostile.c, every check passing.
