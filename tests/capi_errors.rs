@@ -370,6 +370,17 @@ fn invalid_parameters_name_the_field_and_the_value() {
     let mut p = plant_params();
     p.robot.disks = 0;
     assert!(plant(&p).unwrap_err().1.contains("plant.robot.disks = 0"));
+    let mut p = plant_params();
+    p.integrator = 0;
+    assert_eq!(
+        plant(&p).unwrap_err(),
+        (
+            CRF_ERR_INVALID_PARAMETER,
+            "invalid parameter: plant.integrator = 0: must be one of 1 (CRF_INTEGRATOR_RK6), \
+             2 (CRF_INTEGRATOR_RK4)"
+                .into()
+        )
+    );
 }
 
 #[test]
@@ -394,6 +405,12 @@ fn defaults_round_trip_through_the_c_structs() {
         crf_controller_free(c);
         crf_plant_free(p);
     }
+    // The other scheme travels too, both ways.
+    let mut rk4 = plant_params();
+    rk4.integrator = CrfIntegrator::CRF_INTEGRATOR_RK4 as i32;
+    let core = rk4.to_core().unwrap();
+    assert_eq!(core.integrator, crf::robot::integrator::Integrator::Rk4);
+    assert_eq!(CrfPlantParams::from(&core), rk4);
 }
 
 #[test]

@@ -558,3 +558,56 @@ fn events_are_logged_once_in_their_category() {
     }
     assert!(quiet.messages().is_empty());
 }
+
+/// The `integrator` parameter reaches the plant: through the FMU, each scheme gives the core
+/// plant's bits under the same held forces, and the two schemes differ.
+#[test]
+fn the_integrator_parameter_selects_the_scheme() {
+    use crf::robot::integrator::Integrator;
+    use crf::robot::{Plant, PlantParams};
+    use nalgebra::Vector2;
+    let run_fmu = |scheme: Option<i32>| {
+        let f = Fmu::new(&robot::DESCRIPTION);
+        if let Some(x) = scheme {
+            let vr = f.vr("integrator");
+            // SAFETY: one element.
+            assert_eq!(unsafe { fmi2SetInteger(f.c, &vr, 1, &x) }, fmi2OK);
+        }
+        f.init(None);
+        let mut t = 0.0;
+        for k in 0..2000 {
+            assert_eq!(f.set("u_F1", 2.0 + f64::from(k) * 1e-3), fmi2OK);
+            assert_eq!(f.step(t, 1e-3), fmi2OK);
+            t += 1e-3;
+        }
+        [f.get("theta"), f.get("phi")]
+    };
+    let run_core = |integrator: Integrator| {
+        let mut p = Plant::new(PlantParams {
+            integrator,
+            ..PlantParams::default()
+        })
+        .unwrap();
+        let mut t = 0.0;
+        for k in 0..2000 {
+            p.step(t, 1e-3, Vector2::new(2.0 + f64::from(k) * 1e-3, 0.0));
+            t += 1e-3;
+        }
+        [p.q()[0], p.q()[1]]
+    };
+    let (rk6, rk4) = (run_fmu(None), run_fmu(Some(2)));
+    assert_eq!(rk6, run_core(Integrator::Rk6));
+    assert_eq!(rk6, run_fmu(Some(1)));
+    assert_eq!(rk4, run_core(Integrator::Rk4));
+    assert_ne!(rk6, rk4, "the parameter did not reach the plant");
+    // Outside the Enumeration's items: refused by name.
+    let f = Fmu::new(&robot::DESCRIPTION);
+    let (vr, x) = (f.vr("integrator"), 3);
+    // SAFETY: one element.
+    assert_ne!(unsafe { fmi2SetInteger(f.c, &vr, 1, &x) }, fmi2OK);
+    assert!(
+        f.last_message().contains("integrator"),
+        "{}",
+        f.last_message()
+    );
+}

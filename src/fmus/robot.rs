@@ -133,7 +133,7 @@ pub static INTEGRATOR: EnumType = EnumType {
         (
             "RK4",
             2,
-            "Classical RK4, the scheme before API version 3 (at 0.1 ms)",
+            "Classical RK4, the scheme of earlier versions (there at 0.1 ms)",
         ),
     ],
 };
