@@ -4,19 +4,17 @@
 use serde::{Deserialize, Serialize};
 
 /// Scheme of `Plant::step`; the numbers are the FMU's Enumeration items.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Integrator {
-    /// Butcher's 7-stage sixth-order explicit Runge–Kutta method (the default, at 1 ms).
-    #[default]
+    /// Butcher's 7-stage sixth-order explicit Runge–Kutta method (`PlantParams`' default, at
+    /// 1 ms).
     Rk6 = 1,
     /// The classical 4-stage RK4: what the plant used before issue 14 (at 0.1 ms).
     Rk4 = 2,
 }
 
 impl Integrator {
-    pub const ALL: [Integrator; 2] = [Integrator::Rk6, Integrator::Rk4];
-
     pub fn name(self) -> &'static str {
         match self {
             Integrator::Rk6 => "rk6",
