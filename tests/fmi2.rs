@@ -569,9 +569,7 @@ fn the_integrator_parameter_selects_the_scheme() {
     let run_fmu = |scheme: Option<i32>| {
         let f = Fmu::new(&robot::DESCRIPTION);
         if let Some(x) = scheme {
-            let vr = f.vr("integrator");
-            // SAFETY: one element.
-            assert_eq!(unsafe { fmi2SetInteger(f.c, &vr, 1, &x) }, fmi2OK);
+            assert_eq!(f.set_int("integrator", x), fmi2OK);
         }
         f.init(None);
         let mut t = 0.0;
@@ -602,9 +600,7 @@ fn the_integrator_parameter_selects_the_scheme() {
     assert_ne!(rk6, rk4, "the parameter did not reach the plant");
     // Outside the Enumeration's items: refused by name.
     let f = Fmu::new(&robot::DESCRIPTION);
-    let (vr, x) = (f.vr("integrator"), 3);
-    // SAFETY: one element.
-    assert_ne!(unsafe { fmi2SetInteger(f.c, &vr, 1, &x) }, fmi2OK);
+    assert_ne!(f.set_int("integrator", 3), fmi2OK);
     assert!(
         f.last_message().contains("integrator"),
         "{}",

@@ -11,19 +11,6 @@ use crf::fmi2::types::*;
 use crf::fmus::{controller, robot};
 use support::fmi::Fmu;
 
-fn set_int(f: &Fmu, name: &str, x: i32) -> fmi2Status {
-    let vr = f.vr(name);
-    // SAFETY: one element.
-    unsafe { fmi2SetInteger(f.c, &vr, 1, &x) }
-}
-
-fn set_bool(f: &Fmu, name: &str, x: bool) -> fmi2Status {
-    let vr = f.vr(name);
-    let x = i32::from(x);
-    // SAFETY: one element.
-    unsafe { fmi2SetBoolean(f.c, &vr, 1, &x) }
-}
-
 fn get_int(f: &Fmu, vr: u32) -> i32 {
     let mut x = -1;
     // SAFETY: one element.
@@ -52,7 +39,7 @@ fn events(f: &Fmu) -> Vec<String> {
 /// A PID controller fed θ = `theta` for 10 samples, then θ = 0 for 10: u_F1 = −K_p θ − …
 /// = −100 N beyond −50 N at first, back inside after. Returns (u_F1, u_F_raw1) per sample.
 fn pid_run(c: &Fmu) -> Vec<(f64, f64)> {
-    assert_eq!(set_int(c, "algorithm", 2), fmi2OK);
+    assert_eq!(c.set_int("algorithm", 2), fmi2OK);
     c.init(None);
     let mut out = Vec::new();
     let mut t = 0.0;
@@ -105,7 +92,7 @@ fn the_output_limit_clamps_counts_and_logs_its_episodes() {
     // Switched off: the law's command as is, nothing counted or logged.
     let off = Fmu::new(&controller::DESCRIPTION);
     log_events(&off);
-    assert_eq!(set_bool(&off, "output_limit_enabled", false), fmi2OK);
+    assert_eq!(off.set_bool("output_limit_enabled", false), fmi2OK);
     for (u, raw) in pid_run(&off) {
         assert_eq!(u.to_bits(), raw.to_bits());
     }
@@ -151,10 +138,10 @@ fn the_plant_logs_fault_end_stuck_window_and_saturation_episodes() {
     let p = Fmu::new(&robot::DESCRIPTION);
     log_events(&p);
     assert_eq!(p.set("internal_step", 0.01), fmi2OK);
-    assert_eq!(set_bool(&p, "fault_recovers", true), fmi2OK);
+    assert_eq!(p.set_bool("fault_recovers", true), fmi2OK);
     assert_eq!(p.set("fault_end", 10.55), fmi2OK);
-    assert_eq!(set_bool(&p, "stuck_enabled", true), fmi2OK);
-    assert_eq!(set_int(&p, "stuck_joint", 2), fmi2OK);
+    assert_eq!(p.set_bool("stuck_enabled", true), fmi2OK);
+    assert_eq!(p.set_int("stuck_joint", 2), fmi2OK);
     assert_eq!(p.set("stuck_start", 10.25), fmi2OK);
     assert_eq!(p.set("stuck_duration", 0.25), fmi2OK);
     p.init(None);
@@ -188,7 +175,7 @@ fn the_plant_logs_fault_end_stuck_window_and_saturation_episodes() {
 
     // Without the category, nothing of it reaches the logger.
     let quiet = Fmu::new(&robot::DESCRIPTION);
-    assert_eq!(set_bool(&quiet, "stuck_enabled", true), fmi2OK);
+    assert_eq!(quiet.set_bool("stuck_enabled", true), fmi2OK);
     quiet.init(None);
     assert_eq!(quiet.set("u_F1", 60.0), fmi2OK);
     for k in 0..1100 {

@@ -8,7 +8,7 @@
 use crf::control::Algorithm;
 use crf::robot::integrator::Integrator;
 use crf::robot::plant::{Plant, PlantParams};
-use crf::sim::{self, Scenario};
+use crf::sim::Scenario;
 
 #[path = "support/runs.rs"]
 mod runs;
@@ -20,9 +20,7 @@ fn e1(algorithm: Algorithm, integrator: Integrator, internal_step: f64) -> Vec<[
     s.controller.algorithm = algorithm;
     s.plant.integrator = integrator;
     s.plant.internal_step = internal_step;
-    let mut e1 = Vec::with_capacity(60_001);
-    sim::run(&s, |row| e1.push([row.control.e1[0], row.control.e1[1]])).unwrap();
-    e1
+    runs::e1(&s)
 }
 
 #[test]

@@ -9,7 +9,7 @@
 use crf::control::Algorithm;
 use crf::robot::integrator::Integrator;
 use crf::robot::table::set_exact;
-use crf::sim::{self, Scenario};
+use crf::sim::Scenario;
 
 #[path = "support/runs.rs"]
 mod runs;
@@ -26,17 +26,11 @@ fn run_from(algorithm: Algorithm, theta0: f64) -> (u64, Vec<[f64; 2]>) {
     s.plant.q0[0] = theta0;
     s.plant.integrator = Integrator::Rk4;
     s.plant.internal_step = 1e-4;
+    let e1 = runs::e1(&s);
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut e1 = Vec::with_capacity(60_001);
-    sim::run(&s, |row| {
-        for x in [row.control.e1[0], row.control.e1[1]] {
-            for b in x.to_bits().to_le_bytes() {
-                h = (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
-            }
-        }
-        e1.push([row.control.e1[0], row.control.e1[1]]);
-    })
-    .unwrap();
+    for b in e1.iter().flatten().flat_map(|x| x.to_bits().to_le_bytes()) {
+        h = (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
+    }
     (h, e1)
 }
 

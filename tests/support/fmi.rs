@@ -147,6 +147,19 @@ impl Fmu {
         unsafe { fmi2SetReal(self.c, &vr, 1, &x) }
     }
 
+    pub fn set_int(&self, name: &str, x: i32) -> fmi2Status {
+        let vr = self.vr(name);
+        // SAFETY: one element each.
+        unsafe { fmi2SetInteger(self.c, &vr, 1, &x) }
+    }
+
+    pub fn set_bool(&self, name: &str, x: bool) -> fmi2Status {
+        let vr = self.vr(name);
+        let x = i32::from(x);
+        // SAFETY: one element each.
+        unsafe { fmi2SetBoolean(self.c, &vr, 1, &x) }
+    }
+
     pub fn get(&self, name: &str) -> f64 {
         let vr = self.vr(name);
         let mut x = f64::NAN;
@@ -226,12 +239,7 @@ impl Loop {
 
     /// The loop over two instantiated FMUs: sets the algorithm, initialises both.
     pub fn of(plant: Fmu, ctrl: Fmu, algorithm: i32) -> Self {
-        let alg = ctrl.vr("algorithm");
-        // SAFETY: one element each.
-        assert_eq!(
-            unsafe { fmi2SetInteger(ctrl.c, &alg, 1, &algorithm) },
-            fmi2OK
-        );
+        assert_eq!(ctrl.set_int("algorithm", algorithm), fmi2OK);
         plant.init(None);
         ctrl.init(None);
         Self {
