@@ -178,7 +178,8 @@ bench-campaign: py-crf ## Campaign throughput: crf campaign against Dask on 1 an
 campaign-dask: py-crf ## The campaign as Dask tasks on a local cluster of 2 workers
 	$(PY) -m crf.campaign --n 1000 --seed 42 --workers 2 --out results/campaign-dask
 
-# The long fuzz run (make test runs 30 s per fuzzer); CRF_FUZZ_SECONDS is per fuzzer.
+# The long fuzz run from fresh seeds (make test runs a fixed case count from fixed seeds);
+# CRF_FUZZ_SECONDS is per fuzzer.
 .PHONY: fuzz-long
 fuzz-long: ## The long fuzz run (CRF_FUZZ_SECONDS per fuzzer, default 3600)
 	CRF_FUZZ_SECONDS=$${CRF_FUZZ_SECONDS:-3600} $(CARGO) test --release --test fuzz_fmi -- --nocapture

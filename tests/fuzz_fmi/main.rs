@@ -12,8 +12,8 @@
 //!   fmi2DeSerializeFMUstate and fmi3DeserializeFMUState (in each standard's form and in the
 //!   other's): only an intact blob of the same FMU and standard is accepted.
 //!
-//! Each fuzzer runs for `CRF_FUZZ_SECONDS` (default 30 s, the CI smoke run; they run in
-//! parallel). A long run: `make fuzz-long`, i.e.
+//! Plain `cargo test` runs each fuzzer for a fixed number of cases from a fixed seed (the CI
+//! smoke run, repeatable). A long run from fresh seeds: `make fuzz-long`, i.e.
 //! `CRF_FUZZ_SECONDS=3600 cargo test --release --test fuzz_fmi -- --nocapture`.
 //! `CRF_FUZZ_SEED=<n>` replays a printed seed; failures are kept in
 //! proptest-regressions/fuzz_fmi.txt and replayed first by every run.
@@ -50,12 +50,15 @@ use support::corpus;
 use world::{MODELS, World, count, stats};
 use world3::World3;
 
-const SMOKE_SECONDS: f64 = 30.0;
+/// Cases per fuzzer in the smoke run: each about half a minute of a debug build on two cores.
+const SMOKE_SEQUENCES: u64 = 2048;
+const SMOKE_SEQUENCES_FMI3: u64 = 1024;
+const SMOKE_BLOBS: u64 = 32768;
 const REGRESSIONS: &str = "proptest-regressions/fuzz_fmi.txt";
 
 #[test]
 fn call_sequences() {
-    sequences("call_sequences", |ops| {
+    sequences("call_sequences", SMOKE_SEQUENCES, |ops| {
         let mut w = World::new();
         let r = ops.iter().try_for_each(|op| w.apply(op));
         w.teardown();
@@ -65,7 +68,7 @@ fn call_sequences() {
 
 #[test]
 fn fmi3_call_sequences() {
-    sequences("fmi3_call_sequences", |ops| {
+    sequences("fmi3_call_sequences", SMOKE_SEQUENCES_FMI3, |ops| {
         let mut w = World3::new();
         let r = ops.iter().try_for_each(|op| w.apply(op));
         w.teardown();
@@ -73,13 +76,42 @@ fn fmi3_call_sequences() {
     });
 }
 
+/// The smoke run draws the same cases every time: two runs of one case budget see the same
+/// call sequences, and two fuzzers do not share a stream.
+#[test]
+fn the_smoke_run_is_repeatable() {
+    use std::sync::Mutex;
+    use support::budget::{Budget, run};
+    let draw = |name: &str| {
+        let seen = Mutex::new(Vec::new());
+        let ops = prop::collection::vec(op(), 1..40);
+        run(name, Budget::Cases(64), file!(), REGRESSIONS, ops, |ops| {
+            seen.lock().unwrap().push(format!("{ops:?}"));
+            Ok(())
+        });
+        seen.into_inner().unwrap()
+    };
+    let first = draw("repeatable");
+    assert!(first.len() >= 64, "{} cases", first.len()); // and the saved regressions first
+    assert_eq!(first, draw("repeatable"), "one budget, two different runs");
+    assert_ne!(
+        first,
+        draw("another fuzzer"),
+        "two fuzzers drew the same cases"
+    );
+}
+
 /// Runs a sequence fuzzer (`case`: one sequence through one standard's world), prints its
 /// counts, and fails one that never got past initialisation or never hit an error (it would
 /// test little).
-fn sequences(name: &str, case: impl Fn(Vec<generate::Op>) -> Result<(), TestCaseError>) {
+fn sequences(
+    name: &str,
+    smoke_cases: u64,
+    case: impl Fn(Vec<generate::Op>) -> Result<(), TestCaseError>,
+) {
     let ops = prop::collection::vec(op(), 1..40);
-    let seconds = support::budget::seconds(SMOKE_SECONDS);
-    let cases = support::budget::run(name, seconds, file!(), REGRESSIONS, ops, case);
+    let budget = support::budget::from_env(smoke_cases);
+    let cases = support::budget::run(name, budget, file!(), REGRESSIONS, ops, case);
     let (calls, s, steps) = stats();
     eprintln!(
         "{name}: {cases} cases, {calls} FMI calls (OK {}, Warning {}, Discard {}, Error {}), \
@@ -115,7 +147,7 @@ fn state_blobs() {
     let accepted = AtomicU64::new(0);
     let cases = support::budget::run(
         "state_blobs",
-        support::budget::seconds(SMOKE_SECONDS),
+        support::budget::from_env(SMOKE_BLOBS),
         file!(),
         REGRESSIONS,
         strategy,
