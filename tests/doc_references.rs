@@ -1098,3 +1098,43 @@ fn the_history_check_catches_each_pattern_and_passes_legitimate_text() {
     // A hash beside "commit" fails when the line does not name its tool.
     assert!(!check("docs/a.md", "our code at commit 31d7d40\n").is_empty());
 }
+
+/// The layers the code of `text` reaches up into, as "line: layer": the shared FMI plumbing
+/// (`src/fmi`) is handed its models and its logger sink by the adapters and names neither them
+/// nor the models. Comments may name them.
+fn upward_references(text: &str) -> Vec<String> {
+    const ABOVE: [&str; 3] = ["crate::fmi2", "crate::fmi3", "crate::fmus"];
+    text.lines()
+        .enumerate()
+        .filter_map(|(i, line)| {
+            let code = line.split("//").next().unwrap_or("");
+            ABOVE
+                .iter()
+                .find(|layer| code.contains(*layer))
+                .map(|layer| format!("{}: {layer}", i + 1))
+        })
+        .collect()
+}
+
+#[test]
+fn the_fmi_plumbing_names_no_adapter_and_no_model() {
+    let found: Vec<String> = tracked()
+        .into_iter()
+        .filter(|(p, _)| p.starts_with("src/fmi/") && p.ends_with(".rs"))
+        .flat_map(|(p, text)| {
+            upward_references(text.as_deref().unwrap_or(""))
+                .into_iter()
+                .map(move |hit| format!("{p}:{hit}"))
+        })
+        .collect();
+    assert!(
+        found.is_empty(),
+        "src/fmi reaches up:\n{}",
+        found.join("\n")
+    );
+    assert_eq!(
+        upward_references("//! see crate::fmus\nuse crate::fmi3::types::X; // the adapter\n"),
+        ["2: crate::fmi3"],
+        "the check itself"
+    );
+}

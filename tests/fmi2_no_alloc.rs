@@ -90,7 +90,7 @@ unsafe extern "C" fn quiet_logger(
     n.fetch_add(1, Relaxed);
 }
 
-fn instance(desc: &'static crf::fmi2::model::ModelDescription, seen: &'static Seen) -> fmi::Fmu {
+fn instance(desc: &'static crf::fmi::model::ModelDescription, seen: &'static Seen) -> fmi::Fmu {
     let cb = fmi::callbacks_with(quiet_logger, seen as *const Seen as *mut c_void);
     fmi::Fmu::with_callbacks(desc, Box::leak(Box::default()), cb)
 }
@@ -100,7 +100,7 @@ fn set_discrete(f: &fmi::Fmu, name: &str, x: i32) {
     let vr = f.vr(name);
     let boolean = matches!(
         f.desc.by_name(name).unwrap().ty,
-        crf::fmi2::variables::VarType::Boolean
+        crf::fmi::variables::VarType::Boolean
     );
     // SAFETY: one element.
     let status = unsafe {

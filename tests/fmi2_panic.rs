@@ -13,12 +13,12 @@ mod support;
 use std::ffi::c_int;
 use std::ptr::null_mut;
 
+use crf::fmi::fault::{self, Site};
+use crf::fmi::model::ModelDescription;
+use crf::fmi::variables::{Access, Causality};
 use crf::fmi2::exports::*;
-use crf::fmi2::fault::{self, Site};
-use crf::fmi2::model::ModelDescription;
 use crf::fmi2::state::State;
 use crf::fmi2::types::*;
-use crf::fmi2::variables::{Access, Causality};
 use crf::fmus::{controller, robot};
 use panic::{Message, PanicHost, panics_become_fatal};
 use support::fmi::Fmu;

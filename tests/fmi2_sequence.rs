@@ -10,8 +10,8 @@ mod support;
 
 use std::ptr::null_mut;
 
+use crf::fmi::model::ModelDescription;
 use crf::fmi2::exports::*;
-use crf::fmi2::model::ModelDescription;
 use crf::fmi2::state::State;
 use crf::fmi2::types::*;
 use crf::fmus::{controller, robot};
@@ -248,8 +248,8 @@ fn a_state_saved_before_an_error_restores_the_run() {
         }
         let out = support::fmi2_table::first(
             desc,
-            crf::fmi2::variables::Access::Real,
-            crf::fmi2::variables::Causality::Output,
+            crf::fmi::variables::Access::Real,
+            crf::fmi::variables::Causality::Output,
         );
         let name = desc.variable(out).unwrap().name;
         let mut t = 1e-3;

@@ -10,11 +10,11 @@ mod support;
 
 use std::ptr::null_mut;
 
+use crf::fmi::model::ModelDescription;
+use crf::fmi::variables::VarType;
 use crf::fmi2::exports::*;
-use crf::fmi2::model::ModelDescription;
 use crf::fmi2::state::State;
 use crf::fmi2::types::*;
-use crf::fmi2::variables::VarType;
 use crf::fmus::{controller, robot};
 use crf::snapshot::crc32;
 use support::fmi::Fmu;
@@ -30,7 +30,7 @@ fn driven(desc: &'static ModelDescription) -> Fmu {
     let inputs: Vec<&str> = desc
         .variables
         .iter()
-        .filter(|v| v.causality == crf::fmi2::variables::Causality::Input)
+        .filter(|v| v.causality == crf::fmi::variables::Causality::Input)
         .map(|v| v.name)
         .collect();
     for k in 0..300 {

@@ -9,7 +9,7 @@ use crf::fmi2::types::*;
 use crf::fmus::{controller, robot};
 use support::host::Host;
 
-fn running(desc: &'static crf::fmi2::model::ModelDescription) -> Host {
+fn running(desc: &'static crf::fmi::model::ModelDescription) -> Host {
     let h = Host::new(desc, "regression");
     assert_eq!(fmi2SetupExperiment(h.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
     assert_eq!(fmi2EnterInitializationMode(h.c), fmi2OK);
@@ -53,7 +53,7 @@ fn no_infinite_output_with_ok_after_an_overflowing_step() {
         let vrs: Vec<u32> = controller::DESCRIPTION
             .variables
             .iter()
-            .filter(|v| v.ty == crf::fmi2::variables::VarType::Real)
+            .filter(|v| v.ty == crf::fmi::variables::VarType::Real)
             .map(|v| v.vr)
             .collect();
         for vr in vrs {

@@ -7,10 +7,10 @@ use std::collections::BTreeSet;
 use std::path::Path;
 
 use crf::control::ControllerParams;
+use crf::fmi::model::ModelDescription;
 use crf::fmi::terminals::{self, Direction, MatchingRule, Member, Terminal, signal};
-use crf::fmi2::model::ModelDescription;
-use crf::fmi2::units;
-use crf::fmi2::variables::{Causality, VarType};
+use crf::fmi::units;
+use crf::fmi::variables::{Causality, VarType};
 use crf::fmi2::xml::model_description;
 use crf::fmus::{MODELS, bind, controller, robot};
 use crf::robot::PlantParams;

@@ -7,7 +7,8 @@ use std::ffi::{CStr, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::instance::{Fail, Instance, MAGIC, Outcome, error};
-use super::logger::{Callback, Category, Logger};
+use super::logger::{Category, Logger, Sink};
+use super::model::ModelDescription;
 use super::state::{Api, State};
 use super::variables::Access;
 use super::{DISCARD, ERROR, FATAL, OK, Standard, Status};
@@ -113,10 +114,12 @@ pub struct Request {
     pub token_name: &'static str,
     pub instance_name: *const c_char,
     pub token: *const c_char,
-    pub callback: Callback,
-    pub env: *mut c_void,
+    /// The master's callback as its standard calls it; None when it passed none.
+    pub sink: Option<Box<dyn Sink>>,
     pub logging_on: bool,
     pub standard: Standard,
+    /// The models this library holds, one of which the token must name.
+    pub models: &'static [&'static ModelDescription],
 }
 
 /// The instantiate functions' common body, behind a panic barrier: copies the instance name,
@@ -130,8 +133,7 @@ pub unsafe fn instantiate(r: Request, check: impl FnOnce() -> Result<(), String>
         // SAFETY: NUL-terminated per FMI; copied, so the master may free it at once.
         let name = (!r.instance_name.is_null()).then(|| unsafe { CStr::from_ptr(r.instance_name) });
         let logger = Logger::new(
-            r.callback,
-            r.env,
+            r.sink,
             name.map(CStr::to_owned).unwrap_or_default(),
             r.logging_on,
         );
@@ -149,8 +151,9 @@ pub unsafe fn instantiate(r: Request, check: impl FnOnce() -> Result<(), String>
         let Some(token) = (unsafe { text(r.token) }) else {
             return fail(format!("{} is NULL", r.token_name));
         };
-        let Some(desc) = crate::fmus::MODELS.iter().find(|m| m.guid() == token) else {
-            let known: Vec<String> = crate::fmus::MODELS
+        let Some(desc) = r.models.iter().find(|m| m.guid() == token) else {
+            let known: Vec<String> = r
+                .models
                 .iter()
                 .map(|m| format!("{} {}", m.model_identifier, m.guid()))
                 .collect();

@@ -1,15 +1,12 @@
 //! The master's logger, for both standards: the message is built once (category filter, stack
-//! buffer, NUL handling) and handed to the FMI 2.0 callback as
-//! `logger(env, instanceName, status, category, "%s", msg)` (so no message text is ever taken as
-//! a format string) or to the FMI 3.0 `logMessage(env, status, category, msg)`.
+//! buffer, NUL handling) and handed to a [`Sink`], which each adapter implements over its
+//! standard's callback (`crate::fmi2::exports`, `crate::fmi3::exports`).
 
 use std::ffi::{CStr, CString};
 use std::fmt;
 
 use super::model::LOG_CATEGORIES;
 use super::{ERROR, Status};
-use crate::fmi2::types::{fmi2CallbackLogger, fmi2ComponentEnvironment};
-use crate::fmi3::types::fmi3LogMessageCallback;
 
 /// Index of a category in [`LOG_CATEGORIES`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -26,33 +23,24 @@ impl Category {
     }
 }
 
-/// The master's callback, in the form of its standard.
-#[derive(Clone, Copy)]
-pub enum Callback {
-    Fmi2(fmi2CallbackLogger),
-    Fmi3(fmi3LogMessageCallback),
-}
-
-impl Callback {
-    fn is_some(self) -> bool {
-        match self {
-            Callback::Fmi2(c) => c.is_some(),
-            Callback::Fmi3(c) => c.is_some(),
-        }
-    }
+/// Where an instance's messages go: the master's callback with its environment pointer, called
+/// the way the instance's standard says.
+pub trait Sink {
+    /// Passes one message on; every string is NUL-terminated and lives through the call.
+    fn emit(&self, instance: &CStr, status: Status, category: &CStr, message: &CStr);
 }
 
 pub struct Logger {
-    callback: Callback,
-    env: fmi2ComponentEnvironment,
+    /// None when the master passed no callback.
+    sink: Option<Box<dyn Sink>>,
     instance: CString,
     /// Enabled categories, one bit per entry of [`LOG_CATEGORIES`].
     enabled: u32,
     categories: [CString; 4],
 }
 
-// SAFETY: the callback and environment pointer belong to the master, which by FMI rules calls
-// an instance from one thread at a time; the logger is only used inside such calls.
+// SAFETY: the sink's callback and environment pointer belong to the master, which by FMI rules
+// calls an instance from one thread at a time; the logger is only used inside such calls.
 unsafe impl Send for Logger {}
 
 const ALL: u32 = (1 << LOG_CATEGORIES.len()) - 1;
@@ -60,15 +48,9 @@ const ALL: u32 = (1 << LOG_CATEGORIES.len()) - 1;
 impl Logger {
     /// `instance` is the master's instanceName, kept byte for byte (it need not be UTF-8) so the
     /// master gets back exactly what it passed.
-    pub fn new(
-        callback: Callback,
-        env: fmi2ComponentEnvironment,
-        instance: CString,
-        logging_on: bool,
-    ) -> Self {
+    pub fn new(sink: Option<Box<dyn Sink>>, instance: CString, logging_on: bool) -> Self {
         Self {
-            callback,
-            env,
+            sink,
             instance,
             enabled: if logging_on { ALL } else { 0 },
             categories: [
@@ -134,29 +116,17 @@ impl Logger {
     }
 
     fn wants(&self, category: Category) -> bool {
-        self.callback.is_some() && (category == Category::Error || self.enabled(category))
+        self.sink.is_some() && (category == Category::Error || self.enabled(category))
     }
 
     fn emit(&self, status: Status, category: Category, text: &CStr) {
-        let category = self.categories[category as usize].as_ptr();
-        match self.callback {
-            // SAFETY: all strings are NUL-terminated and outlive the call; the format "%s"
-            // consumes exactly the one `const char*` passed.
-            Callback::Fmi2(Some(callback)) => unsafe {
-                callback(
-                    self.env,
-                    self.instance.as_ptr(),
-                    status,
-                    category,
-                    c"%s".as_ptr(),
-                    text.as_ptr(),
-                );
-            },
-            // SAFETY: as above; FMI 3.0 passes the message itself, never as a format.
-            Callback::Fmi3(Some(callback)) => unsafe {
-                callback(self.env, status, category, text.as_ptr());
-            },
-            _ => {}
+        if let Some(sink) = &self.sink {
+            sink.emit(
+                &self.instance,
+                status,
+                &self.categories[category as usize],
+                text,
+            );
         }
     }
 

@@ -65,7 +65,6 @@ pub trait Api: Copy {
 
 /// Implements [`Api`] for an adapter's `Function` from its inherent `name` and `allowed_in`
 /// (kept inherent so callers need not import the trait).
-#[macro_export]
 macro_rules! impl_api {
     ($f:ty) => {
         impl $crate::fmi::state::Api for $f {
@@ -78,3 +77,4 @@ macro_rules! impl_api {
         }
     };
 }
+pub(crate) use impl_api;

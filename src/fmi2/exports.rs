@@ -3,7 +3,7 @@
 //! (`crate::fmi::ffi`: pointer checks, state machine, panic barrier) and `crate::fmi::instance`.
 #![allow(non_snake_case, non_upper_case_globals)]
 
-use std::ffi::c_char;
+use std::ffi::{CStr, c_char};
 use std::panic::catch_unwind;
 
 use super::state::Function;
@@ -11,7 +11,7 @@ use super::types::*;
 use crate::fmi::Standard;
 use crate::fmi::ffi::{self, call, out};
 use crate::fmi::instance::{Fail, error};
-use crate::fmi::logger::Callback;
+use crate::fmi::logger::Sink;
 use crate::fmi::variables::Access;
 
 // ---------------------------------------------------------------------------------------------
@@ -65,10 +65,10 @@ pub unsafe extern "C" fn fmi2Instantiate(
         token_name: "fmuGUID",
         instance_name: instanceName,
         token: fmuGUID,
-        callback: Callback::Fmi2(logger),
-        env,
+        sink: logger.map(|callback| Box::new(Logger2 { callback, env }) as Box<dyn Sink>),
         logging_on: loggingOn != fmi2False,
         standard: Standard::Fmi2,
+        models: &crate::fmus::MODELS,
     };
     // SAFETY: strings NUL-terminated per FMI.
     unsafe {
@@ -627,4 +627,34 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
             _ => error(format!("status kind {s} has no String value")),
         }
     })
+}
+
+/// The master's fmi2CallbackLogger with its componentEnvironment.
+struct Logger2 {
+    callback: unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        ...
+    ),
+    env: fmi2ComponentEnvironment,
+}
+
+impl Sink for Logger2 {
+    fn emit(&self, instance: &CStr, status: fmi2Status, category: &CStr, message: &CStr) {
+        // SAFETY: all strings are NUL-terminated and outlive the call; the format "%s" consumes
+        // exactly the one `const char*` passed, so no message text is taken as a format.
+        unsafe {
+            (self.callback)(
+                self.env,
+                instance.as_ptr(),
+                status,
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            );
+        }
+    }
 }

@@ -135,7 +135,7 @@ impl Function {
     }
 }
 
-crate::impl_api!(Function);
+crate::fmi::state::impl_api!(Function);
 
 #[cfg(test)]
 mod tests {

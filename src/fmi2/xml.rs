@@ -3,8 +3,8 @@
 
 use std::fmt::Write;
 
-use super::model::ModelDescription;
-use super::variables::Variable;
+use crate::fmi::model::ModelDescription;
+use crate::fmi::variables::Variable;
 use crate::fmi::xml::{
     dependency_attrs, header, log_categories_and_experiment, type_definitions, unit_definitions,
     value_attrs, variable_attrs,

@@ -12,7 +12,7 @@ use super::state::Function;
 use super::types::*;
 use crate::fmi::ffi::{self, call, out, slice_mut};
 use crate::fmi::instance::error;
-use crate::fmi::logger::{Callback, Logger};
+use crate::fmi::logger::{Logger, Sink};
 use crate::fmi::variables::Access;
 use crate::fmi::{OK, Standard};
 
@@ -90,8 +90,7 @@ unsafe fn refuse_interface(
         // SAFETY: per the contract.
         let name = (!name.is_null()).then(|| unsafe { CStr::from_ptr(name) });
         let logger = Logger::new(
-            Callback::Fmi3(log),
-            env,
+            sink(log, env),
             name.map(CStr::to_owned).unwrap_or_default(),
             true,
         );
@@ -133,10 +132,10 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         token_name: "instantiationToken",
         instance_name: instanceName,
         token: instantiationToken,
-        callback: Callback::Fmi3(logMessage),
-        env: instanceEnvironment,
+        sink: sink(logMessage, instanceEnvironment),
         logging_on: loggingOn,
         standard: Standard::Fmi3,
+        models: &crate::fmus::MODELS,
     };
     // SAFETY: strings NUL-terminated per FMI.
     unsafe {
@@ -775,3 +774,21 @@ refused!(fmi3GetOutputDerivatives, GetOutputDerivatives,
 refused!(fmi3ActivateModelPartition, ActivateModelPartition,
     "Scheduled Execution is not provided (co-simulation only)",
     clockReference: fmi3ValueReference, activationTime: fmi3Float64);
+
+/// The master's logMessage callback with its instanceEnvironment.
+struct Logger3 {
+    callback: unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String),
+    env: fmi3InstanceEnvironment,
+}
+
+impl Sink for Logger3 {
+    fn emit(&self, _instance: &CStr, status: fmi3Status, category: &CStr, message: &CStr) {
+        // SAFETY: the strings are NUL-terminated and outlive the call; FMI 3.0 passes the
+        // message itself, never as a format.
+        unsafe { (self.callback)(self.env, status, category.as_ptr(), message.as_ptr()) }
+    }
+}
+
+fn sink(log: fmi3LogMessageCallback, env: fmi3InstanceEnvironment) -> Option<Box<dyn Sink>> {
+    log.map(|callback| Box::new(Logger3 { callback, env }) as Box<dyn Sink>)
+}

@@ -109,4 +109,4 @@ impl Function {
     }
 }
 
-crate::impl_api!(Function);
+crate::fmi::state::impl_api!(Function);

@@ -6,11 +6,11 @@ use std::cell::Cell;
 
 use proptest::test_runner::TestCaseError;
 
+use crf::fmi::model::ModelDescription;
+use crf::fmi::variables::VarType;
 use crf::fmi2::exports::*;
-use crf::fmi2::model::ModelDescription;
 use crf::fmi2::state::{Function, State};
 use crf::fmi2::types::*;
-use crf::fmi2::variables::VarType;
 use crf::fmus::{controller, robot};
 
 use crate::generate::{Guid, Mutation, Op};

@@ -4,8 +4,8 @@
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::sync::Mutex;
 
+use crf::fmi::model::ModelDescription;
 use crf::fmi2::exports::*;
-use crf::fmi2::model::ModelDescription;
 use crf::fmi2::types::*;
 
 /// Messages the logger received: (status, category, text).

@@ -11,12 +11,12 @@
 
 use std::ptr::{null, null_mut};
 
+use crf::fmi::instance::Instance;
+use crf::fmi::model::ModelDescription;
+use crf::fmi::variables::{Access, Causality};
 use crf::fmi2::exports::*;
-use crf::fmi2::instance::Instance;
-use crf::fmi2::model::ModelDescription;
 use crf::fmi2::state::State;
 use crf::fmi2::types::*;
-use crf::fmi2::variables::{Access, Causality};
 
 /// The table's columns, in the standard's order (start/end, where only fmi2Instantiate and the
 /// two platform queries are legal, is not an instance state).

@@ -7,8 +7,8 @@ use std::ffi::{CStr, CString, c_char, c_void};
 use std::ptr::null;
 use std::sync::Mutex;
 
+use crf::fmi::model::ModelDescription;
 use crf::fmi2::exports::*;
-use crf::fmi2::model::ModelDescription;
 use crf::fmi2::types::*;
 
 #[derive(Debug, Clone, PartialEq)]

@@ -6,8 +6,8 @@
 
 use std::fmt::Write;
 
+use crf::fmi::model::ModelDescription;
 use crf::fmi::reference;
-use crf::fmi2::model::ModelDescription;
 use crf::fmus::pages;
 use crf::sim::{self, Scenario};
 

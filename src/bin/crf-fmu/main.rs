@@ -24,7 +24,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use crf::fmi2::model::ModelDescription;
+use crf::fmi::model::ModelDescription;
 use crf::fmi2::xml::model_description;
 use crf::fmus::{MODELS, controller, robot};
 use platforms::Platform;

@@ -9,8 +9,8 @@ use std::fs::File;
 use std::io::Write as _;
 use std::path::Path;
 
-use crf::fmi2::model::ModelDescription;
-use crf::fmi2::variables::{Causality, VarType, Variable};
+use crf::fmi::model::ModelDescription;
+use crf::fmi::variables::{Causality, VarType, Variable};
 use crf::fmi2::xml::{escape, unit_element};
 use zip::write::SimpleFileOptions;
 
