@@ -504,3 +504,49 @@ fn files_are_written_whole_or_not_at_all() {
     assert!(output::write_atomic(&dir.join("missing/x.csv"), "x").is_err());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The files a campaign writes have the declared columns: their header lines are the names of
+/// `CAMPAIGN_COLUMNS` and `SUMMARY_COLUMNS`, and every row has as many fields.
+#[test]
+fn written_csv_headers_are_the_declared_columns() {
+    let config = Config {
+        n: 2,
+        seed: 5,
+        t_end: 0.5,
+        algorithms: vec![Algorithm::Aftc, Algorithm::Pid],
+    };
+    let records = campaign::run_campaign(&config, 1).unwrap();
+    let dir = tmp("declared-columns");
+    std::fs::create_dir_all(&dir).unwrap();
+    output::write_campaign(&dir, &config, &records).unwrap();
+    for (file, columns) in [
+        ("campaign.csv", &report::CAMPAIGN_COLUMNS[..]),
+        ("summary.csv", &report::SUMMARY_COLUMNS[..]),
+    ] {
+        let text = read(dir.join(file));
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let names: Vec<&str> = columns.iter().map(|c| c.name).collect();
+        assert_eq!(header, names, "{file}");
+        for line in lines {
+            assert_eq!(line.split(',').count(), names.len(), "{file}: {line}");
+        }
+    }
+}
+
+/// docs/reference/campaign-csv.md against the Markdown generated from the column declarations;
+/// with CRF_REGENERATE set (`make generate`) the file is written first.
+#[test]
+fn checked_in_csv_reference_matches_the_column_declarations() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference/campaign-csv.md");
+    let generated = crf::sim::pages::campaign_csv_page();
+    if std::env::var_os("CRF_REGENERATE").is_some() {
+        std::fs::write(&path, &generated).unwrap();
+    }
+    let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        checked_in == generated,
+        "{} is out of date with the column declarations; regenerate with `make generate`",
+        path.display()
+    );
+}

@@ -123,7 +123,7 @@ fn bad_arguments_return_a_status_and_say_why() {
             crf_campaign_header(b, c, w)
         })
         .unwrap(),
-        report::CSV_HEADER
+        *report::CSV_HEADER
     );
     let s = unsafe { crf_campaign_header(std::ptr::null_mut(), 10, std::ptr::null_mut()) };
     assert_eq!(

@@ -105,3 +105,150 @@ fn a_partial_table_keeps_the_paper_values_of_its_other_fields() {
         Scenario::default().controller.reference.theta
     );
 }
+
+/// `path` in the repository against `generated`; with CRF_REGENERATE set (`make generate`) the
+/// file is written first.
+fn check_generated(path: &str, generated: &str) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    if std::env::var_os("CRF_REGENERATE").is_some() {
+        std::fs::write(&path, generated).unwrap();
+    }
+    let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        checked_in == generated,
+        "{} is out of date with the code; regenerate with `make generate`",
+        path.display()
+    );
+}
+
+#[test]
+fn checked_in_scenario_reference_matches_the_key_declaration() {
+    check_generated(
+        "docs/reference/scenario.md",
+        &crf::sim::pages::scenario_page(),
+    );
+}
+
+fn declared() -> std::collections::BTreeSet<String> {
+    crf::sim::scenario::KEYS
+        .iter()
+        .map(|k| k.path.clone())
+        .collect()
+}
+
+/// The declaration and the parser's structs agree: the keys of the default scenario, as
+/// `crf scenario` prints it, are exactly the declared keys, each with the declared type.
+#[test]
+fn the_declared_keys_are_exactly_the_keys_of_a_scenario() {
+    let text = Scenario::default().to_toml();
+    let mut leaves = Vec::new();
+    crf::sim::scenario::leaves("", &toml::Value::Table(text.parse().unwrap()), &mut leaves);
+    let leaves: std::collections::BTreeSet<String> = leaves.into_iter().collect();
+    let declared = declared();
+    assert_eq!(
+        declared.len(),
+        crf::sim::scenario::KEYS.len(),
+        "a key declared twice"
+    );
+    let undeclared: Vec<_> = leaves.difference(&declared).collect();
+    let missing: Vec<_> = declared.difference(&leaves).collect();
+    assert!(
+        undeclared.is_empty(),
+        "keys of a scenario not declared: {undeclared:?}"
+    );
+    assert!(
+        missing.is_empty(),
+        "declared keys no scenario has: {missing:?}"
+    );
+    for k in crf::sim::scenario::KEYS.iter() {
+        let v = crf::sim::scenario::default_of(&k.path).unwrap();
+        assert_eq!(v.type_str(), k.ty.name(), "type of {}", k.path);
+        if !k.ty.choices().is_empty() {
+            assert!(k.ty.choices().contains(&v.as_str().unwrap().to_string()));
+        }
+    }
+}
+
+/// The default scenario with `value` at `path`, as a file.
+fn with(path: &str, value: toml::Value) -> String {
+    let mut root = toml::Value::try_from(Scenario::default()).unwrap();
+    *crf::fmus::bind::slot(&mut root, path).unwrap() = value;
+    toml::to_string(&root).unwrap()
+}
+
+/// Every declared key is read into the scenario: set to another value (every allowed value of
+/// a choice), the parsed scenario holds it at that key, or the validation refuses it by name.
+#[test]
+fn every_declared_key_is_accepted_and_read() {
+    use crf::sim::scenario::{KEYS, KeyType, default_of};
+    for k in KEYS.iter() {
+        let default = default_of(&k.path).unwrap();
+        let values: Vec<toml::Value> = match k.ty {
+            KeyType::Float => {
+                let x = default.as_float().unwrap();
+                vec![toml::Value::Float(if x == 0.0 { 1e-3 } else { x * 1.01 })]
+            }
+            KeyType::Integer => {
+                let i = default.as_integer().unwrap();
+                let max = k.max.map_or(i64::MAX, |m| m as i64);
+                vec![toml::Value::Integer(if i < max { i + 1 } else { i - 1 })]
+            }
+            KeyType::Boolean => vec![toml::Value::Boolean(!default.as_bool().unwrap())],
+            KeyType::String => vec![toml::Value::String("another".into())],
+            KeyType::Choice(_) => {
+                k.ty.choices()
+                    .into_iter()
+                    .map(toml::Value::String)
+                    .collect()
+            }
+        };
+        for value in values {
+            let text = with(&k.path, value.clone());
+            match Scenario::from_toml(&text) {
+                Ok(s) => {
+                    let got = default_of_scenario(&s, &k.path);
+                    assert_eq!(got, value, "{} = {value} read back as {got}", k.path);
+                }
+                Err(ScenarioError::Invalid(e)) => {
+                    let array = k.path.split('[').next().unwrap();
+                    assert!(e.field.starts_with(array), "{} = {value}: {e}", k.path);
+                }
+                Err(e) => panic!("{} = {value} refused: {e}", k.path),
+            }
+        }
+    }
+}
+
+fn default_of_scenario(s: &Scenario, path: &str) -> toml::Value {
+    let mut root = toml::Value::try_from(s).unwrap();
+    crf::fmus::bind::slot(&mut root, path).unwrap().clone()
+}
+
+/// A key the declaration does not list is refused by name, in every table of the file, and so
+/// is an array element beyond the declared ones.
+#[test]
+fn an_undeclared_key_is_refused_in_every_table() {
+    let mut tables = std::collections::BTreeSet::new();
+    for k in crf::sim::scenario::KEYS.iter() {
+        let parent = k.path.rsplit_once('.').map_or("", |(p, _)| p);
+        tables.insert(parent.to_string());
+    }
+    assert!(tables.contains("") && tables.contains("plant.robot"));
+    for table in tables {
+        let path = crf::params::path(&table, "not_a_key");
+        let mut root = toml::Value::try_from(Scenario::default()).unwrap();
+        let parent = if table.is_empty() {
+            &mut root
+        } else {
+            crf::fmus::bind::slot(&mut root, &table).unwrap()
+        };
+        parent
+            .as_table_mut()
+            .unwrap()
+            .insert("not_a_key".into(), toml::Value::Float(1.0));
+        let e = error_of(&toml::to_string(&root).unwrap());
+        assert!(e.contains(&format!("`{path}`")), "{path}: {e}");
+    }
+    let e = error_of("[plant]\nq0 = [0.0, 0.0, 0.0]\n");
+    assert!(e.contains("plant.q0[2]"), "{e}");
+}

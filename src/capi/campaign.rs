@@ -168,7 +168,7 @@ pub unsafe extern "C" fn crf_campaign_header(
     capacity: usize,
     written: *mut usize,
 ) -> CrfStatus {
-    entry(|| unsafe { text_out(report::CSV_HEADER, buf, capacity, written) })
+    entry(|| unsafe { text_out(&report::CSV_HEADER, buf, capacity, written) })
 }
 
 /// Builds `summary.csv`, `summary.md` and `failures/` beside the finished `campaign.csv` at

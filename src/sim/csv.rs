@@ -1,8 +1,30 @@
-//! CSV of every signal at every sample; column names are the FMUs' variable names.
+//! CSV of every signal at every sample (`crf simulate --out`); column names are the FMUs'
+//! output names, whose units and descriptions the variable tables give, except the few in
+//! [`NOT_FMU_OUTPUTS`].
 
 use std::io::{self, Write};
 
+use super::campaign::report::Column;
 use super::runner::Row;
+
+/// The columns that are no output of either FMU, with their unit and meaning.
+pub const NOT_FMU_OUTPUTS: [Column; 3] = [
+    Column {
+        name: "time",
+        unit: "s",
+        description: "Sample time t_k = k T",
+    },
+    Column {
+        name: "theta_d_dot",
+        unit: "rad/s",
+        description: "Desired theta rate, d theta_d / dt",
+    },
+    Column {
+        name: "phi_d_dot",
+        unit: "rad/s",
+        description: "Desired phi rate, d phi_d / dt",
+    },
+];
 
 pub const COLUMNS: &[&str] = &[
     "time",

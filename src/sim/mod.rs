@@ -2,6 +2,7 @@
 
 pub mod campaign;
 pub mod csv;
+pub mod pages;
 pub mod runner;
 pub mod scenario;
 pub mod summary;

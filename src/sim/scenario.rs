@@ -1,9 +1,16 @@
 //! Scenario files (TOML): every plant, fault, disturbance, bound and controller parameter.
-//! Unknown fields are rejected; missing ones take the paper scenario's values.
+//! The keys a file may hold are declared in [`KEYS`] (the run's own keys, then the parameter
+//! tables of the two FMUs under `plant` and `controller`); a key not declared there is
+//! rejected, and missing ones take the paper scenario's values. docs/reference/scenario.md is
+//! generated from the same declaration (`crate::sim::pages`).
+
+use std::sync::LazyLock;
 
 use serde::{Deserialize, Serialize};
 
 use crate::control::ControllerParams;
+use crate::fmi::variables::{Causality, EnumType, VarType, Variable};
+use crate::fmus::{bind, controller, robot};
 use crate::params::{self, ParamError, fail};
 use crate::robot::PlantParams;
 
@@ -17,6 +24,141 @@ pub struct Scenario {
     pub sample_period: f64,
     pub plant: PlantParams,
     pub controller: ControllerParams,
+}
+
+/// The type of a scenario key's value, as TOML spells it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum KeyType {
+    String,
+    Float,
+    Integer,
+    Boolean,
+    /// A string, one of the lower-cased item names of the enumeration.
+    Choice(&'static EnumType),
+}
+
+impl KeyType {
+    fn of(ty: VarType) -> Self {
+        match ty {
+            VarType::Real => Self::Float,
+            VarType::Integer => Self::Integer,
+            VarType::Boolean => Self::Boolean,
+            VarType::Enumeration(e) => Self::Choice(e),
+        }
+    }
+
+    /// The TOML type name: `float`, `integer`, `boolean`, `string`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::String | Self::Choice(_) => "string",
+            Self::Float => "float",
+            Self::Integer => "integer",
+            Self::Boolean => "boolean",
+        }
+    }
+
+    /// The values a `Choice` allows, as a file writes them (`rk6`).
+    pub fn choices(&self) -> Vec<String> {
+        match self {
+            Self::Choice(e) => e.items.iter().map(|i| i.0.to_ascii_lowercase()).collect(),
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// One key of a scenario file: a leaf of the TOML document.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Key {
+    /// The dotted path as the file spells it and errors name it, `plant.faults.rho_mean[0]`
+    /// (element 0 of the array `rho_mean` in table `[plant.faults]`).
+    pub path: String,
+    pub ty: KeyType,
+    pub unit: Option<&'static str>,
+    /// The range the FMU declares for the same parameter (the file is checked by the core's
+    /// validation, which reports a value outside its range by key).
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: &'static str,
+}
+
+/// The run's own keys, at the top of the file: (key, type, unit, description).
+const RUN_KEYS: [(&str, KeyType, Option<&str>, &str); 3] = [
+    (
+        "name",
+        KeyType::String,
+        None,
+        "Name of the scenario; the summary repeats it",
+    ),
+    (
+        "t_end",
+        KeyType::Float,
+        Some("s"),
+        "Run length: the closed loop runs from 0 to t_end",
+    ),
+    (
+        "sample_period",
+        KeyType::Float,
+        Some("s"),
+        "Controller sampling period T; the plant input is held over each period",
+    ),
+];
+
+/// The parameter tables behind the sections of a scenario file: `[plant...]` holds the
+/// parameters of ContinuumRobot.fmu, `[controller...]` those of AftcController.fmu, at the
+/// paths of the core's parameter structs.
+pub const SECTIONS: [(&str, &[Variable]); 2] = [
+    ("plant", robot::VARIABLES),
+    ("controller", controller::VARIABLES),
+];
+
+/// Every key a scenario file may hold, in declaration order: the run's keys, then the plant's,
+/// then the controller's. `Scenario::from_toml` rejects any other.
+pub static KEYS: LazyLock<Vec<Key>> = LazyLock::new(|| {
+    let run = RUN_KEYS.iter().map(|&(path, ty, unit, description)| Key {
+        path: path.to_string(),
+        ty,
+        unit,
+        min: None,
+        max: None,
+        description,
+    });
+    let sections = SECTIONS.iter().flat_map(|&(section, vars)| {
+        vars.iter()
+            .filter(|v| v.causality == Causality::Parameter)
+            .map(move |v| Key {
+                path: params::path(section, v.path),
+                ty: KeyType::of(v.ty),
+                unit: v.unit.filter(|u| !u.is_empty()),
+                min: v.min,
+                max: v.max,
+                description: v.description,
+            })
+    });
+    run.chain(sections).collect()
+});
+
+/// The default of the key at `path` (the paper scenario's, from `Scenario::default()`), or
+/// None when no key has that path.
+pub fn default_of(path: &str) -> Option<toml::Value> {
+    let mut root = toml::Value::try_from(Scenario::default()).expect("serialises");
+    bind::slot(&mut root, path).cloned()
+}
+
+/// Every leaf of a TOML table, as `a.b[0].c` paths.
+pub fn leaves(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, x) in t {
+                leaves(&params::path(prefix, k), x, out);
+            }
+        }
+        toml::Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                leaves(&format!("{prefix}[{i}]"), x, out);
+            }
+        }
+        _ => out.push(prefix.to_string()),
+    }
 }
 
 impl Default for Scenario {
@@ -74,6 +216,14 @@ impl Scenario {
     pub fn from_toml(text: &str) -> Result<Self, ScenarioError> {
         let parse = |e: toml::de::Error| ScenarioError::Parse(e.to_string());
         let user: toml::Table = text.parse().map_err(parse)?;
+        let mut given = Vec::new();
+        leaves("", &toml::Value::Table(user.clone()), &mut given);
+        if let Some(unknown) = given.iter().find(|p| !KEYS.iter().any(|k| &k.path == *p)) {
+            return Err(ScenarioError::Parse(format!(
+                "unknown field `{unknown}`: not a key of a scenario file \
+                 (docs/reference/scenario.md lists them)"
+            )));
+        }
         let mut merged = toml::Table::try_from(Scenario::default()).expect("serialises");
         merge(&mut merged, user);
         let s: Scenario = toml::Value::Table(merged).try_into().map_err(parse)?;

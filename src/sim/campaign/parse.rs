@@ -6,12 +6,12 @@
 use std::str::FromStr;
 
 use super::draw::{Draw, FaultClass};
-use super::report::CSV_HEADER;
+use super::report::{CAMPAIGN_COLUMNS, CSV_HEADER};
 use super::{Config, Record};
 use crate::control::Algorithm;
 use crate::sim::Results;
 
-const COLUMNS: usize = 31;
+const COLUMNS: usize = CAMPAIGN_COLUMNS.len();
 
 /// The fields of one row, read left to right.
 struct Fields<'a> {
@@ -27,11 +27,9 @@ impl<'a> Fields<'a> {
     }
 
     fn name(&self) -> &'static str {
-        CSV_HEADER
-            .trim_end()
-            .split(',')
-            .nth(self.column - 1)
-            .unwrap_or("?")
+        CAMPAIGN_COLUMNS
+            .get(self.column - 1)
+            .map_or("?", |c| c.name)
     }
 
     fn get<T: FromStr>(&mut self) -> Result<T, String> {

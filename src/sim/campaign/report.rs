@@ -3,6 +3,7 @@
 //! Pure text: the same records give the same bytes.
 
 use std::fmt::Write;
+use std::sync::LazyLock;
 
 use super::draw::FaultClass;
 use super::{Config, Record};
@@ -129,17 +130,210 @@ fn opt(x: Option<f64>) -> String {
     x.map(|v| v.to_string()).unwrap_or_default()
 }
 
-/// The header line of `campaign.csv`.
-pub const CSV_HEADER: &str = "index,seed,class,algorithm,rho1,rho2,bias1,bias2,onset,end,stuck_joint,\
-     disturbance_scale,mass_factor,inside,samples,samples_outside,first_exit_time,\
-     max_mu1,max_mu2,rmse_theta,rmse_phi,peak_u_f1,peak_u_f2,peak_u_f_raw1,peak_u_f_raw2,\
-     samples_output_limited,samples_saturated,barrier_clamps,observer_unstable,non_finite_at,\
-     error\n";
+/// One column of a CSV file the simulator writes: its header name, unit (empty for a count, a
+/// flag or a dimensionless number) and meaning. docs/reference/campaign-csv.md is generated
+/// from these declarations and the headers are written from them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Column {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+}
+
+const fn col(name: &'static str, unit: &'static str, description: &'static str) -> Column {
+    Column {
+        name,
+        unit,
+        description,
+    }
+}
+
+/// The columns of `campaign.csv`, in order: the draw of the scenario, then its results (empty
+/// when the run failed, which `error` explains).
+pub const CAMPAIGN_COLUMNS: [Column; 31] = [
+    col("index", "", "Scenario number k, 0 … N−1"),
+    col(
+        "seed",
+        "",
+        "The scenario's own seed, derived from the campaign's --seed and k",
+    ),
+    col("class", "", "Fault class: persistent, recovering or stuck"),
+    col(
+        "algorithm",
+        "",
+        "Controller of this run: aftc, pid or afftc",
+    ),
+    col(
+        "rho1",
+        "",
+        "Gain fault ρ₁ of actuator 1 (θ) after the onset",
+    ),
+    col(
+        "rho2",
+        "",
+        "Gain fault ρ₂ of actuator 2 (φ) after the onset",
+    ),
+    col("bias1", "N", "Bias fault ς₁ of actuator 1 after the onset"),
+    col("bias2", "N", "Bias fault ς₂ of actuator 2 after the onset"),
+    col("onset", "s", "Fault onset time"),
+    col(
+        "end",
+        "s",
+        "End of a recovering fault; empty for the other classes",
+    ),
+    col(
+        "stuck_joint",
+        "",
+        "The stuck actuator (1 θ, 2 φ) of a stuck scenario; empty otherwise",
+    ),
+    col(
+        "disturbance_scale",
+        "",
+        "Factor on every amplitude of the paper's disturbance d",
+    ),
+    col(
+        "mass_factor",
+        "",
+        "True masses and inertias = nominal × mass_factor",
+    ),
+    col(
+        "inside",
+        "",
+        "true when e₁ stayed inside (k_b, k_c) at every sample and the run stayed finite",
+    ),
+    col("samples", "", "Samples of the run, t₀ … t_end"),
+    col(
+        "samples_outside",
+        "",
+        "Samples with e₁ on or outside (k_b, k_c)",
+    ),
+    col(
+        "first_exit_time",
+        "s",
+        "First sample time with e₁ outside; empty if the bounds always held",
+    ),
+    col(
+        "max_mu1",
+        "",
+        "Largest normalised error μ₁ over the run (≥ 1: a bound was reached)",
+    ),
+    col("max_mu2", "", "Largest normalised error μ₂ over the run"),
+    col("rmse_theta", "rad", "√(mean e₁₁²) over all samples"),
+    col("rmse_phi", "rad", "√(mean e₁₂²) over all samples"),
+    col(
+        "peak_u_f1",
+        "N",
+        "Peak |u_F1| the controller output (within its output limit when that is on)",
+    ),
+    col("peak_u_f2", "N", "Peak |u_F2| the controller output"),
+    col(
+        "peak_u_f_raw1",
+        "N",
+        "Peak |u_F1| of the law's command before the output limit",
+    ),
+    col(
+        "peak_u_f_raw2",
+        "N",
+        "Peak |u_F2| of the law's command before the output limit",
+    ),
+    col(
+        "samples_output_limited",
+        "",
+        "Samples whose output the output limit clamped on at least one joint",
+    ),
+    col(
+        "samples_saturated",
+        "",
+        "Samples whose output exceeded the plant's actuator limit",
+    ),
+    col(
+        "barrier_clamps",
+        "",
+        "Samples where a barrier had to be clamped",
+    ),
+    col(
+        "observer_unstable",
+        "",
+        "AFTC samples whose observer gain Λ = Ψ′(e₂) was ≤ 0",
+    ),
+    col(
+        "non_finite_at",
+        "s",
+        "First time a state, force or signal became NaN or infinite; empty if none did",
+    ),
+    col(
+        "error",
+        "",
+        "Why the run failed (the result columns are then empty); empty for a run that ran",
+    ),
+];
+
+/// The columns of summary.csv, one row per controller.
+pub const SUMMARY_COLUMNS: [Column; 17] = [
+    col("algorithm", "", "Controller: aftc, pid or afftc"),
+    col("runs", "", "Scenarios run with this controller"),
+    col("inside", "", "Runs with inside = true in campaign.csv"),
+    col("fraction_inside", "", "inside / runs"),
+    col(
+        "worst_mu",
+        "",
+        "Largest μ over both joints and all scenarios",
+    ),
+    col("worst_mu_index", "", "The scenario of worst_mu"),
+    col(
+        "rmse_theta_median",
+        "rad",
+        "Median of rmse_theta over the runs that ran",
+    ),
+    col(
+        "rmse_theta_p95",
+        "rad",
+        "95th percentile (nearest rank) of rmse_theta",
+    ),
+    col("rmse_theta_max", "rad", "Largest rmse_theta"),
+    col("rmse_phi_median", "rad", "Median of rmse_phi"),
+    col(
+        "rmse_phi_p95",
+        "rad",
+        "95th percentile (nearest rank) of rmse_phi",
+    ),
+    col("rmse_phi_max", "rad", "Largest rmse_phi"),
+    col(
+        "peak_u_f",
+        "N",
+        "Largest |u_F| the controller output, both joints, all scenarios",
+    ),
+    col(
+        "peak_u_f_raw",
+        "N",
+        "Largest |u_F| the law commanded before the output limit",
+    ),
+    col(
+        "output_limited_runs",
+        "",
+        "Runs in which the output limit clamped at least one sample",
+    ),
+    col("non_finite", "", "Runs that became non-finite"),
+    col(
+        "failures",
+        "",
+        "Indices of the scenarios outside the bounds (or failed), ascending, space-separated",
+    ),
+];
+
+/// The header line of a CSV with `columns`, newline included.
+pub fn header(columns: &[Column]) -> String {
+    let names: Vec<&str> = columns.iter().map(|c| c.name).collect();
+    names.join(",") + "\n"
+}
+
+/// The header line of `campaign.csv`, from [`CAMPAIGN_COLUMNS`].
+pub static CSV_HEADER: LazyLock<String> = LazyLock::new(|| header(&CAMPAIGN_COLUMNS));
 
 /// One row per scenario × algorithm: the draw, then the results. Floats in shortest
 /// round-trip form, so the CSV holds the exact numbers (and `parse` reads them back).
 pub fn records_csv(records: &[Record]) -> String {
-    let mut out = String::from(CSV_HEADER);
+    let mut out = CSV_HEADER.clone();
     for r in records {
         out.push_str(&record_row(r));
     }
@@ -215,11 +409,7 @@ fn indices(v: &[u64]) -> String {
 
 /// One row per algorithm.
 pub fn summary_csv(stats: &[Stats]) -> String {
-    let mut out = String::from(
-        "algorithm,runs,inside,fraction_inside,worst_mu,worst_mu_index,\
-         rmse_theta_median,rmse_theta_p95,rmse_theta_max,rmse_phi_median,rmse_phi_p95,\
-         rmse_phi_max,peak_u_f,peak_u_f_raw,output_limited_runs,non_finite,failures\n",
-    );
+    let mut out = header(&SUMMARY_COLUMNS);
     for s in stats {
         let [a, b] = &s.rmse;
         let _ = writeln!(
