@@ -377,3 +377,182 @@ fn every_campaign_flag_is_accepted() {
     assert!(!dir.join("scenario-1-aftc.toml").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The binary's clap definition, compiled into this test as well.
+#[path = "../src/bin/crf/cli.rs"]
+#[allow(dead_code)]
+mod crf_cli;
+
+/// docs/reference/cli.md against the page generated from the binary's clap definition; with
+/// CRF_REGENERATE set (`make generate`) the file is written first. Every command that the
+/// built binary's `crf --help` lists has its section.
+#[test]
+fn checked_in_cli_reference_matches_the_clap_definition() {
+    use clap::CommandFactory;
+    let generated = reference::page(crf_cli::Cli::command());
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference/cli.md");
+    if std::env::var_os("CRF_REGENERATE").is_some() {
+        std::fs::write(&path, &generated).unwrap();
+    }
+    let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
+    assert!(
+        checked_in == generated,
+        "{} is out of date with src/bin/crf.rs; regenerate with `make generate`",
+        path.display()
+    );
+    let help = String::from_utf8(crf().arg("--help").output().unwrap().stdout).unwrap();
+    let commands: Vec<&str> = help
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .collect();
+    assert!(commands.len() >= 4, "{help}");
+    for c in commands {
+        assert!(
+            generated.contains(&format!("\n## `crf {c}`\n")),
+            "no section for {c}"
+        );
+    }
+}
+
+/// docs/reference/cli.md from the clap definition: per command (depth first, hidden ones left
+/// out) its description, usage and a table of its arguments.
+mod reference {
+    use std::fmt::Write;
+
+    use clap::Arg;
+
+    /// Text for a Markdown table cell: one line, with `|` escaped.
+    fn cell(s: &str) -> String {
+        s.split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .replace('|', "\\|")
+    }
+
+    fn name(arg: &Arg) -> String {
+        let id = arg.get_id().as_str().to_uppercase();
+        if arg.is_positional() {
+            let value = arg
+                .get_value_names()
+                .and_then(|v| v.first())
+                .map_or(id, |v| v.to_string());
+            return format!("`{value}`");
+        }
+        let mut names = Vec::new();
+        if let Some(c) = arg.get_short() {
+            names.push(format!("`-{c}`"));
+        }
+        if let Some(l) = arg.get_long() {
+            names.push(format!("`--{l}`"));
+        }
+        names.join(", ")
+    }
+
+    fn value(arg: &Arg) -> String {
+        if !arg.get_action().takes_values() {
+            return String::new();
+        }
+        let possible: Vec<String> = arg
+            .get_possible_values()
+            .iter()
+            .filter(|v| !v.is_hide_set())
+            .map(|v| format!("`{}`", v.get_name()))
+            .collect();
+        if !possible.is_empty() {
+            return possible.join(", ");
+        }
+        if arg.is_positional() {
+            return String::new();
+        }
+        let names: Vec<String> = match arg.get_value_names() {
+            Some(v) => v.iter().map(|n| n.to_string()).collect(),
+            None => vec![arg.get_id().as_str().to_uppercase()],
+        };
+        format!("`{}`", names.join(" "))
+    }
+
+    /// The arguments of `cmd`; `--help` and `--version` only at the top (every command has them).
+    fn arguments(out: &mut String, cmd: &clap::Command, top: bool) {
+        let common = |a: &Arg| matches!(a.get_id().as_str(), "help" | "version");
+        let args: Vec<&Arg> = cmd
+            .get_arguments()
+            .filter(|a| !a.is_hide_set() && (top || !common(a)))
+            .collect();
+        if args.is_empty() {
+            return;
+        }
+        out.push_str("| argument | value | required | description |\n");
+        out.push_str("| --- | --- | --- | --- |\n");
+        for a in args {
+            let help = a.get_long_help().or(a.get_help()).map(|h| h.to_string());
+            let mut help = cell(&help.unwrap_or_default());
+            let mut add = |text: String| {
+                if !help.is_empty() && !help.ends_with('.') {
+                    help.push('.');
+                }
+                if !help.is_empty() {
+                    help.push(' ');
+                }
+                help.push_str(&text);
+            };
+            if let Some(d) = a.get_value_delimiter() {
+                add(format!("Several values separated by `{d}`."));
+            }
+            if a.is_ignore_case_set() {
+                add("Any case.".to_string());
+            }
+            let required = if a.is_required_set() { "yes" } else { "" };
+            let _ = writeln!(out, "| {} | {} | {required} | {help} |", name(a), value(a),);
+        }
+    }
+
+    fn command(out: &mut String, cmd: &mut clap::Command, path: &str) {
+        let _ = write!(out, "\n## `{path}`\n\n");
+        let about = cmd
+            .get_long_about()
+            .or(cmd.get_about())
+            .map(|a| a.to_string());
+        if let Some(about) = about {
+            // Paragraphs as written; lines within one joined.
+            for para in about.split("\n\n") {
+                let _ = write!(out, "{}\n\n", cell(para));
+            }
+        }
+        let usage = cmd.render_usage().to_string();
+        let usage: Vec<&str> = usage
+            .trim_start_matches("Usage: ")
+            .lines()
+            .map(str::trim)
+            .collect();
+        let _ = write!(out, "```text\n{}\n```\n\n", usage.join("\n"));
+        arguments(out, cmd, !path.contains(' '));
+        let subs: Vec<String> = cmd
+            .get_subcommands()
+            .filter(|s| !s.is_hide_set() && s.get_name() != "help")
+            .map(|s| s.get_name().to_string())
+            .collect();
+        for name in subs {
+            let sub = cmd.find_subcommand_mut(&name).expect("listed");
+            command(out, sub, &format!("{path} {name}"));
+        }
+    }
+
+    pub fn page(mut cmd: clap::Command) -> String {
+        cmd.build();
+        let mut out = String::from(
+            "# Command-line reference\n\n\
+             <!-- Generated from the clap definition of src/bin/crf.rs  by \
+             `make generate`; tests/cli.rs fails when this file differs. -->\n\n\
+             Every command and option of `crf`, as `crf --help` and `crf COMMAND --help` print \
+             them; every command also takes `-h`/`--help` and `-V`/`--version`. How to use \
+             them, the exit status and the shell completions: [the command line](../cli.md).\n",
+        );
+        let name = cmd.get_name().to_string();
+        command(&mut out, &mut cmd, &name);
+        out
+    }
+}
