@@ -229,3 +229,355 @@ fn c_layouts_and_constants_equal_rust() {
         assert_eq!(lines.next().unwrap(), format!("{} {}", s.name(), s as i32));
     }
 }
+
+/// docs/reference/c-api.md and docs/reference/c-api-types.md against the pages generated from
+/// the header cbindgen generates now (its doc comments are those of src/capi/); with
+/// CRF_REGENERATE=1 (`make generate`) the files are written first.
+#[test]
+fn checked_in_c_api_reference_matches_the_header() {
+    let items = c_api::parse(generated());
+    let pages = [
+        ("docs/reference/c-api.md", c_api::functions_page(&items)),
+        ("docs/reference/c-api-types.md", c_api::types_page(&items)),
+    ];
+    for (file, page) in &pages {
+        let path = root().join(file);
+        if std::env::var("CRF_REGENERATE").as_deref() == Ok("1") {
+            std::fs::write(&path, page).unwrap();
+        }
+        let current = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            &current == page,
+            "{file} is out of date with src/capi/; regenerate with `make generate`"
+        );
+    }
+    // Every function, type and constant of the header is on one of the pages.
+    let both = format!("{}{}", pages[0].1, pages[1].1);
+    for name in exported_names() {
+        assert!(
+            both.contains(&format!("### `{name}`")),
+            "{name} has no section"
+        );
+    }
+    let h = generated();
+    for line in h.lines() {
+        let name = match line.split_whitespace().collect::<Vec<_>>()[..] {
+            ["#define", name, ..] if name != "CRF_H" => name,
+            ["typedef", "struct", name, ..] => name,
+            ["enum", name] => name,
+            _ => continue,
+        };
+        assert!(both.contains(&format!("`{name}`")), "{name} is on no page");
+    }
+}
+
+/// The items of the generated header with their documentation, and the Markdown made of them.
+mod c_api {
+    use std::fmt::Write;
+
+    use super::root;
+
+    #[derive(Debug)]
+    pub enum Kind {
+        Constant(String),
+        /// Members: name, value, documentation.
+        Enum(Vec<(String, String, String)>),
+        Opaque,
+        /// Fields: C type, name (with its array size), documentation.
+        Struct(Vec<(String, String, String)>),
+        /// The declaration as the header writes it.
+        Function(String),
+    }
+
+    #[derive(Debug)]
+    pub struct Item {
+        pub name: String,
+        pub doc: String,
+        pub kind: Kind,
+    }
+
+    /// The text of a `/** ... */` block starting at `lines[*i]`, which it consumes.
+    fn doc(lines: &[&str], i: &mut usize) -> String {
+        let mut text = Vec::new();
+        while *i < lines.len() {
+            let l = lines[*i].trim();
+            *i += 1;
+            if l == "*/" {
+                break;
+            }
+            if l == "/**" {
+                continue;
+            }
+            text.push(l.strip_prefix('*').unwrap_or(l).trim().to_string());
+        }
+        text.join("\n")
+    }
+
+    /// Members of a `{ ... }` body from `lines[*i]` up to the closing line, which it consumes.
+    fn members(lines: &[&str], i: &mut usize) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        let mut pending = String::new();
+        while *i < lines.len() {
+            let l = lines[*i].trim();
+            if l.starts_with('}') {
+                *i += 1;
+                break;
+            }
+            if l == "/**" {
+                pending = doc(lines, i);
+                continue;
+            }
+            *i += 1;
+            if !l.is_empty() {
+                out.push((l.trim_end_matches([';', ',']).to_string(), pending.clone()));
+                pending.clear();
+            }
+        }
+        out
+    }
+
+    pub fn parse(header: &str) -> Vec<Item> {
+        let lines: Vec<&str> = header.lines().collect();
+        let mut items = Vec::new();
+        let mut pending = String::new();
+        let mut i = 0;
+        while i < lines.len() {
+            let l = lines[i];
+            if l.trim() == "/**" {
+                pending = doc(&lines, &mut i);
+                continue;
+            }
+            i += 1;
+            let words: Vec<&str> = l.split_whitespace().collect();
+            let kind_name = match words[..] {
+                ["#define", name, value] => Some((name, Kind::Constant(value.to_string()))),
+                ["enum", name] => {
+                    // The base-type lines up to the body's `{`.
+                    while !lines[i].trim_start().starts_with('{') {
+                        i += 1;
+                    }
+                    i += 1;
+                    let m = members(&lines, &mut i)
+                        .into_iter()
+                        .map(|(decl, doc)| {
+                            let (n, v) = decl.split_once(" = ").expect("NAME = value");
+                            (n.to_string(), v.to_string(), doc)
+                        })
+                        .collect();
+                    Some((name, Kind::Enum(m)))
+                }
+                ["typedef", "struct", name, _] if l.ends_with(';') => Some((name, Kind::Opaque)),
+                ["typedef", "struct", name, "{"] => {
+                    let m = members(&lines, &mut i)
+                        .into_iter()
+                        .map(|(decl, doc)| {
+                            let (ty, n) = decl.rsplit_once(' ').expect("type name");
+                            (ty.to_string(), n.to_string(), doc)
+                        })
+                        .collect();
+                    Some((name, Kind::Struct(m)))
+                }
+                _ if l.starts_with(|c: char| c.is_ascii_alphabetic())
+                    && !l.starts_with("typedef")
+                    && !l.starts_with("extern")
+                    && l.contains("crf_") =>
+                {
+                    let mut decl = vec![l];
+                    while !decl.last().unwrap().ends_with(';') {
+                        decl.push(lines[i]);
+                        i += 1;
+                    }
+                    let head = l.split('(').next().unwrap();
+                    let name = head.rsplit([' ', '*']).next().unwrap();
+                    Some((name, Kind::Function(decl.join("\n"))))
+                }
+                _ => None,
+            };
+            if let Some((name, kind)) = kind_name {
+                if name != "CRF_H" {
+                    items.push(Item {
+                        name: name.to_string(),
+                        doc: std::mem::take(&mut pending),
+                        kind,
+                    });
+                }
+            }
+        }
+        items
+    }
+
+    /// The topics, by the file of src/capi/ that defines an item, in page order.
+    const TOPICS: [(&str, &[&str]); 9] = [
+        ("Controller", &["controller.rs"]),
+        ("Plant", &["plant.rs"]),
+        ("Saving and restoring state", &["state.rs"]),
+        ("Campaigns and scenarios", &["campaign.rs"]),
+        ("Errors", &["status.rs", "message.rs"]),
+        ("Versions", &["version.rs"]),
+        (
+            "Controller parameters",
+            &["controller_params.rs", "law_params.rs"],
+        ),
+        ("Controller outputs", &["diagnostics.rs"]),
+        (
+            "Plant parameters, state and outputs",
+            &["plant_params.rs", "robot_params.rs", "plant_io.rs"],
+        ),
+    ];
+
+    /// The file of src/capi/ that defines `name`.
+    fn file_of(name: &str) -> String {
+        let mut found = Vec::new();
+        for entry in std::fs::read_dir(root().join("src/capi")).unwrap() {
+            let path = entry.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let defines = [
+                format!("fn {name}("),
+                format!("struct {name} "),
+                format!("enum {name} "),
+                format!("const {name}: "),
+            ]
+            .iter()
+            .any(|d| text.contains(d.as_str()));
+            if defines {
+                found.push(path.file_name().unwrap().to_string_lossy().into_owned());
+            }
+        }
+        assert_eq!(found.len(), 1, "{name} defined in {found:?}");
+        found.pop().unwrap()
+    }
+
+    fn topic_of(name: &str) -> &'static str {
+        let file = file_of(name);
+        TOPICS
+            .iter()
+            .find(|(_, files)| files.contains(&file.as_str()))
+            .unwrap_or_else(|| panic!("src/capi/{file} ({name}) has no topic"))
+            .0
+    }
+
+    /// Documentation as Markdown: rustdoc's `# Safety` headings become bold lead-ins.
+    fn markdown(doc: &str) -> String {
+        let mut out = String::new();
+        for line in doc.lines() {
+            match line.strip_prefix("# ") {
+                Some(h) => {
+                    let _ = writeln!(out, "**{h}.**");
+                }
+                None => {
+                    let _ = writeln!(out, "{line}");
+                }
+            }
+        }
+        out.trim_end().to_string() + "\n"
+    }
+
+    /// One table cell: one line, `|` escaped.
+    fn cell(s: &str) -> String {
+        s.split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .replace('|', "\\|")
+    }
+
+    /// GitHub's anchor of a heading: lower case, a repeated one numbered (`-1`, `-2`, ...).
+    fn anchor(heading: &str, seen: &mut Vec<String>) -> String {
+        let base = heading.to_lowercase();
+        let n = seen.iter().filter(|s| **s == base).count();
+        seen.push(base.clone());
+        if n == 0 { base } else { format!("{base}-{n}") }
+    }
+
+    fn section(out: &mut String, item: &Item) {
+        let _ = write!(out, "\n### `{}`\n\n", item.name);
+        match &item.kind {
+            Kind::Function(decl) => {
+                let _ = write!(out, "```c\n{decl}\n```\n\n");
+            }
+            Kind::Opaque => {
+                let _ = write!(out, "```c\ntypedef struct {0} {0};\n```\n\n", item.name);
+            }
+            Kind::Constant(value) => {
+                let _ = write!(out, "```c\n#define {} {value}\n```\n\n", item.name);
+            }
+            _ => {}
+        }
+        if !item.doc.is_empty() {
+            out.push_str(&markdown(&item.doc));
+        }
+        match &item.kind {
+            Kind::Enum(members) => {
+                out.push_str("\n| name | value | description |\n| --- | --- | --- |\n");
+                for (n, v, d) in members {
+                    let _ = writeln!(out, "| `{n}` | {v} | {} |", cell(d));
+                }
+            }
+            Kind::Struct(fields) => {
+                out.push_str("\n| field | C type | description |\n| --- | --- | --- |\n");
+                for (ty, n, d) in fields {
+                    let _ = writeln!(out, "| `{n}` | `{ty}` | {} |", cell(d));
+                }
+            }
+            _ => {}
+        }
+    }
+
+    const GENERATED: &str = "<!-- Generated from include/crf.h as cbindgen generates it from \
+        src/capi/ (the doc comments are the Rust sources') by `make generate`; tests/header.rs \
+        fails when this file differs. -->";
+
+    /// The topics of `topics` with their items: an index of them, then a section each.
+    fn page(out: &mut String, items: &[Item], topics: &[(&str, &[&str])]) {
+        let mine = |topic: &str| -> Vec<&Item> {
+            items
+                .iter()
+                .filter(|i| topic_of(&i.name) == topic)
+                .collect()
+        };
+        // The anchors in page order: the topic heading, then its items.
+        let mut seen = Vec::new();
+        for (topic, _) in topics {
+            anchor(topic, &mut seen);
+            let names: Vec<String> = mine(topic)
+                .iter()
+                .map(|i| format!("[`{}`](#{})", i.name, anchor(&i.name, &mut seen)))
+                .collect();
+            let _ = writeln!(out, "- {topic}: {}", names.join(", "));
+        }
+        for (topic, _) in topics {
+            let _ = write!(out, "\n## {topic}\n");
+            for item in mine(topic) {
+                section(out, item);
+            }
+        }
+    }
+
+    /// The topics of the first page (functions); the rest are the second (parameter and
+    /// output types).
+    const FIRST_PAGE: usize = 6;
+
+    /// docs/reference/c-api.md: the handles and functions, by topic.
+    pub fn functions_page(items: &[Item]) -> String {
+        let mut out = format!(
+            "# C API reference\n\n{GENERATED}\n\n\
+             Every handle, function and constant of `include/crf.h`, by topic, with the \
+             documentation the header carries; the parameter and output types are in \
+             [the C API types](c-api-types.md). Ownership, errors, threading and examples: \
+             [the C API](../c-api.md).\n\n"
+        );
+        page(&mut out, items, &TOPICS[..FIRST_PAGE]);
+        out
+    }
+
+    /// docs/reference/c-api-types.md: the parameter and output structs and enumerations.
+    pub fn types_page(items: &[Item]) -> String {
+        let mut out = format!(
+            "# C API types\n\n{GENERATED}\n\n\
+             Every parameter and output type of `include/crf.h` with its fields, by topic; \
+             the functions that take them are in [the C API reference](c-api.md). Index 0 of a \
+             pair is theta, 1 is phi.\n\n"
+        );
+        page(&mut out, items, &TOPICS[FIRST_PAGE..]);
+        out
+    }
+}
