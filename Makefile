@@ -151,9 +151,11 @@ bench-fmi-ir: fmu venv ## FMI overhead as callgrind instruction counts per call
 	PY=$(PY) benches/fmi_overhead.sh --quick >/dev/null
 	benches/fmi_callgrind.sh
 
-# Regenerate the checked-in generated files (model descriptions, terminals, C headers).
-generate: ## Regenerate the checked-in generated files (model descriptions, headers, fuzz corpus)
+# Regenerate the checked-in generated files (model descriptions, terminals, C headers, and the
+# generated pages of docs/reference/: variables, C API, scenario keys, CSV columns, CLI).
+generate: ## Regenerate the checked-in generated files (model descriptions, headers, docs/reference, fuzz corpus)
 	CRF_REGENERATE=1 $(CARGO) test --test model_description --test header --test fmi2_header
+	CRF_REGENERATE=1 $(CARGO) test --test scenario --test campaign --test cli checked_in_
 	CRF_REGENERATE=1 $(CARGO) test --test fuzz_fmi seed_corpus
 
 clean: ## Remove the build, the FMUs, results/, dist/ and the virtual environments
