@@ -192,6 +192,32 @@ typedef int32_t CrfBarrierForm;
 #endif // __cplusplus
 
 /**
+ * The plant's integration scheme; `CrfPlantParams::integrator`.
+ */
+enum CrfIntegrator
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : int32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Butcher's 7-stage sixth-order Runge-Kutta (the default, internal_step 1 ms).
+     */
+    CRF_INTEGRATOR_RK6 = 1,
+    /**
+     * Classical RK4, the only scheme of API versions 1 and 2 (at internal_step 1e-4 s it gives
+     * their results).
+     */
+    CRF_INTEGRATOR_RK4 = 2,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum CrfIntegrator CrfIntegrator;
+#else
+typedef int32_t CrfIntegrator;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * Opaque controller handle (one control law with its adaptive state).
  */
 typedef struct CrfController CrfController;

@@ -269,6 +269,22 @@ fn checked_in_c_api_reference_matches_the_header() {
         };
         assert!(both.contains(&format!("`{name}`")), "{name} is on no page");
     }
+    // Every public type and constant of src/capi/ reaches the header (cbindgen leaves out an
+    // enum that no signature names unless cbindgen.toml includes it).
+    for entry in std::fs::read_dir(root().join("src/capi")).unwrap() {
+        let text = std::fs::read_to_string(entry.unwrap().path()).unwrap();
+        for line in text.lines() {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            let name = match words[..] {
+                ["pub", "struct" | "enum", name, ..] if name.starts_with("Crf") => name,
+                ["pub", "const", name, ..] if name.starts_with("CRF_") => {
+                    name.trim_end_matches(':')
+                }
+                _ => continue,
+            };
+            assert!(h.contains(name), "{name} of src/capi/ is not in crf.h");
+        }
+    }
 }
 
 /// The items of the generated header with their documentation, and the Markdown made of them.
