@@ -409,14 +409,14 @@ mod c_api {
                 }
                 _ => None,
             };
-            if let Some((name, kind)) = kind_name {
-                if name != "CRF_H" {
-                    items.push(Item {
-                        name: name.to_string(),
-                        doc: std::mem::take(&mut pending),
-                        kind,
-                    });
-                }
+            if let Some((name, kind)) = kind_name
+                && name != "CRF_H"
+            {
+                items.push(Item {
+                    name: name.to_string(),
+                    doc: std::mem::take(&mut pending),
+                    kind,
+                });
             }
         }
         items

@@ -1,5 +1,6 @@
 //! The plant handle: the "true" continuum robot, stepped over a communication interval with the
-//! force held (RK4 at `internal_step`, landing exactly on the step end and the fault onset).
+//! force held (the scheme of `CrfPlantParams::integrator` in sub-steps of at most
+//! `internal_step`, landing exactly on the step end and the fault onset).
 
 use std::ffi::c_char;
 

@@ -19,8 +19,7 @@ use crate::robot::integrator::Integrator;
 pub enum CrfIntegrator {
     /// Butcher's 7-stage sixth-order Runge-Kutta (the default, internal_step 1 ms).
     CRF_INTEGRATOR_RK6 = 1,
-    /// Classical RK4, the only scheme of API versions 1 and 2 (at internal_step 1e-4 s it gives
-    /// their results).
+    /// Classical fourth-order Runge-Kutta: 4 evaluations per internal step.
     CRF_INTEGRATOR_RK4 = 2,
 }
 
