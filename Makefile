@@ -34,12 +34,20 @@ export CRF_TOOLS := $(TOOLS)
 # aarch64-linux, win64 and darwin (installing the toolchains when missing, or saying which one
 # it left out and why) into a stage it empties first, so only this run's binaries are packed.
 LIB_STAGE := target/fmu-libs
+
+# RECORD=1 on a measuring target (fmu, bench, bench-fmi, bench-fmi-ir, campaign) writes what it
+# measured into the one results file, docs/figures.json; `make generate` then rewrites the
+# tables of README.md and docs/ from it (scripts/figures.py; tests/python/test_figures.py
+# fails when a table differs from the file).
+FIGURES := $(PYTHON) scripts/figures.py
+BENCH_OUT := target/bench-fmi
 # ClosedLoop.fmu is fmpy's container_fmu (so the venv) around fmu/fmi3/*.fmu, wired from the SSD.
 fmu: build venv ## Build every FMU (FMI 2.0, FMI 3.0, ClosedLoop.fmu) and fmu/ClosedLoop.ssp
 	@libs=$$(CARGO=$(CARGO) scripts/platform-libs.sh $(LIB_STAGE)) && \
 	    ./target/release/crf-fmu package $$libs --out fmu
 	@$(PY) scripts/closed_loop_fmu.py --ssp fmu/ClosedLoop.ssp --fmi3 fmu/fmi3 --out $(CLOSED_LOOP_FMU)
 	@ls -l $(FMUS) $(CLOSED_LOOP_FMU) | awk '{ print "fmu: " $$NF ", " $$5 " bytes" }'
+	$(if $(RECORD),$(FIGURES) record sizes)
 
 # One archive per platform for C/C++ users: include/crf.h, include/crf_fmi2.h and the library
 # (Windows: crf.dll, its MinGW import library and a .def for MSVC's lib.exe); dist/.
@@ -103,7 +111,7 @@ test: lint rust-test py-test ## Every test: lint, rust-test and py-test
 # tests/python/test_platforms.py and test_wine.py wine64, mingw-w64 and llvm, and for
 # test_qemu.py qemu-user and the aarch64 cross gcc and glibc, installed when missing and we
 # are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
-# and fmi-sim 0.7.0 in the tool cache (built once per machine, about 7 min on 2 cores).
+# and fmi-sim 0.7.0 in the tool cache (built once per machine; its time: docs/platforms.md).
 SYSDEPS := libtbb12 libclang-dev wine64 gcc-mingw-w64-x86-64 llvm qemu-user gcc-aarch64-linux-gnu \
     libc6-dev-arm64-cross
 FMI_SIM_ROOT := $(TOOLS)/fmi-sim-0.7.0
@@ -135,26 +143,50 @@ demo: figures ## Run the paper scenario through fmpy: the result table, the plot
 figures: fmu venv ## The demo's plots into results/ and the README's Fig. 2 into docs/img/
 	$(PY) examples/python/paper_demo.py --out results --docs-img docs/img
 
-bench: ## The criterion benchmarks of the core
+bench: ## The criterion benchmarks of the core (RECORD=1: and crf simulate, into docs/figures.json)
+	@mkdir -p target && touch target/.bench-start
 	$(CARGO) bench --bench core
+	$(if $(RECORD),$(FIGURES) record core && $(MAKE) build && $(FIGURES) simulate)
 
 # FMI overhead (docs/performance.md §2): the C harness through dlopen, the adapter beside the
 # core in criterion, the loop from fmpy; bench-fmi-ir gives the load-independent callgrind
 # instruction counts per call.
 .PHONY: bench-fmi bench-fmi-ir
 bench-fmi: fmu venv ## FMI overhead: the C harness, the adapter in criterion, the fmpy loop
-	PY=$(PY) benches/fmi_overhead.sh
+	@mkdir -p $(BENCH_OUT)
+	PY=$(PY) benches/fmi_overhead.sh > $(BENCH_OUT)/harness.txt; s=$$?; cat $(BENCH_OUT)/harness.txt; exit $$s
 	$(CARGO) bench --bench fmi2
-	$(PY) benches/fmpy_loop.py
+	$(PY) benches/fmpy_loop.py > $(BENCH_OUT)/fmpy_loop.txt; s=$$?; cat $(BENCH_OUT)/fmpy_loop.txt; exit $$s
+	$(if $(RECORD),$(FIGURES) record fmi-calls $(BENCH_OUT)/harness.txt)
+	$(if $(RECORD),$(FIGURES) record fmpy-loop $(BENCH_OUT)/fmpy_loop.txt)
 
 bench-fmi-ir: fmu venv ## FMI overhead as callgrind instruction counts per call
 	PY=$(PY) benches/fmi_overhead.sh --quick >/dev/null
-	benches/fmi_callgrind.sh
+	@mkdir -p $(BENCH_OUT)
+	benches/fmi_callgrind.sh > $(BENCH_OUT)/ir.txt; s=$$?; cat $(BENCH_OUT)/ir.txt; exit $$s
+	$(if $(RECORD),$(FIGURES) record instructions $(BENCH_OUT)/ir.txt)
 
-# Regenerate the checked-in generated files (model descriptions, terminals, C headers).
-generate: ## Regenerate the checked-in generated files (model descriptions, headers, fuzz corpus)
+# The foreign platforms' closed-loop runs (qemu, wine) and the masters' runs, from the tests'
+# own output (pytest -s), into docs/figures.json.
+.PHONY: record-platforms record-masters
+record-platforms: fmu venv sysdeps ## Run the qemu and wine tests and record their runs into docs/figures.json
+	$(PY) -m pytest -q -s tests/python/test_qemu.py tests/python/test_wine.py \
+	    > target/figures-platforms.txt; s=$$?; cat target/figures-platforms.txt; exit $$s
+	$(FIGURES) record platforms target/figures-platforms.txt
+
+MASTER_TESTS := test_masters_fmpy.py test_masters_libcosim.py test_masters_ecos.py \
+    test_masters_fmi3.py test_masters_fmi_sim.py test_fmi3.py test_closed_loop_fmu.py
+record-masters: fmu venv interop ## Run the master tests and record their results and times into docs/figures.json
+	$(PY) -m pytest -q -s $(addprefix tests/python/,$(MASTER_TESTS)) \
+	    > target/figures-masters.txt; s=$$?; cat target/figures-masters.txt; exit $$s
+	$(FIGURES) record masters target/figures-masters.txt
+
+# Regenerate the checked-in generated files (model descriptions, terminals, C headers, the
+# figure tables of README.md and docs/ from docs/figures.json).
+generate: ## Regenerate the checked-in generated files (model descriptions, headers, fuzz corpus, figure tables)
 	CRF_REGENERATE=1 $(CARGO) test --test model_description --test header --test fmi2_header
 	CRF_REGENERATE=1 $(CARGO) test --test fuzz_fmi seed_corpus
+	$(FIGURES) render
 
 clean: ## Remove the build, the FMUs, results/, dist/ and the virtual environments
 	$(CARGO) clean
@@ -164,7 +196,8 @@ clean: ## Remove the build, the FMUs, results/, dist/ and the virtual environmen
 # controllers, 60 s each, on all cores); `crf campaign --help` for the options.
 .PHONY: campaign
 campaign: build ## The robustness campaign: 1000 random fault scenarios x 3 controllers
-	./target/release/crf campaign --n 1000 --seed 42 --out results/campaign
+	$(if $(RECORD),$(FIGURES) time campaign 1000 --) ./target/release/crf campaign --n 1000 \
+	    --seed 42 --out results/campaign
 
 # Campaign throughput, crf campaign against Dask on 1 and 2 local workers, interleaved
 # (docs/campaign.md §6).

@@ -1,0 +1,608 @@
+#!/usr/bin/env python3
+"""The measured figures of the documentation: one results file, docs/figures.json, the tables
+rendered from it into the marker blocks of README.md and docs/**/*.md, and the recorders that
+write the measuring commands' figures into it. Standard library only (Python >= 3.11).
+
+A table sits between `<!-- figures: NAME -->` and `<!-- /figures -->`; nothing inside is
+edited by hand.
+
+  scripts/figures.py render                 rewrite every marker block from the file
+  scripts/figures.py check                  exit 1 when a block differs from its rendering,
+                                            names an unknown table, or the file holds a figure
+                                            that no page shows
+  scripts/figures.py record GROUP [OUTPUT]  the figures of one measuring command, from its
+                                            output (a file, or - for stdin) or, for `core` and
+                                            `sizes`, from what it left in target/ and fmu/
+  scripts/figures.py simulate [--runs N]    time `crf simulate` (60 s, each algorithm) and
+                                            record the medians as group `simulate`
+  scripts/figures.py time GROUP KEY -- CMD  run CMD, record its wall and CPU time as KEY
+
+The Makefile runs the recorders when RECORD=1 is given (`make bench RECORD=1`, ...). Every
+recording sets the group's date and command, and the machine: the file states it once, and a
+group measured on another machine names that one instead.
+"""
+
+import argparse
+import datetime
+import glob
+import json
+import os
+import platform
+import re
+import resource
+import statistics
+import subprocess
+import sys
+import time
+import zipfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FILE = os.path.join("docs", "figures.json")
+BEGIN = re.compile(r"^<!-- figures: ([a-z0-9-]+) -->$")
+END = "<!-- /figures -->"
+
+
+# ---------------------------------------------------------------------------------------------
+# Formatting
+
+
+def sig(x, digits=3):
+    """x to `digits` significant digits, without an exponent for the sizes we print."""
+    if x == 0:
+        return "0"
+    s = f"{x:.{digits}g}"
+    if "e" in s:
+        s = f"{float(s):f}".rstrip("0").rstrip(".")
+    return s
+
+
+def duration(ns):
+    """A time in ns in the unit that reads best."""
+    for unit, scale in (("s", 1e9), ("ms", 1e6), ("µs", 1e3)):
+        if ns >= scale:
+            return f"{sig(ns / scale)} {unit}"
+    return f"{sig(ns)} ns"
+
+
+def seconds(s):
+    """A wall or CPU time in s: seconds below two minutes, else minutes and seconds."""
+    if s < 120:
+        return f"{sig(s)} s"
+    m, r = divmod(round(s), 60)
+    return f"{m} min {r} s" if r else f"{m} min"
+
+
+def grouped(n):
+    """An integer with a space every three digits (25 516)."""
+    return f"{int(n):,}".replace(",", " ")
+
+
+def rad(x):
+    return "0" if x == 0 else f"{x:.2g}".replace("e-0", "e-")
+
+
+# ---------------------------------------------------------------------------------------------
+# The tables. Each takes a Figures view and returns its lines; `f.get` marks what it shows.
+
+
+class Figures:
+    """The results file, with a record of which figures the rendered tables show."""
+
+    def __init__(self, data):
+        self.data = data
+        self.shown = set()
+
+    def group(self, name):
+        return self.data["groups"][name]
+
+    def get(self, group, key):
+        self.shown.add((group, key))
+        return self.group(group)["figures"][key]
+
+    def keys(self, group):
+        return list(self.group(group)["figures"])
+
+    def all_figures(self):
+        return {(g, k) for g, v in self.data["groups"].items() for k in v["figures"]}
+
+    def footer(self, *groups):
+        """When and how each group was measured (and on which machine, if not the file's)."""
+        parts = []
+        for name in groups:
+            g = self.group(name)
+            text = f"{g['measured']} with `{g['command']}`"
+            if "machine" in g:
+                text += f", on {describe(g['machine'])}"
+            if text not in parts:
+                parts.append(text)
+        return ["", "Measured " + "; ".join(parts) + "."]
+
+
+def describe(m):
+    return f"{m['cores']} cores, {m['cpu']}, {m['os']}"
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return lines
+
+
+def t_machine(f):
+    return [f"All figures were measured on {describe(f.data['machine'])}, unless a table names "
+            "another machine."]
+
+
+# The headline: each figure with the lower bound the machine allows and its goal.
+HEADLINE = [
+    # (label, group, key, bound key, goal in the figure's unit, unit)
+    ("plant 1 ms step, `fmi2DoStep` from C", "fmi-calls", "plant fmi2DoStep (1 ms)",
+     "plant step", 1000.0),
+    ("closed loop, plant + AFTC, per 1 ms step through the FMI exports from C", "fmi-calls",
+     "closed loop per 1 ms step (plant + AFTC)", "closed loop", 1300.0),
+    ("60 s AFTC paper scenario, `crf simulate` (wall)", "simulate", "aftc", "scenario 60 s",
+     80e6),
+]
+
+
+def t_performance(f):
+    rows = []
+    for label, group, key, bound, goal in HEADLINE:
+        v = f.get(group, key)
+        b = f.get("bounds", bound)
+        rows.append([label, duration(v), duration(b), sig(v / b, 2), f"≤ {duration(goal)}",
+                     "yes" if v <= goal else "**no**"])
+    camp = f.group("campaign")["figures"]
+    for key in camp:
+        c = f.get("campaign", key)
+        rows.append([f"`crf campaign --n {key} --seed 42` (3 controllers, 2 threads)",
+                     f"{seconds(c['wall'])} wall, {seconds(c['cpu'])} CPU", "", "", "", ""])
+    lines = table(["per run", "figure", "lower bound", "figure / bound", "goal", "goal met"],
+                  rows)
+    return lines + f.footer("fmi-calls", "simulate", "campaign") + [
+        "", f"The lower bounds are {f.group('bounds')['command']}."]
+
+
+REFERENCE = ", before (disk loop, RK4 0.1 ms)"
+
+
+def t_core(f):
+    keys = f.keys("core")
+    rows = []
+    for key in keys:
+        if key.endswith(REFERENCE):
+            continue
+        ref = key + REFERENCE
+        rows.append([f"`{key}`", duration(f.get("core", key)),
+                     duration(f.get("core", ref)) if ref in keys else ""])
+    lines = table(["criterion benchmark (`benches/core.rs`)", "default", "reference configuration"],
+                  rows)
+    return lines + f.footer("core")
+
+
+# The FMI calls: the harness name, the core's counterpart in benches/fmi2.rs (or None).
+CALLS = [
+    ("plant fmi2SetReal (u_F, 2 values)", None),
+    ("plant fmi2SetReal (1 value)", None),
+    ("plant fmi2GetReal (state, 4 values)", None),
+    ("plant fmi2GetReal (1 value)", None),
+    ("controller fmi2SetReal (state, 4 values)", None),
+    ("controller fmi2SetReal (1 value)", None),
+    ("controller fmi2GetReal (u_F, 2 values)", None),
+    ("controller fmi2GetReal (1 value)", None),
+    ("plant fmi2DoStep (1 ms)", "core Plant::step (1 ms)"),
+    ("controller fmi2DoStep (AFTC, 1 ms)", "core ControlUnit sample + advance (AFTC, 1 ms)"),
+]
+
+
+def t_fmi_calls(f):
+    rows = []
+    for call, core in CALLS:
+        ir = f.get("instructions", "c " + call)
+        if core:
+            own = f.get("instructions", "rust " + core)
+            core_cell, over = grouped(own), grouped(ir - own)
+        else:
+            core_cell, over = "—", grouped(ir)
+        rows.append([f"`{call}`", duration(f.get("fmi-calls", call)), grouped(ir), core_cell,
+                     over])
+    lines = table(["FMI call", "median from C", "instructions", "core's instructions",
+                   "adapter's instructions"], rows)
+    return lines + f.footer("fmi-calls", "instructions")
+
+
+def t_closed_loop(f):
+    loop = "closed loop per 1 ms step (plant + AFTC)"
+    rows = [
+        ["core alone, Rust (`benches/fmi2.rs`)", "",
+         grouped(f.get("instructions", "rust core closed loop step (plant + AFTC, 1 ms)"))],
+        ["FMI exports from Rust (`benches/fmi2.rs`)", "",
+         grouped(f.get("instructions", "rust closed loop step via FMI (plant + AFTC, 1 ms)"))],
+        ["FMI from C through dlopen (`benches/c/fmi_overhead.c`)",
+         duration(f.get("fmi-calls", loop)), grouped(f.get("instructions", "c " + loop))],
+    ]
+    names = {"raw ctypes": "fmpy, raw ctypes calls, preallocated arrays (`benches/fmpy_loop.py`)",
+             "plain FMU2Slave": "fmpy, `FMU2Slave.getReal/setReal/doStep`"}
+    for key in f.keys("fmpy-loop"):
+        rows.append([names.get(key, f"fmpy, {key}"), duration(f.get("fmpy-loop", key) * 1e3), ""])
+    lines = table(["closed loop, plant + AFTC, per 1 ms step", "median", "instructions"], rows)
+    return lines + f.footer("fmi-calls", "instructions", "fmpy-loop")
+
+
+def t_masters(f):
+    rows = []
+    for key in f.keys("masters"):
+        r = f.get("masters", key)
+        time_cell = "" if r.get("seconds") is None else ", ".join(
+            seconds(s) for s in ([r["seconds"]] if isinstance(r["seconds"], (int, float))
+                                 else r["seconds"]))
+        result = r["result"] + (f"; {r['note']}" if r.get("note") else "")
+        rows.append([r["tool"], r["version"], r["fmus"], result, time_cell, r["run_by"]])
+    lines = table(["tool", "version", "FMUs", "result", "wall time", "run by"], rows)
+    return lines + f.footer("masters")
+
+
+def t_platforms(f):
+    rows = []
+    for key in f.keys("platforms"):
+        runs = f.get("platforms", key)
+        algs = list(runs)
+        de1 = " / ".join(rad(runs[a]["max_de1"]) for a in algs) + " rad"
+        times = [runs[a]["seconds"] for a in algs]
+        secs = "—" if all(t is None for t in times) else " / ".join(
+            "—" if t is None else sig(t, 2) for t in times) + " s"
+        rows.append([key, " / ".join(a.upper() for a in algs), de1, secs])
+    lines = table(["closed-loop host, libraries", "algorithm",
+                   "max \\|Δe₁\\| against `crf simulate`", f.group("platforms")["time"]], rows)
+    return lines + f.footer("platforms")
+
+
+def t_sizes(f):
+    rows = [[f"`{k}`", grouped(f.get("sizes", k))] for k in f.keys("sizes")]
+    return table(["file", "bytes"], rows) + f.footer("sizes")
+
+
+def t_build_times(f):
+    rows = []
+    for key in f.keys("build-times"):
+        r = f.get("build-times", key)
+        cpu = "" if r.get("cpu") is None else seconds(r["cpu"])
+        rows.append([f"`{key}`", r["what"], seconds(r["wall"]), cpu])
+    lines = table(["command", "what it includes", "wall time", "CPU time"], rows)
+    return lines + f.footer("build-times")
+
+
+TABLES = {
+    "machine": t_machine,
+    "performance": t_performance,
+    "core-benchmarks": t_core,
+    "fmi-calls": t_fmi_calls,
+    "closed-loop": t_closed_loop,
+    "masters": t_masters,
+    "platforms": t_platforms,
+    "sizes": t_sizes,
+    "build-times": t_build_times,
+}
+
+
+# ---------------------------------------------------------------------------------------------
+# Pages
+
+
+def pages(root):
+    """README.md and docs/**/*.md, relative to root."""
+    found = ["README.md"] if os.path.exists(os.path.join(root, "README.md")) else []
+    found += sorted(os.path.relpath(p, root) for p in
+                    glob.glob(os.path.join(root, "docs", "**", "*.md"), recursive=True))
+    return found
+
+
+def load(root):
+    with open(os.path.join(root, FILE), encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def rewrite(text, figures, where, problems):
+    """The page with every block rendered; problems gets each unknown or unclosed block."""
+    out, lines, i = [], text.split("\n"), 0
+    while i < len(lines):
+        out.append(lines[i])
+        m = BEGIN.match(lines[i].strip())
+        i += 1
+        if not m:
+            continue
+        start = i
+        while i < len(lines) and lines[i].strip() != END and not BEGIN.match(lines[i].strip()):
+            i += 1
+        if i == len(lines) or lines[i].strip() != END:
+            problems.append(f"{where}:{start}: block `{m.group(1)}` has no `{END}`")
+            out.extend(lines[start:])
+            break
+        name = m.group(1)
+        if name not in TABLES:
+            problems.append(f"{where}:{start}: unknown table `{name}` (known: "
+                            f"{', '.join(TABLES)})")
+            out.extend(lines[start:i])
+        else:
+            try:
+                out.extend(TABLES[name](figures))
+            except KeyError as e:
+                problems.append(f"{where}:{start}: table `{name}` needs {e} from {FILE}")
+                out.extend(lines[start:i])
+        out.append(lines[i])
+        i += 1
+    return "\n".join(out)
+
+
+def check(root):
+    """Every problem of the pages under root against their results file, as text lines."""
+    figures, problems = Figures(load(root)), []
+    for page in pages(root):
+        with open(os.path.join(root, page), encoding="utf-8") as fh:
+            text = fh.read()
+        new = rewrite(text, figures, page, problems)
+        if new != text:
+            problems.append(f"{page}: a figures block differs from {FILE} "
+                            "(edited by hand? run `make generate`)")
+    for group, key in sorted(figures.all_figures() - figures.shown):
+        problems.append(f"{FILE}: `{group}` / `{key}` is shown by no page")
+    return problems
+
+
+def render(root):
+    figures, problems = Figures(load(root)), []
+    for page in pages(root):
+        path = os.path.join(root, page)
+        with open(path, encoding="utf-8") as fh:
+            text = fh.read()
+        new = rewrite(text, figures, page, problems)
+        if new != text:
+            with open(path, "w", encoding="utf-8") as fh:
+                fh.write(new)
+            print(f"figures: rewrote {page}")
+    return problems
+
+
+# ---------------------------------------------------------------------------------------------
+# Recorders: a measuring command's output to figures
+
+
+def parse_fmi_calls(text):
+    """benches/fmi_overhead.sh: `NAME  median X ns|us  p99 ...` -> {NAME: ns}."""
+    out = {}
+    for m in re.finditer(r"^(\S.*?)\s+median\s+([0-9.]+) (ns|us)\b", text, re.M):
+        out[m.group(1)] = float(m.group(2)) * (1e3 if m.group(3) == "us" else 1.0)
+    return out
+
+
+def parse_instructions(text):
+    """benches/fmi_callgrind.sh: `c|rust  NAME  N Ir/call` -> {"c NAME": N}."""
+    return {f"{m.group(1)} {m.group(2)}": int(m.group(3)) for m in
+            re.finditer(r"^(c|rust)\s+(\S.*?)\s+(-?\d+) Ir/call$", text, re.M)}
+
+
+def parse_fmpy_loop(text):
+    """benches/fmpy_loop.py: `fmpy NAME median X us/step` -> {NAME: µs}."""
+    return {m.group(1): float(m.group(2)) for m in
+            re.finditer(r"^fmpy (\S.*?)\s+median\s+([0-9.]+) us/step", text, re.M)}
+
+
+RUN = re.compile(r"^(FMI [23]\.0 .+?), (aftc|pid|afftc): max \|de1\| = (\S+) rad, ([0-9.]+) s$",
+                 re.M)
+
+
+def parse_platforms(text):
+    """pytest -s tests/python/test_qemu.py test_wine.py: the foreign closed-loop runs."""
+    out = {}
+    for m in RUN.finditer(text):
+        if "qemu" in m.group(1) or "wine" in m.group(1) or "native host" in m.group(1):
+            out.setdefault(m.group(1), {})[m.group(2)] = {
+                "max_de1": float(m.group(3)), "seconds": float(m.group(4))}
+    return out
+
+
+def parse_masters(text):
+    """pytest -s of the master tests: {label: (max |Δe₁| θ, φ or None, seconds or None)}."""
+    out = {}
+    for m in re.finditer(r"^\[interop\] (.+?): (.*?)(?:; ([0-9.]+) s)?$", text, re.M):
+        diffs = [float(x) for x in re.findall(r"e1_[12](?:: max\|diff\|)? ([0-9.e+-]+)",
+                                              m.group(2))]
+        if not diffs:
+            diffs = [max(float(x) for x in re.findall(r"\b\w+ ([0-9.]+e[+-]\d+)", m.group(2)))]
+        out[m.group(1)] = (diffs, None if m.group(3) is None else float(m.group(3)))
+    for m in RUN.finditer(text):
+        if "FMU3Slave" in m.group(1):
+            out[f"{m.group(1)}, {m.group(2)}"] = ([float(m.group(3))], float(m.group(4)))
+    return out
+
+
+def criterion_medians(target):
+    """target/criterion/**/new/estimates.json -> {full benchmark id: median ns}: those written
+    since target/.bench-start (`make bench` touches it), so other bench groups stay out."""
+    out = {}
+    marker = os.path.join(target, ".bench-start")
+    since = os.path.getmtime(marker) if os.path.exists(marker) else 0
+    for est in sorted(glob.glob(os.path.join(target, "criterion", "**", "new", "estimates.json"),
+                                recursive=True)):
+        if os.path.getmtime(est) < since:
+            continue
+        with open(os.path.join(os.path.dirname(est), "benchmark.json"), encoding="utf-8") as fh:
+            name = json.load(fh)["full_id"]
+        with open(est, encoding="utf-8") as fh:
+            out[name] = json.load(fh)["median"]["point_estimate"]
+    return out
+
+
+def fmu_sizes(root):
+    """Every FMU of `make fmu` and the size of each library inside the FMI 2.0 and 3.0 plants."""
+    out = {}
+    for fmu, label in (("fmu/ContinuumRobot.fmu", "FMI 2.0"),
+                       ("fmu/fmi3/ContinuumRobot.fmu", "FMI 3.0")):
+        with zipfile.ZipFile(os.path.join(root, fmu)) as z:
+            for info in sorted(z.infolist(), key=lambda i: i.filename):
+                if info.filename.startswith("binaries/") and not info.is_dir():
+                    out[f"{label} {info.filename}"] = info.file_size
+    for fmu in ("fmu/ContinuumRobot.fmu", "fmu/AftcController.fmu", "fmu/fmi3/ContinuumRobot.fmu",
+                "fmu/fmi3/AftcController.fmu", "fmu/ClosedLoop.fmu", "fmu/ClosedLoop.ssp"):
+        out[fmu] = os.path.getsize(os.path.join(root, fmu))
+    return out
+
+
+def machine():
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as fh:
+            names = re.findall(r"^model name\s*:\s*(.+)$", fh.read(), re.M)
+        cpu = names[0].strip() if names else cpu
+    except OSError:
+        pass
+    system = platform.system()
+    try:
+        with open("/etc/os-release", encoding="utf-8") as fh:
+            system = re.search(r'^PRETTY_NAME="?([^"\n]+)', fh.read(), re.M).group(1)
+    except (OSError, AttributeError):
+        pass
+    return {"cores": os.cpu_count(), "cpu": f"{cpu} ({platform.machine()})", "os": system}
+
+
+def store(root, group, figures, command, merge=False, extra=None):
+    """Write one group's figures with today's date, the command and (if new) the machine."""
+    data = load(root)
+    g = data["groups"].setdefault(group, {"figures": {}})
+    if not figures:
+        sys.exit(f"figures: nothing to record for `{group}` (is that the command's output?)")
+    g["figures"] = {**g["figures"], **figures} if merge else figures
+    g["measured"] = datetime.date.today().isoformat()
+    g["command"] = command
+    g.pop("provenance", None)
+    g.update(extra or {})
+    here = machine()
+    if here == data["machine"]:
+        g.pop("machine", None)
+    else:
+        g["machine"] = here
+        # When every group was measured on the recording machine, that is the file's one machine.
+        if all(v.get("machine") == here for v in data["groups"].values()):
+            data["machine"] = here
+            for v in data["groups"].values():
+                v.pop("machine")
+    with open(os.path.join(root, FILE), "w", encoding="utf-8") as fh:
+        json.dump(data, fh, indent=2, ensure_ascii=False)
+        fh.write("\n")
+    print(f"figures: recorded {len(figures)} figures into `{group}` of {FILE}")
+
+
+COMMANDS = {
+    "core": "make bench RECORD=1",
+    "fmi-calls": "make bench-fmi RECORD=1",
+    "fmpy-loop": "make bench-fmi RECORD=1",
+    "instructions": "make bench-fmi-ir RECORD=1",
+    "sizes": "make fmu RECORD=1",
+    "platforms": "make record-platforms",
+    "masters": "make record-masters",
+}
+
+
+def record(root, group, source):
+    text = ""
+    if source:
+        with (sys.stdin if source == "-" else open(source, encoding="utf-8")) as fh:
+            text = fh.read()
+    if group == "core":
+        figures = criterion_medians(os.path.join(root, "target"))
+    elif group == "sizes":
+        figures = fmu_sizes(root)
+    elif group == "fmi-calls":
+        figures = parse_fmi_calls(text)
+    elif group == "instructions":
+        figures = parse_instructions(text)
+    elif group == "fmpy-loop":
+        figures = parse_fmpy_loop(text)
+    elif group == "platforms":
+        figures = parse_platforms(text)
+        extra = {"time": "wall time of the 60 s run, one run in the test"}
+        store(root, group, figures, COMMANDS[group], extra=extra)
+        return
+    elif group == "masters":
+        # The rows are the tools; a run updates the result and time of the rows it names.
+        runs, rows = parse_masters(text), load(root)["groups"]["masters"]["figures"]
+        figures = {}
+        for key, row in rows.items():
+            hit = [runs[lab] for lab in row.get("labels", []) if lab in runs]
+            if hit:
+                row = dict(row)
+                worst = [max(d) for d, _ in hit]
+                row["result"] = (f"max \\|Δe₁\\| {' / '.join(rad(x) for x in worst)} rad from "
+                                 "native")
+                row["seconds"] = [s for _, s in hit if s is not None] or None
+                figures[key] = row
+        store(root, group, figures, COMMANDS[group], merge=True)
+        return
+    else:
+        sys.exit(f"figures: no recorder for `{group}` (known: {', '.join(COMMANDS)})")
+    store(root, group, figures, COMMANDS[group])
+
+
+def simulate(root, runs):
+    crf = os.path.join(root, "target", "release", "crf")
+    figures = {}
+    for alg in ("aftc", "pid", "afftc"):
+        walls = []
+        for _ in range(runs + 1):  # the first run warms the caches
+            t0 = time.perf_counter()
+            subprocess.run([crf, "simulate", "--controller", alg, "--t-end", "60"], check=True,
+                           stdout=subprocess.DEVNULL)
+            walls.append((time.perf_counter() - t0) * 1e9)
+        figures[alg] = statistics.median(walls[1:])
+    store(root, "simulate", figures, "make bench RECORD=1")
+
+
+def timed(root, group, key, cmd):
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    rc = subprocess.call(cmd)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if rc != 0:
+        sys.exit(f"figures: `{' '.join(cmd)}` failed ({rc}): nothing recorded")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    old = load(root)["groups"].get(group, {}).get("figures", {}).get(key, {})
+    entry = {"what": old.get("what", " ".join(cmd)), "wall": round(wall, 1), "cpu": round(cpu, 1)}
+    store(root, group, {key: entry}, f"scripts/figures.py time {group} '{key}' -- "
+          + " ".join(cmd), merge=True)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--root", default=ROOT, help="the repository (default: this script's)")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    sub.add_parser("render")
+    sub.add_parser("check")
+    r = sub.add_parser("record")
+    r.add_argument("group")
+    r.add_argument("output", nargs="?")
+    s = sub.add_parser("simulate")
+    s.add_argument("--runs", type=int, default=20)
+    t = sub.add_parser("time")
+    t.add_argument("group")
+    t.add_argument("key")
+    t.add_argument("command", nargs=argparse.REMAINDER)
+    a = ap.parse_args()
+    if a.cmd == "render":
+        problems = render(a.root)
+    elif a.cmd == "check":
+        problems = check(a.root)
+    elif a.cmd == "record":
+        return record(a.root, a.group, a.output)
+    elif a.cmd == "simulate":
+        return simulate(a.root, a.runs)
+    else:
+        cmd = a.command[1:] if a.command[:1] == ["--"] else a.command
+        return timed(a.root, a.group, a.key, cmd)
+    for p in problems:
+        print(p, file=sys.stderr)
+    sys.exit(1 if problems else 0)
+
+
+if __name__ == "__main__":
+    main()

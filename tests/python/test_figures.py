@@ -1,0 +1,196 @@
+"""The figure tables of README.md and docs/ against their one results file, docs/figures.json
+(scripts/figures.py): every block is the rendering of the file, every table name is known, every
+figure in the file is shown by a page, and the recorders read what the measuring commands print."""
+import datetime
+import importlib.util
+import json
+import os
+import re
+import shutil
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+spec = importlib.util.spec_from_file_location("figures", os.path.join(ROOT, "scripts", "figures.py"))
+figures = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(figures)
+
+
+def test_every_figures_block_is_the_rendering_of_the_results_file():
+    problems = figures.check(ROOT)
+    assert not problems, "\n".join(problems) + "\n(run `make generate`)"
+
+
+def test_the_pages_have_the_tables_the_file_feeds():
+    names = set()
+    for page in figures.pages(ROOT):
+        with open(os.path.join(ROOT, page), encoding="utf-8") as fh:
+            names |= {m.group(1) for m in re.finditer(r"^<!-- figures: ([a-z0-9-]+) -->$",
+                                                      fh.read(), re.M)}
+    assert names == set(figures.TABLES), "a table is on no page, or a page names an unknown one"
+
+
+@pytest.fixture
+def copy(tmp_path):
+    """README.md and docs/ in a scratch root, for the checker to find faults in."""
+    shutil.copy(os.path.join(ROOT, "README.md"), tmp_path / "README.md")
+    shutil.copytree(os.path.join(ROOT, "docs"), tmp_path / "docs")
+    return tmp_path
+
+
+def edit(path, old, new):
+    text = path.read_text(encoding="utf-8")
+    assert old in text
+    path.write_text(text.replace(old, new, 1), encoding="utf-8")
+
+
+def block(path, name):
+    text = path.read_text(encoding="utf-8")
+    start = text.index(f"<!-- figures: {name} -->")
+    return text[start:text.index("<!-- /figures -->", start)]
+
+
+def test_a_hand_edited_table_is_caught_and_render_restores_it(copy):
+    page = copy / "docs" / "performance.md"
+    original = page.read_text(encoding="utf-8")
+    row = next(l for l in block(page, "core-benchmarks").splitlines() if "plant 1 ms step" in l)
+    edit(page, row, row.replace("|", "| 1 |", 1))
+    assert any("docs/performance.md" in p and "differs" in p for p in figures.check(copy))
+    figures.render(copy)
+    assert page.read_text(encoding="utf-8") == original
+    assert figures.check(copy) == []
+
+
+def test_an_unknown_table_name_is_caught(copy):
+    edit(copy / "docs" / "platforms.md", "<!-- figures: sizes -->",
+         "<!-- figures: nosuch -->\n<!-- /figures -->\n<!-- figures: sizes -->")
+    assert any("unknown table `nosuch`" in p for p in figures.check(copy))
+
+
+def test_a_block_without_its_end_is_caught(copy):
+    edit(copy / "docs" / "platforms.md", "## Sizes", "<!-- figures: sizes -->\n\n## Sizes")
+    assert any("docs/platforms.md" in p and "has no" in p for p in figures.check(copy))
+    page = copy / "docs" / "compatibility.md"
+    page.write_text(page.read_text(encoding="utf-8") + "\n<!-- figures: masters -->\n",
+                    encoding="utf-8")
+    assert any("docs/compatibility.md" in p and "has no" in p for p in figures.check(copy))
+
+
+def test_a_figure_no_page_shows_is_caught(copy):
+    path = copy / "docs" / "figures.json"
+    data = json.loads(path.read_text(encoding="utf-8"))
+    data["groups"]["fmi-calls"]["figures"]["plant fmi2GetInteger (1 value)"] = 5.0
+    path.write_text(json.dumps(data), encoding="utf-8")
+    assert any("`fmi-calls` / `plant fmi2GetInteger (1 value)` is shown by no page" in p
+               for p in figures.check(copy))
+
+
+def test_a_table_on_no_page_leaves_its_figures_unshown(copy):
+    page = copy / "docs" / "platforms.md"
+    text = page.read_text(encoding="utf-8")
+    start = text.index("<!-- figures: sizes -->")
+    end = text.index("<!-- /figures -->", start) + len("<!-- /figures -->")
+    page.write_text(text[:start] + text[end:], encoding="utf-8")
+    unshown = [p for p in figures.check(copy) if "is shown by no page" in p]
+    assert unshown and all("`sizes`" in p for p in unshown)
+
+
+def test_every_group_names_a_command_that_exists():
+    with open(os.path.join(ROOT, "Makefile"), encoding="utf-8") as fh:
+        targets = set(re.findall(r"^([A-Za-z0-9_-]+):", fh.read(), re.M))
+    data = figures.load(ROOT)
+    for name, group in data["groups"].items():
+        datetime.date.fromisoformat(group["measured"])
+        command = group["command"]
+        if command.startswith("make "):
+            assert command.split()[1] in targets, f"{name}: {command}"
+        elif command.startswith("scripts/"):
+            assert os.path.exists(os.path.join(ROOT, command.split()[0])), f"{name}: {command}"
+        else:
+            assert name == "bounds" and command.startswith("computed"), f"{name}: {command}"
+    assert set(data["machine"]) == {"cores", "cpu", "os"}
+
+
+def test_the_harness_output_is_read_in_ns():
+    out = """library: ./target/release/libcrf.so
+plant fmi2SetReal (u_F, 2 values)            median      9.52 ns   p99     12.00 ns   (1000 batches of 2000)
+plant fmi2DoStep (1 ms)                      median      0.50 us   p99      0.61 us   (1000 batches of 100)
+all calls returned fmi2OK
+"""
+    assert figures.parse_fmi_calls(out) == {"plant fmi2SetReal (u_F, 2 values)": 9.52,
+                                            "plant fmi2DoStep (1 ms)": 500.0}
+
+
+def test_the_callgrind_and_fmpy_outputs_are_read():
+    ir = ("c        plant fmi2DoStep (1 ms)                               3851 Ir/call\n"
+          "rust     core Plant::step (1 ms)                               3662 Ir/call\n")
+    assert figures.parse_instructions(ir) == {"c plant fmi2DoStep (1 ms)": 3851,
+                                              "rust core Plant::step (1 ms)": 3662}
+    loop = ("fmpy plain FMU2Slave  median    12.50 us/step   worst    13.00 us/step   (5 runs of 10000 steps)\n"
+            "fmpy raw ctypes       median     5.20 us/step   worst     5.90 us/step   (5 runs of 10000 steps)\n")
+    assert figures.parse_fmpy_loop(loop) == {"plain FMU2Slave": 12.5, "raw ctypes": 5.2}
+
+
+def test_the_platform_and_master_test_lines_are_read():
+    out = """
+FMI 3.0 aarch64-linux under qemu, aftc: max |de1| = 0 rad, 3.4 s
+.
+FMI 2.0 win64 under wine, aftc: max |de1| = 2e-16 rad, 0.9 s
+FMI 3.0 FMU3Slave loop, pid: max |de1| = 0.000e+00 rad, 1.1 s
+[interop] libcosim from ClosedLoop.ssp: e1_1: max|diff| 9.96e-05 (tol 1.00e-03), RMSE 0.000161 (native 0.000161), e1_2: max|diff| 2.10e-04 (tol 1.00e-03), RMSE 0.001 (native 0.001); 1.7 s
+[interop] fmpy FMU2Slave loop: e1_1: max|diff| 0.00e+00 (tol 0.00e+00), RMSE 0.000161 (native 0.000161)
+[interop] fmi-sim, FMI 3.0 plant alone, u_F = (3.0, 1.0) N: max|diff| theta 1.0e-12, phi_dot 4.5e-11; 0.2 s
+"""
+    assert figures.parse_platforms(out) == {
+        "FMI 3.0 aarch64-linux under qemu": {"aftc": {"max_de1": 0.0, "seconds": 3.4}},
+        "FMI 2.0 win64 under wine": {"aftc": {"max_de1": 2e-16, "seconds": 0.9}}}
+    masters = figures.parse_masters(out)
+    assert masters["libcosim from ClosedLoop.ssp"] == ([9.96e-5, 2.10e-4], 1.7)
+    assert masters["fmpy FMU2Slave loop"] == ([0.0], None)
+    assert masters["fmi-sim, FMI 3.0 plant alone, u_F = (3.0, 1.0) N"] == ([4.5e-11], 0.2)
+    assert masters["FMI 3.0 FMU3Slave loop, pid"] == ([0.0], 1.1)
+
+
+def test_every_master_label_is_one_the_tests_print():
+    text = ""
+    for name in sorted(os.listdir(os.path.join(ROOT, "tests", "python"))):
+        if name.endswith(".py") and name != "test_figures.py":
+            with open(os.path.join(ROOT, "tests", "python", name), encoding="utf-8") as fh:
+                text += fh.read()
+    patterns = [re.escape(label) for label in re.findall(r'report\(\s*"([^"]+)"', text)]
+    for template in re.findall(r'print\(f"(?:\\n|\[interop\] )([^"]*?): max', text):
+        parts = re.split(r"\{[^}]*\}", template)
+        patterns.append(".+?".join(re.escape(p) for p in parts))
+    assert len(patterns) > 10
+    for key, row in figures.load(ROOT)["groups"]["masters"]["figures"].items():
+        for label in row["labels"]:
+            assert any(re.fullmatch(p, label) for p in patterns), (key, label)
+
+
+def test_criterion_medians_come_from_this_run_only(tmp_path):
+    def bench(name, median, when):
+        d = tmp_path / "criterion" / name.replace("/", "_") / "new"
+        d.mkdir(parents=True)
+        (d / "benchmark.json").write_text(json.dumps({"full_id": name}))
+        (d / "estimates.json").write_text(json.dumps({"median": {"point_estimate": median}}))
+        os.utime(d / "estimates.json", (when, when))
+    bench("core Plant::step (1 ms)", 3000.0, 1000)  # another bench group, earlier
+    (tmp_path / ".bench-start").touch()
+    os.utime(tmp_path / ".bench-start", (2000, 2000))
+    bench("plant 1 ms step", 455.5, 3000)
+    assert figures.criterion_medians(str(tmp_path)) == {"plant 1 ms step": 455.5}
+
+
+def test_a_recording_dates_the_group_and_names_a_different_machine(copy):
+    figures.store(str(copy), "fmpy-loop", {"raw ctypes": 6.0, "plain FMU2Slave": 13.0},
+                  "make bench-fmi RECORD=1")
+    data = figures.load(str(copy))
+    group = data["groups"]["fmpy-loop"]
+    assert group["figures"] == {"raw ctypes": 6.0, "plain FMU2Slave": 13.0}
+    assert group["measured"] == datetime.date.today().isoformat()
+    assert "provenance" not in group
+    if figures.machine() != data["machine"]:
+        assert group["machine"] == figures.machine()
+    figures.render(str(copy))
+    assert "6 µs" in block(copy / "docs" / "performance.md", "closed-loop")
+    assert figures.check(str(copy)) == []
