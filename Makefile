@@ -146,7 +146,7 @@ figures: fmu venv ## The demo's plots into results/ and the README's Fig. 2 into
 bench: ## The criterion benchmarks of the core (RECORD=1: and crf simulate, into docs/figures.json)
 	@mkdir -p target && touch target/.bench-start
 	$(CARGO) bench --bench core
-	$(if $(RECORD),$(FIGURES) record core && $(MAKE) build && $(FIGURES) simulate)
+	$(if $(RECORD),$(FIGURES) record core && $(CARGO) build --release --bins && $(FIGURES) simulate)
 
 # FMI overhead (docs/performance.md §2): the C harness through dlopen, the adapter beside the
 # core in criterion, the loop from fmpy; bench-fmi-ir gives the load-independent callgrind

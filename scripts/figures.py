@@ -15,7 +15,9 @@ edited by hand.
                                             `sizes`, from what it left in target/ and fmu/
   scripts/figures.py simulate [--runs N]    time `crf simulate` (60 s, each algorithm) and
                                             record the medians as group `simulate`
-  scripts/figures.py time GROUP KEY -- CMD  run CMD, record its wall and CPU time as KEY
+  scripts/figures.py time GROUP KEY [--what TEXT] -- CMD
+                                            run CMD, record its wall and CPU time (with its
+                                            children's) as KEY of GROUP
 
 The Makefile runs the recorders when RECORD=1 is given (`make bench RECORD=1`, ...). Every
 recording sets the group's date and command, and the machine: the file states it once, and a
@@ -78,7 +80,7 @@ def grouped(n):
 
 
 def rad(x):
-    return "0" if x == 0 else f"{x:.2g}".replace("e-0", "e-")
+    return "0" if x == 0 else f"{x:.1e}".replace("e-0", "e-")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -110,9 +112,20 @@ class Figures:
         parts = []
         for name in groups:
             g = self.group(name)
-            text = f"{g['measured']} with `{g['command']}`"
-            if "machine" in g:
-                text += f", on {describe(g['machine'])}"
+            # A group recorded entry by entry (masters, build-times) dates each entry.
+            entries = [e for e in g["figures"].values() if isinstance(e, dict)]
+            dates = sorted({e.get("measured", g["measured"]) for e in entries} or {g["measured"]})
+            machines = []
+            for e in entries or [{}]:
+                m = e.get("machine", g.get("machine"))
+                if m and describe(m) not in machines:
+                    machines.append(describe(m))
+            when = dates[0] if len(dates) == 1 else f"{dates[0]} to {dates[-1]}"
+            text = f"{when} with `{g['command']}`"
+            if machines:
+                text += (", some" if len(entries) > 1 and any(
+                    "machine" not in e for e in entries) and "machine" not in g else "")
+                text += f" on {' and '.join(machines)}"
             if text not in parts:
                 parts.append(text)
         return ["", "Measured " + "; ".join(parts) + "."]
@@ -267,8 +280,11 @@ def t_build_times(f):
     for key in f.keys("build-times"):
         r = f.get("build-times", key)
         cpu = "" if r.get("cpu") is None else seconds(r["cpu"])
-        rows.append([f"`{key}`", r["what"], seconds(r["wall"]), cpu])
-    lines = table(["command", "what it includes", "wall time", "CPU time"], rows)
+        when = r.get("measured", f.group("build-times")["measured"])
+        if "machine" in r:
+            when += f", {r['machine']['cores']} cores, {r['machine']['cpu']}"
+        rows.append([f"`{key}`", r["what"], seconds(r["wall"]), cpu, when])
+    lines = table(["command", "what it includes", "wall time", "CPU time", "measured"], rows)
     return lines + f.footer("build-times")
 
 
@@ -471,12 +487,26 @@ def store(root, group, figures, command, merge=False, extra=None):
     g = data["groups"].setdefault(group, {"figures": {}})
     if not figures:
         sys.exit(f"figures: nothing to record for `{group}` (is that the command's output?)")
-    g["figures"] = {**g["figures"], **figures} if merge else figures
-    g["measured"] = datetime.date.today().isoformat()
+    today, here = datetime.date.today().isoformat(), machine()
+    if merge:
+        # Entry by entry: each new entry carries its own date (and machine, if not the file's).
+        for entry in figures.values():
+            entry["measured"] = today
+            entry.pop("machine", None)
+            if here != data["machine"]:
+                entry["machine"] = here
+        g["figures"] = {**g["figures"], **figures}
+        g.setdefault("command", command)
+        g.setdefault("measured", today)
+        g.setdefault("provenance", "")
+        g["provenance"] = (g["provenance"] + f" {len(figures)} entries recorded {today}.").strip()
+        write(root, data, group, figures)
+        return
+    g["figures"] = figures
+    g["measured"] = today
     g["command"] = command
     g.pop("provenance", None)
     g.update(extra or {})
-    here = machine()
     if here == data["machine"]:
         g.pop("machine", None)
     else:
@@ -486,6 +516,10 @@ def store(root, group, figures, command, merge=False, extra=None):
             data["machine"] = here
             for v in data["groups"].values():
                 v.pop("machine")
+    write(root, data, group, figures)
+
+
+def write(root, data, group, figures):
     with open(os.path.join(root, FILE), "w", encoding="utf-8") as fh:
         json.dump(data, fh, indent=2, ensure_ascii=False)
         fh.write("\n")
@@ -557,7 +591,7 @@ def simulate(root, runs):
     store(root, "simulate", figures, "make bench RECORD=1")
 
 
-def timed(root, group, key, cmd):
+def timed(root, group, key, cmd, what=None):
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     rc = subprocess.call(cmd)
@@ -567,9 +601,10 @@ def timed(root, group, key, cmd):
         sys.exit(f"figures: `{' '.join(cmd)}` failed ({rc}): nothing recorded")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     old = load(root)["groups"].get(group, {}).get("figures", {}).get(key, {})
-    entry = {"what": old.get("what", " ".join(cmd)), "wall": round(wall, 1), "cpu": round(cpu, 1)}
-    store(root, group, {key: entry}, f"scripts/figures.py time {group} '{key}' -- "
-          + " ".join(cmd), merge=True)
+    entry = {"what": what or old.get("what", " ".join(cmd)), "wall": round(wall, 1),
+             "cpu": round(cpu, 1)}
+    store(root, group, {key: entry}, f"scripts/figures.py time {group} KEY -- COMMAND",
+          merge=True)
 
 
 def main():
@@ -586,8 +621,10 @@ def main():
     t = sub.add_parser("time")
     t.add_argument("group")
     t.add_argument("key")
-    t.add_argument("command", nargs=argparse.REMAINDER)
-    a = ap.parse_args()
+    t.add_argument("--what", help="what the command includes (default: the entry's, or CMD)")
+    argv = sys.argv[1:]
+    cmd = argv[argv.index("--") + 1:] if "--" in argv else []
+    a = ap.parse_args(argv[:argv.index("--")] if "--" in argv else argv)
     if a.cmd == "render":
         problems = render(a.root)
     elif a.cmd == "check":
@@ -597,8 +634,9 @@ def main():
     elif a.cmd == "simulate":
         return simulate(a.root, a.runs)
     else:
-        cmd = a.command[1:] if a.command[:1] == ["--"] else a.command
-        return timed(a.root, a.group, a.key, cmd)
+        if not cmd:
+            sys.exit("figures: time GROUP KEY -- COMMAND: the command is missing")
+        return timed(a.root, a.group, a.key, cmd, a.what)
     for p in problems:
         print(p, file=sys.stderr)
     sys.exit(1 if problems else 0)

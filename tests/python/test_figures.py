@@ -7,6 +7,7 @@ import json
 import os
 import re
 import shutil
+import sys
 
 import pytest
 
@@ -194,3 +195,33 @@ def test_a_recording_dates_the_group_and_names_a_different_machine(copy):
     figures.render(str(copy))
     assert "6 µs" in block(copy / "docs" / "performance.md", "closed-loop")
     assert figures.check(str(copy)) == []
+
+
+def test_the_timing_wrapper_records_wall_and_cpu_and_nothing_on_failure(copy):
+    busy = [sys.executable, "-c", "import time; t = time.process_time()\n"
+            "while time.process_time() - t < 0.3: pass"]
+    figures.timed(str(copy), "build-times", "make demo", busy, "the paper scenario, plots")
+    entry = figures.load(str(copy))["groups"]["build-times"]["figures"]["make demo"]
+    assert entry["what"] == "the paper scenario, plots"
+    assert entry["cpu"] >= 0.3 and entry["wall"] >= entry["cpu"] - 0.05
+    assert entry["measured"] == datetime.date.today().isoformat()
+    with pytest.raises(SystemExit):
+        figures.timed(str(copy), "build-times", "failing", [sys.executable, "-c", "exit(3)"])
+    assert "failing" not in figures.load(str(copy))["groups"]["build-times"]["figures"]
+    figures.render(str(copy))
+    assert "| `make demo` | the paper scenario, plots |" in block(copy / "docs" / "platforms.md",
+                                                                "build-times")
+
+
+def test_a_master_run_updates_the_rows_it_names(copy, tmp_path):
+    out = tmp_path / "pytest.txt"
+    out.write_text("[interop] fmpy simulate_ssp: e1_1: max|diff| 1.00e-04 (tol 1.00e-03), RMSE 1 "
+                   "(native 1), e1_2: max|diff| 3.00e-04 (tol 1.00e-03), RMSE 1 (native 1); 7.5 s\n")
+    before = figures.load(str(copy))["groups"]["masters"]["figures"]
+    figures.record(str(copy), "masters", str(out))
+    after = figures.load(str(copy))["groups"]["masters"]["figures"]
+    assert after["fmpy simulate_ssp"]["result"] == "max \\|Δe₁\\| 3.0e-4 rad from native"
+    assert after["fmpy simulate_ssp"]["seconds"] == [7.5]
+    assert after["fmpy simulate_ssp"]["measured"] == datetime.date.today().isoformat()
+    assert {k: v for k, v in after.items() if k != "fmpy simulate_ssp"} == {
+        k: v for k, v in before.items() if k != "fmpy simulate_ssp"}
