@@ -500,6 +500,7 @@ def store(root, group, figures, command, merge=False, extra=None):
         g.setdefault("measured", today)
         g.setdefault("provenance", "")
         g["provenance"] = (g["provenance"] + f" {len(figures)} entries recorded {today}.").strip()
+        promote(data, here)
         write(root, data, group, figures)
         return
     g["figures"] = figures
@@ -511,12 +512,27 @@ def store(root, group, figures, command, merge=False, extra=None):
         g.pop("machine", None)
     else:
         g["machine"] = here
-        # When every group was measured on the recording machine, that is the file's one machine.
-        if all(v.get("machine") == here for v in data["groups"].values()):
-            data["machine"] = here
-            for v in data["groups"].values():
-                v.pop("machine")
+    promote(data, here)
     write(root, data, group, figures)
+
+
+def promote(data, here):
+    """When every measured figure is from the machine `here`, it becomes the file's one machine
+    (the computed bounds have no machine)."""
+    def on_here(g):
+        entries = [e for e in g["figures"].values() if isinstance(e, dict) and "wall" in e
+                   or isinstance(e, dict) and "tool" in e]
+        if entries and all("measured" in e for e in entries):
+            return all(e.get("machine") == here for e in entries)
+        return g.get("machine") == here
+    measured = [g for g in data["groups"].values() if not g["command"].startswith("computed")]
+    if data["machine"] != here and all(on_here(g) for g in measured):
+        data["machine"] = here
+        for g in data["groups"].values():
+            g.pop("machine", None)
+            for e in g["figures"].values():
+                if isinstance(e, dict):
+                    e.pop("machine", None)
 
 
 def write(root, data, group, figures):

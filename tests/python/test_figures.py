@@ -225,3 +225,27 @@ def test_a_master_run_updates_the_rows_it_names(copy, tmp_path):
     assert after["fmpy simulate_ssp"]["measured"] == datetime.date.today().isoformat()
     assert {k: v for k, v in after.items() if k != "fmpy simulate_ssp"} == {
         k: v for k, v in before.items() if k != "fmpy simulate_ssp"}
+
+
+def test_the_recording_machine_becomes_the_file_s_machine_once_everything_is_from_it(copy):
+    path = copy / "docs" / "figures.json"
+    data = json.loads(path.read_text(encoding="utf-8"))
+    data["machine"] = {"cores": 64, "cpu": "another CPU", "os": "another OS"}
+    path.write_text(json.dumps(data), encoding="utf-8")
+    here = figures.machine()
+    groups = [name for name, g in data["groups"].items() if not g["command"].startswith("computed")]
+    for name in groups:
+        g = data["groups"][name]
+        assert figures.load(str(copy))["machine"] != here
+        if name in ("masters", "build-times", "campaign"):
+            figures.store(str(copy), name, {k: dict(v) for k, v in g["figures"].items()},
+                          g["command"], merge=True)
+        else:
+            figures.store(str(copy), name, g["figures"], g["command"])
+    data = figures.load(str(copy))
+    assert data["machine"] == here
+    assert not any("machine" in g for g in data["groups"].values())
+    assert not any("machine" in e for g in data["groups"].values() for e in g["figures"].values()
+                   if isinstance(e, dict))
+    figures.render(str(copy))
+    assert figures.check(str(copy)) == []
