@@ -249,3 +249,16 @@ def test_the_recording_machine_becomes_the_file_s_machine_once_everything_is_fro
                    if isinstance(e, dict))
     figures.render(str(copy))
     assert figures.check(str(copy)) == []
+
+
+def test_the_lower_bounds_are_those_the_performance_page_derives():
+    """The bounds are computed, not measured: the file holds what docs/performance.md derives."""
+    with open(os.path.join(ROOT, "docs", "performance.md"), encoding="utf-8") as fh:
+        text = fh.read()
+    derivation = text[text.index("## 7. One RK6 step per 1 ms"):]
+    bounds = figures.load(ROOT)["groups"]["bounds"]["figures"]
+    for key, phrase in (("plant step", "a latency bound of {}"), ("closed loop", "{};"),
+                        ("scenario 60 s", "60 001 of those, {}")):
+        value = bounds[key]
+        shown = f"{value / 1e3:.2f} µs" if value < 1e6 else f"{value / 1e9:.3f} s"
+        assert phrase.format(shown) in derivation, (key, shown)
