@@ -11,9 +11,9 @@ The convention of the pages:
   block; the reason must be given, and a marker anywhere else fails.
 
 The blocks of a page run in its order, so a block may use what an earlier one made (docs/compat.md
-reads what its `make compat` wrote). A snippet runs as in a shell where the user has built the project and activated the venv:
-`.venv/bin` and `target/release` (where `crf` is built) lead PATH, and the variables of an
-enclosing make are dropped. A snippet fails when it exits non-zero, when it outruns its timeout,
+reads what its `make compat` wrote). A snippet runs as in a shell where the user has built the project: `target/release` (where
+`crf` is built, docs/cli.md) leads PATH, the venv is not activated (a page says `.venv/bin/...`),
+and the variables of an enclosing make are dropped. A snippet fails when it exits non-zero, when it outruns its timeout,
 when it leaves the work tree different (`git status`: an untracked file, a modified tracked
 file), so a page cannot tell users to do something that dirties the clone (results/, fmu/ and
 target/ are where output goes), and when it changes the built FMUs the tests after it use.
@@ -135,11 +135,11 @@ def built_fmus():
 
 
 def snippet_env():
-    env = {k: v for k, v in os.environ.items()
-           if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES", "PYTHONPATH")}
-    env["VIRTUAL_ENV"] = str(ROOT / ".venv")
-    env["PATH"] = os.pathsep.join([str(ROOT / ".venv" / "bin"), str(ROOT / "target" / "release"),
-                                   env.get("PATH", os.defpath)])
+    drop = ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES", "PYTHONPATH", "VIRTUAL_ENV")
+    env = {k: v for k, v in os.environ.items() if k not in drop}
+    venv_bin = str(ROOT / ".venv" / "bin")
+    path = [p for p in env.get("PATH", os.defpath).split(os.pathsep) if p != venv_bin]
+    env["PATH"] = os.pathsep.join([str(ROOT / "target" / "release"), *path])
     return env
 
 
