@@ -22,6 +22,7 @@ target/ are where output goes), and when it changes the built FMUs the tests aft
 import hashlib
 import os
 import re
+import signal
 import subprocess
 import zipfile
 from pathlib import Path
@@ -115,8 +116,12 @@ def tree_state():
     """What `git status` shows of the work tree, with the content hash of each path it lists."""
     out = subprocess.run(["git", "status", "--porcelain=v1", "-z", "--untracked-files=all"],
                          cwd=ROOT, check=True, capture_output=True).stdout.decode()
-    state = {}
-    for entry in filter(None, out.split("\0")):
+    state, entries = {}, iter(out.split("\0"))
+    for entry in entries:
+        if not entry:
+            continue
+        if entry[0] in "RC":  # a rename or copy: the source path follows as its own entry
+            next(entries, None)
         path = ROOT / entry[3:]
         digest = hashlib.sha256(path.read_bytes()).hexdigest() if path.is_file() else None
         state[entry[3:]] = (entry[:2], digest)
@@ -149,13 +154,18 @@ def test_snippet(info, code, tmp_path):
     script.write_text(code, encoding="utf-8")
     cmd = ["bash", "-euo", "pipefail", str(script)] if info == "sh" else [str(PY), str(script)]
     tree, fmus = tree_state(), built_fmus()
+    # A session of its own, so a timeout ends what the snippet started (make, cargo, ...) too.
+    p = subprocess.Popen(cmd, cwd=ROOT, env=snippet_env(), stdin=subprocess.DEVNULL,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         start_new_session=True)
     try:
-        r = subprocess.run(cmd, cwd=ROOT, env=snippet_env(), capture_output=True, text=True,
-                           timeout=TIMEOUT, stdin=subprocess.DEVNULL)
+        out, err = p.communicate(timeout=TIMEOUT)
     except subprocess.TimeoutExpired:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.communicate()
         pytest.fail(f"the snippet ran over {TIMEOUT} s:\n{code}")
-    assert r.returncode == 0, (f"the snippet exited with status {r.returncode}:\n{code}\n"
-                               f"--- stdout\n{r.stdout[-4000:]}\n--- stderr\n{r.stderr[-4000:]}")
+    assert p.returncode == 0, (f"the snippet exited with status {p.returncode}:\n{code}\n"
+                               f"--- stdout\n{out[-4000:]}\n--- stderr\n{err[-4000:]}")
     after = tree_state()
     changed = sorted(p for p in set(tree) | set(after) if tree.get(p) != after.get(p))
     assert not changed, (f"the snippet left the work tree changed (write output under results/ "
