@@ -34,7 +34,22 @@ const EQUATIONS_MD: &str = "\
 
 See [the model](model.md), its [kinematics](./model.md#11-kinematics-q--theta-phi) and the
 [second notes](model.md#notes-1).
+
+```math
+\\dot{\\hat w}_i = -\\Gamma_i\\left[\\phi\\, e_{2i} + \\gamma_i \\lvert e_{2i}\\rvert\\,\\hat w_i\\right]
+```
+
+$$\\frac{e}{d} = \\frac{-s}{m s^3 + K_d s^2}$$
 ";
+
+/// The pages split off the model and the equations, beside model.md and equations.md in the
+/// packer's PAGES.
+const OTHER_PAGES: [&str; 4] = [
+    "model-table",
+    "stability",
+    "paper-scenario",
+    "equations-in-code",
+];
 
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("crf-fmu-doc-{}-{name}", std::process::id()));
@@ -50,6 +65,10 @@ fn with_docs(name: &str) -> PathBuf {
     std::fs::create_dir_all(dir.join("docs")).unwrap();
     std::fs::write(dir.join("docs/model.md"), MODEL_MD).unwrap();
     std::fs::write(dir.join("docs/equations.md"), EQUATIONS_MD).unwrap();
+    for stem in OTHER_PAGES {
+        let text = format!("# {stem}\n\nBack to [the equations](equations.md), $x_1 = q$.\n");
+        std::fs::write(dir.join(format!("docs/{stem}.md")), text).unwrap();
+    }
     dir
 }
 
@@ -121,7 +140,11 @@ fn every_fmu_documents_itself_with_rendered_pages_and_the_licences() {
             BTreeSet::from([
                 "index.html",
                 "model.html",
+                "model-table.html",
                 "equations.html",
+                "stability.html",
+                "paper-scenario.html",
+                "equations-in-code.html",
                 "LICENSE-MIT.txt",
                 "LICENSE-APACHE.txt"
             ]),
@@ -157,17 +180,39 @@ fn every_fmu_documents_itself_with_rendered_pages_and_the_licences() {
             );
         }
         assert!(equations.contains("<h2 id=\"13-discrete-time-algorithm\">"));
-        // Rendered by a Markdown parser: the table, the code span, and math left alone
-        // (no <em> out of its '*').
+        // Rendered by a Markdown parser: the table, the code span, and math as MathML (no
+        // <em> out of its '*'), inline in the text and as blocks from both display syntaxes.
         assert!(model.contains("<table>") && model.contains("<code>q = (theta, phi)</code>"));
-        assert!(model.contains("a_1 * b_2 * c_3"), "{model}");
+        assert!(!model.contains("<em>") && !model.contains('$'), "{model}");
+        assert!(model.contains("<math display=\"inline\">"), "{model}");
+        assert!(
+            model.contains("<msub><mi>a</mi><mn>1</mn></msub>"),
+            "{model}"
+        );
+        assert_eq!(
+            equations.matches("<math display=\"block\">").count(),
+            2,
+            "{equations}"
+        );
+        assert!(
+            equations.contains("<mfrac>") && equations.contains("<mover"),
+            "{equations}"
+        );
+        assert!(
+            !equations.contains("```") && !equations.contains("$$"),
+            "{equations}"
+        );
         // Same page style as index.html, and a way back to it.
         assert!(model.contains("<style>body{font-family:sans-serif"));
         assert!(attributes(model, "href").contains(&"index.html"));
 
         // Every link between the pages is rewritten to .html and lands on an existing anchor.
         let mut checked = 0;
-        for (page, html) in [("model.html", model), ("equations.html", equations)] {
+        for (page, html) in docs
+            .iter()
+            .filter(|(n, _)| n.ends_with(".html") && *n != "index.html")
+        {
+            let page = page.as_str();
             for href in attributes(html, "href") {
                 assert!(!href.contains(".md"), "{id} {page}: {href} not rewritten");
                 let (target, fragment) = href.split_once('#').unwrap_or((href, ""));
@@ -184,7 +229,7 @@ fn every_fmu_documents_itself_with_rendered_pages_and_the_licences() {
                 checked += 1;
             }
         }
-        assert!(checked >= 6, "{id}: only {checked} links");
+        assert!(checked >= 9, "{id}: only {checked} links");
     }
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -195,6 +240,9 @@ fn a_missing_page_is_named_and_nothing_is_packed() {
     let docs = dir.join("pages");
     std::fs::create_dir_all(&docs).unwrap();
     std::fs::write(docs.join("model.md"), MODEL_MD).unwrap();
+    for stem in OTHER_PAGES {
+        std::fs::write(docs.join(format!("{stem}.md")), format!("# {stem}\n")).unwrap();
+    }
     let out = dir.join("fmu");
     let o = package(&dir, &out, &["--docs", docs.to_str().unwrap()]);
     assert!(!o.status.success());
@@ -498,4 +546,125 @@ fn every_index_html_states_the_defaults_of_the_table_and_the_core() {
     }
     assert_eq!(pages, 4);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The text of an HTML page outside its `<math>` elements.
+fn outside_math(html: &str) -> String {
+    let mut rest = html;
+    let mut out = String::new();
+    while let Some(i) = rest.find("<math") {
+        out.push_str(&rest[..i]);
+        let end = rest[i..].find("</math>").expect("closed <math>");
+        rest = &rest[i + end + "</math>".len()..];
+    }
+    out + rest
+}
+
+#[test]
+fn the_repositorys_pages_render_their_math_as_mathml() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = tmp("repo-docs");
+    let out = dir.join("fmu");
+    packed_from(&dir, &out, &root.join("docs"));
+    let docs = documentation(&out.join("AftcController.fmu"));
+    let mut formulas = 0;
+    for stem in ["model", "equations"].into_iter().chain(OTHER_PAGES) {
+        let page = &docs[&format!("{stem}.html")];
+        let source = std::fs::read_to_string(root.join(format!("docs/{stem}.md"))).unwrap();
+        let n = page.matches("<math").count();
+        assert!(n > 0, "{stem}.html has no formula");
+        // Every delimiter became MathML: no `$` and no math fence is left in the text, and
+        // pulldown-latex flagged nothing it only half understood.
+        let text = outside_math(page);
+        assert!(!text.contains('$'), "{stem}.html: a `$` outside the math");
+        assert!(
+            !text.contains("language-math"),
+            "{stem}.html: a math block left as code"
+        );
+        assert!(!page.contains("<merror"), "{stem}.html: a conversion error");
+        assert!(
+            !page.contains("&amp;nbsp;"),
+            "{stem}.html: an escaped &nbsp;"
+        );
+        assert!(
+            !page.contains("><</") && !page.contains(">></"),
+            "{stem}.html: a bare < or >"
+        );
+        for script in ["<msup><mspace", "<msub><mspace", "<msubsup><mspace"] {
+            assert!(
+                !page.contains(script),
+                "{stem}.html: {script}, a script of three children"
+            );
+        }
+        // As many formulas as the Markdown has math spans and blocks.
+        let expected = source.matches("```math").count() + math_spans(&source).len();
+        assert_eq!(n, expected, "{stem}.html");
+        formulas += n;
+    }
+    assert!(formulas > 500, "{formulas}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Every `$…$` and `$$…$$` of a Markdown text, as pulldown-cmark with GitHub's math reads it.
+fn math_spans(markdown: &str) -> Vec<String> {
+    use pulldown_cmark::{Event, Options, Parser};
+    Parser::new_ext(markdown, Options::ENABLE_MATH | Options::ENABLE_TABLES)
+        .filter_map(|e| match e {
+            Event::InlineMath(t) | Event::DisplayMath(t) => Some(t.to_string()),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn inline_math_in_the_docs_is_written_as_github_reads_it() {
+    // GitHub takes `$…$` as math only when no space follows the opening `$` or precedes the
+    // closing one; a formula written otherwise shows up as dollars on the repository.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for stem in ["model", "equations", "results"]
+        .into_iter()
+        .chain(OTHER_PAGES)
+    {
+        let source = std::fs::read_to_string(root.join(format!("docs/{stem}.md"))).unwrap();
+        for tex in math_spans(&source) {
+            assert!(
+                tex.trim() == tex || tex.contains('\n'),
+                "docs/{stem}.md: `${tex}$` starts or ends with a space"
+            );
+            // A backslash before ASCII punctuation is a Markdown escape wherever the Markdown
+            // is parsed before the math, so `\,`, `\\` or `\{` inside `$…$` may lose their
+            // backslash; a ```math block is never parsed as Markdown and takes them safely.
+            let escaped = tex
+                .as_bytes()
+                .windows(2)
+                .any(|w| w[0] == b'\\' && w[1].is_ascii_punctuation());
+            assert!(
+                !escaped,
+                "docs/{stem}.md: `${tex}$` has a backslash before punctuation"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_formula_that_cannot_be_converted_is_named_and_nothing_is_packed() {
+    let dir = with_docs("bad-formula");
+    let bad = EQUATIONS_MD.replace("## 1.3", "Broken: $\\fraq{1}{2}$.\n\n## 1.3");
+    std::fs::write(dir.join("docs/equations.md"), bad).unwrap();
+    let out = dir.join("fmu");
+    let o = package(&dir, &out, &[]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("equations.md") && err.contains("line 3") && err.contains("`\\fraq{1}{2}`"),
+        "{err}"
+    );
+    assert!(!out.exists(), "no FMU with a page it cannot typeset");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// [`package`] with `--docs docs` must succeed.
+fn packed_from(cwd: &Path, out: &Path, docs: &Path) {
+    let o = package(cwd, out, &["--docs", docs.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
