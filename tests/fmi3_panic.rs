@@ -2,9 +2,9 @@
 //! `support/panic.rs` through fmi3 calls. A panic forced inside the model comes back as
 //! fmi3Fatal with a log message. FMI 3.0 §2.3: a function returning fmi3Fatal leaves the super
 //! state FMU State Settable, and with it every allowed call (§2.2.3: "it is not possible to call
-//! any other function"), so the instance refuses the 70 other instance functions; fmi3FreeInstance
-//! still releases it (the harmless exception, docs/reliability.md §3), and other instances are
-//! untouched.
+//! any other function"), so the instance refuses the 70 other instance functions;
+//! fmi3FreeInstance still releases it (the harmless exception, docs/panics-and-threads.md §1),
+//! and other instances are untouched.
 #![cfg(all(target_arch = "x86_64", target_os = "linux"))]
 
 #[path = "support/fmi3_calls.rs"]
