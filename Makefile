@@ -167,7 +167,7 @@ campaign: build ## The robustness campaign: 1000 random fault scenarios x 3 cont
 	./target/release/crf campaign --n 1000 --seed 42 --out results/campaign
 
 # Campaign throughput, crf campaign against Dask on 1 and 2 local workers, interleaved
-# (docs/campaign.md §6).
+# (docs/campaign.md §7).
 .PHONY: bench-campaign
 bench-campaign: py-crf ## Campaign throughput: crf campaign against Dask on 1 and 2 workers
 	$(PY) benches/campaign_dask.py --n 32 --chunk 4 --repeat 2

@@ -1,6 +1,6 @@
 """Throughput of the campaign: `crf campaign --jobs K` against `crf.campaign.run` on a Dask
 LocalCluster of K worker processes, K = 1 and 2, interleaved (A B A B) so that load from
-other work on the machine falls on both alike (docs/campaign.md §6; `make bench-campaign`).
+other work on the machine falls on both alike (docs/campaign.md §7; `make bench-campaign`).
 
 Each Dask run is timed from submitting the first chunk to summary.md on disk, on a cluster
 started beforehand (a real cluster outlives one campaign); each output is checked byte for

@@ -24,8 +24,8 @@ from . import _lib
 
 CONTROLLERS = ("aftc", "pid", "afftc")
 DURATION = 60.0
-# Scenarios per task: 8 scenarios x 3 controllers of 60 s are about 5 s of one core, long
-# enough that Dask's per-task cost is small against it (docs/campaign.md §6).
+# Scenarios per task: 8 scenarios x 3 controllers of 60 s, long enough that Dask's per-task
+# cost is small against it (docs/campaign.md §7).
 CHUNK = 8
 
 
