@@ -35,8 +35,11 @@ export CRF_TOOLS := $(TOOLS)
 # it left out and why) into a stage it empties first, so only this run's binaries are packed.
 LIB_STAGE := target/fmu-libs
 # ClosedLoop.fmu is fmpy's container_fmu (so the venv) around fmu/fmi3/*.fmu, wired from the SSD.
-fmu: build venv ## Build every FMU (FMI 2.0, FMI 3.0, ClosedLoop.fmu) and fmu/ClosedLoop.ssp
-	@libs=$$(CARGO=$(CARGO) scripts/platform-libs.sh $(LIB_STAGE)) && \
+# PLATFORMS picks the binaries packed: `make fmu PLATFORMS=linux64` builds no cross binaries
+# (every FMU then carries linux64 / x86_64-linux only; docs/getting-started.md).
+PLATFORMS ?= linux64 aarch64-linux win64 darwin
+fmu: build venv ## Build every FMU (FMI 2.0, FMI 3.0, ClosedLoop.fmu) and fmu/ClosedLoop.ssp; PLATFORMS=linux64 for Linux only
+	@libs=$$(CARGO=$(CARGO) PLATFORMS="$(PLATFORMS)" scripts/platform-libs.sh $(LIB_STAGE)) && \
 	    ./target/release/crf-fmu package $$libs --out fmu
 	@$(PY) scripts/closed_loop_fmu.py --ssp fmu/ClosedLoop.ssp --fmi3 fmu/fmi3 --out $(CLOSED_LOOP_FMU)
 	@ls -l $(FMUS) $(CLOSED_LOOP_FMU) | awk '{ print "fmu: " $$NF ", " $$5 " bytes" }'

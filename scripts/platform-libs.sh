@@ -6,6 +6,9 @@
 #
 #   scripts/platform-libs.sh STAGE    # prints the --lib arguments on stdout, the rest on stderr
 #
+# PLATFORMS (default "linux64 aarch64-linux win64 darwin") names the platforms to build, space-
+# or comma-separated; linux64, the host build, is always among them (`make fmu PLATFORMS=linux64`
+# builds no cross binaries and installs no toolchain). darwin means darwin64 and its two slices.
 # The stage is emptied first, so only what this run built can be packed. A platform whose
 # toolchain cannot be had is left out with the reason on stderr; a build that fails with the
 # toolchain present fails the script (and `make fmu`).
@@ -42,6 +45,20 @@ rust_target() {
     rustup target add "$1" >&2
 }
 
+PLATFORMS=${PLATFORMS:-linux64 aarch64-linux win64 darwin}
+PLATFORMS=${PLATFORMS//,/ }
+for p in $PLATFORMS; do
+    case $p in
+        linux64 | aarch64-linux | win64 | darwin) ;;
+        *) say "unknown platform '$p' in PLATFORMS (linux64, aarch64-linux, win64, darwin)"; exit 2 ;;
+    esac
+done
+case " $PLATFORMS " in
+    *" linux64 "*) ;;
+    *) say "PLATFORMS must include linux64, the host build"; exit 2 ;;
+esac
+wanted() { case " $PLATFORMS " in *" $1 "*) return 0 ;; esac; say "not building $1 (PLATFORMS=$PLATFORMS)"; return 1; }
+
 rm -rf "$STAGE"
 mkdir -p "$STAGE"
 libs=()
@@ -52,7 +69,9 @@ libs+=("--lib" "linux64=$STAGE/linux64.so")
 
 # aarch64-linux: rustc's aarch64-unknown-linux-gnu target, Debian's cross gcc as the linker
 # against the cross glibc (.cargo/config.toml); tests/python/test_qemu.py runs it under qemu.
-if ! apt_have gcc-aarch64-linux-gnu libc6-dev-arm64-cross binutils-aarch64-linux-gnu; then
+if ! wanted aarch64-linux; then
+    :
+elif ! apt_have gcc-aarch64-linux-gnu libc6-dev-arm64-cross binutils-aarch64-linux-gnu; then
     leave_out aarch64-linux "$APT_WHY"
 elif ! rust_target aarch64-unknown-linux-gnu; then
     leave_out aarch64-linux "rustup cannot add the target aarch64-unknown-linux-gnu"
@@ -64,7 +83,9 @@ else
 fi
 
 # win64: rustc's windows-gnu target, Debian's mingw-w64 as the linker (.cargo/config.toml).
-if ! apt_have gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64; then
+if ! wanted win64; then
+    :
+elif ! apt_have gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64; then
     leave_out win64 "$APT_WHY"
 elif ! rust_target x86_64-pc-windows-gnu; then
     leave_out win64 "rustup cannot add the target x86_64-pc-windows-gnu"
@@ -80,6 +101,7 @@ fi
 # into FMI 2.0's universal darwin64, and FMI 3.0 takes the thin files as they are.
 darwin() {
     local all="darwin64, x86_64-darwin and aarch64-darwin"
+    wanted darwin || return 0
     if ! apt_have llvm; then
         leave_out "$all" "$APT_WHY"
         return
