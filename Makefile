@@ -35,9 +35,9 @@ export CRF_TOOLS := $(TOOLS)
 # it left out and why) into a stage it empties first, so only this run's binaries are packed.
 LIB_STAGE := target/fmu-libs
 
-# RECORD=1 on a measuring target (fmu, bench, bench-fmi, bench-fmi-ir, campaign) writes what it
-# measured into the one results file, docs/figures.json; `make generate` then rewrites the
-# tables of README.md and docs/ from it (scripts/figures.py; tests/python/test_figures.py
+# RECORD=1 on a measuring target (fmu, bench, bench-fmi, bench-fmi-ir, campaign, bench-campaign)
+# writes what it measured into the one results file, docs/figures.json; `make generate` then
+# rewrites the tables of README.md and docs/ from it (scripts/figures.py; tests/python/test_figures.py
 # fails when a table differs from the file).
 FIGURES := $(PYTHON) scripts/figures.py
 BENCH_OUT := target/bench-fmi
@@ -204,8 +204,11 @@ campaign: build ## The robustness campaign: 1000 random fault scenarios x 3 cont
 # Campaign throughput, crf campaign against Dask on 1 and 2 local workers, interleaved
 # (docs/campaign.md §6).
 .PHONY: bench-campaign
-bench-campaign: py-crf ## Campaign throughput: crf campaign against Dask on 1 and 2 workers
-	$(PY) benches/campaign_dask.py --n 32 --chunk 4 --repeat 2
+bench-campaign: py-crf ## Campaign throughput: crf campaign against Dask on 1 and 2 workers (RECORD=1: into docs/figures.json)
+	@mkdir -p target
+	$(PY) benches/campaign_dask.py --n 32 --chunk 4 --repeat 2 > target/bench-campaign.txt; \
+	    s=$$?; cat target/bench-campaign.txt; exit $$s
+	$(if $(RECORD),$(FIGURES) record campaign-throughput target/bench-campaign.txt)
 
 # The same campaign as Dask tasks on a local cluster of 2 worker processes (docs/campaign.md
 # §6); the files are byte for byte those of `make campaign`.

@@ -79,6 +79,13 @@ def grouped(n):
     return f"{int(n):,}".replace(",", " ")
 
 
+def power(x):
+    """x as two significant digits times a power of ten (1.1·10⁵)."""
+    mantissa, exponent = f"{x:.1e}".split("e")
+    sup = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+    return f"{mantissa}·10{str(int(exponent)).translate(sup)}"
+
+
 def rad(x):
     return "0" if x == 0 else f"{x:.1e}".replace("e-0", "e-")
 
@@ -288,8 +295,38 @@ def t_build_times(f):
     return lines + f.footer("build-times")
 
 
+def t_campaign_throughput(f):
+    g = f.group("campaign-throughput")
+    rows = []
+    for key in f.keys("campaign-throughput"):
+        if key == PER_SCENARIO:
+            continue
+        r = f.get("campaign-throughput", key)
+        rows.append([key, sig(r["native"]), sig(r["dask"]), f"{r['wall ratio']:.2f}",
+                     f"{r['native cpu']:.1f}", f"{r['dask cpu']:.1f}",
+                     f"{r['cpu ratio']:.2f} / {r['workers cpu ratio']:.2f}"])
+    lines = table(["workers", "`crf campaign` (scenarios/s)", "Dask (scenarios/s)",
+                   "Dask / native wall time", "native CPU (s)", "Dask CPU, all (s)",
+                   "Dask / native CPU: all / workers"], rows)
+    lines += ["", f"N = {g['n']} scenarios × 3 controllers × {sig(g['duration'])} s, chunks of "
+              f"{g['chunk']} scenarios, medians of {g['repeat']} interleaved rounds."]
+    lines += f.footer("campaign-throughput")
+    # Computed, not measured: the projection from the 1-worker native median.
+    per = f.get("campaign-throughput", PER_SCENARIO)
+    one = f.get("campaign-throughput", "1")
+    hours = per * 1e6 / 3600
+    lines += ["", f"Computed from the measured medians: one scenario with its three controllers "
+              f"costs {per:.3f} CPU s on one core (the median CPU of `crf campaign` on 1 worker, "
+              f"divided by N), so N = 10⁶ scenarios are {power(per * 1e6)} CPU s = "
+              f"{hours:.0f} core-hours: {hours:.0f} single-threaded workers finish them in an "
+              f"hour at the native rate, {hours * one['cpu ratio']:.0f} at Dask's CPU ratio on "
+              f"1 worker ({one['cpu ratio']:.2f}), and 2 cores take {hours / 2:.0f} hours."]
+    return lines
+
+
 TABLES = {
     "machine": t_machine,
+    "campaign-throughput": t_campaign_throughput,
     "performance": t_performance,
     "core-benchmarks": t_core,
     "fmi-calls": t_fmi_calls,
@@ -401,6 +438,31 @@ def parse_fmpy_loop(text):
     """benches/fmpy_loop.py: `fmpy NAME median X us/step` -> {NAME: µs}."""
     return {m.group(1): float(m.group(2)) for m in
             re.finditer(r"^fmpy (\S.*?)\s+median\s+([0-9.]+) us/step", text, re.M)}
+
+
+PER_SCENARIO = "CPU per scenario"
+
+
+def parse_campaign_throughput(text):
+    """benches/campaign_dask.py: its table of medians, one row per worker count, and the native
+    1-worker CPU per scenario -> ({workers: {...}, PER_SCENARIO: s}, the run's settings)."""
+    setup = re.search(r"^N = (\d+) scenarios x 3 controllers x ([0-9.]+) s, chunk (\d+) "
+                      r"scenarios, median of (\d+):$", text, re.M)
+    per = re.search(r"^one scenario \(3 controllers\) on one core: ([0-9.]+) CPU s;", text, re.M)
+    if not setup or not per:
+        return {}, {}
+    out = {}
+    num = r"\s*([0-9.]+)\s*"
+    for m in re.finditer(r"^\|\s*(\d+)\s*\|" + r"\|".join([num] * 7) + r"\|$", text, re.M):
+        v = [float(x) for x in m.groups()[1:]]
+        out[m.group(1)] = {"native": v[0], "dask": v[1], "wall ratio": v[2], "native cpu": v[3],
+                           "dask cpu": v[4], "cpu ratio": v[5], "workers cpu ratio": v[6]}
+    if not out:
+        return {}, {}
+    out[PER_SCENARIO] = float(per.group(1))
+    n, duration, chunk, repeat = setup.groups()
+    return out, {"n": int(n), "duration": float(duration), "chunk": int(chunk),
+                 "repeat": int(repeat)}
 
 
 RUN = re.compile(r"^(FMI [23]\.0 .+?), (aftc|pid|afftc): max \|de1\| = (\S+) rad, ([0-9.]+) s$",
@@ -550,6 +612,7 @@ COMMANDS = {
     "sizes": "make fmu RECORD=1",
     "platforms": "make record-platforms",
     "masters": "make record-masters",
+    "campaign-throughput": "make bench-campaign RECORD=1",
 }
 
 
@@ -568,6 +631,10 @@ def record(root, group, source):
         figures = parse_instructions(text)
     elif group == "fmpy-loop":
         figures = parse_fmpy_loop(text)
+    elif group == "campaign-throughput":
+        figures, extra = parse_campaign_throughput(text)
+        store(root, group, figures, COMMANDS[group], extra=extra)
+        return
     elif group == "platforms":
         figures = parse_platforms(text)
         extra = {"time": "wall time of the 60 s run, one run in the test"}

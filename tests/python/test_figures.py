@@ -262,3 +262,57 @@ def test_the_lower_bounds_are_those_the_performance_page_derives():
         value = bounds[key]
         shown = f"{value / 1e3:.2f} µs" if value < 1e6 else f"{value / 1e9:.3f} s"
         assert phrase.format(shown) in derivation, (key, shown)
+
+
+# The output of `make bench-campaign` (benches/campaign_dask.py --n 32 --chunk 4 --repeat 2).
+CAMPAIGN_DASK = """round 1: native K=1: 6.50 s wall, 5.48 s CPU (5.48 s in the runner or its workers)
+round 1: dask K=1: 6.17 s wall, 5.71 s CPU (5.12 s in the runner or its workers)
+round 1: native K=2: 4.84 s wall, 4.75 s CPU (4.75 s in the runner or its workers)
+round 1: dask K=2: 5.49 s wall, 6.46 s CPU (5.87 s in the runner or its workers)
+round 2: native K=1: 6.80 s wall, 5.42 s CPU (5.42 s in the runner or its workers)
+
+N = 32 scenarios x 3 controllers x 60.0 s, chunk 4 scenarios, median of 2:
+| workers | crf campaign (scen/s) | Dask (scen/s) | Dask / native wall | native CPU (s) | Dask CPU (s) | Dask / native CPU | Dask workers' CPU / native |
+|---|---|---|---|---|---|---|---|
+| 1 | 4.815 | 4.627 | 1.041 | 5.5 | 6.3 | 1.159 | 1.035 |
+| 2 | 6.744 | 6.544 | 1.031 | 4.7 | 6.0 | 1.269 | 1.161 |
+
+one scenario (3 controllers) on one core: 0.170 CPU s; N = 1e6: 47 core-hours, so 47 workers for one hour, 53 with 10 % overhead
+"""
+
+
+def test_the_campaign_bench_output_is_read():
+    rows, setup = figures.parse_campaign_throughput(CAMPAIGN_DASK)
+    assert setup == {"n": 32, "duration": 60.0, "chunk": 4, "repeat": 2}
+    assert rows == {
+        "1": {"native": 4.815, "dask": 4.627, "wall ratio": 1.041, "native cpu": 5.5,
+              "dask cpu": 6.3, "cpu ratio": 1.159, "workers cpu ratio": 1.035},
+        "2": {"native": 6.744, "dask": 6.544, "wall ratio": 1.031, "native cpu": 4.7,
+              "dask cpu": 6.0, "cpu ratio": 1.269, "workers cpu ratio": 1.161},
+        "CPU per scenario": 0.17}
+    # A run cut short (no table, or no projection line) records nothing.
+    assert figures.parse_campaign_throughput(CAMPAIGN_DASK.split("\nN = ")[0]) == ({}, {})
+    assert figures.parse_campaign_throughput(CAMPAIGN_DASK.split("\none scenario")[0]) == ({}, {})
+
+
+def test_a_campaign_bench_recording_renders_the_table_and_its_projection(copy, tmp_path):
+    out = tmp_path / "bench-campaign.txt"
+    out.write_text(CAMPAIGN_DASK.replace("median of 2:", "median of 3:"), encoding="utf-8")
+    figures.record(str(copy), "campaign-throughput", str(out))
+    group = figures.load(str(copy))["groups"]["campaign-throughput"]
+    assert group["measured"] == datetime.date.today().isoformat()
+    assert group["command"] == "make bench-campaign RECORD=1" and "provenance" not in group
+    assert figures.check(str(copy)) != []  # the page still shows the carried figures
+    figures.render(str(copy))
+    assert figures.check(str(copy)) == []
+    shown = block(copy / "docs" / "campaign.md", "campaign-throughput")
+    assert "| 1 | 4.82 | 4.63 | 1.04 | 5.5 | 6.3 | 1.16 / 1.03 |" in shown
+    assert "| 2 | 6.74 | 6.54 | 1.03 | 4.7 | 6.0 | 1.27 / 1.16 |" in shown
+    assert "medians of 3 interleaved rounds" in shown
+    # 0.170 CPU s x 10⁶ = 1.7·10⁵ CPU s = 47 core-hours; × 1.159 = 55 workers; 24 h on 2 cores.
+    assert "costs 0.170 CPU s" in shown and "1.7·10⁵ CPU s = 47 core-hours" in shown
+    assert "55 at Dask's CPU ratio on 1 worker (1.16)" in shown and "2 cores take 24 hours" in shown
+    empty = tmp_path / "empty.txt"
+    empty.write_text("round 1: native K=1: 6.50 s wall\n", encoding="utf-8")
+    with pytest.raises(SystemExit):
+        figures.record(str(copy), "campaign-throughput", str(empty))
