@@ -37,8 +37,8 @@ LIB_STAGE := target/fmu-libs
 
 # RECORD=1 on a measuring target (fmu, bench, bench-fmi, bench-fmi-ir, campaign, bench-campaign)
 # writes what it measured into the one results file, docs/figures.json; `make generate` then
-# rewrites the tables of README.md and docs/ from it (scripts/figures.py; tests/python/test_figures.py
-# fails when a table differs from the file).
+# rewrites the tables of README.md and docs/ from it (scripts/figures.py;
+# tests/python/test_figures.py fails when a table differs from the file).
 FIGURES := $(PYTHON) scripts/figures.py
 BENCH_OUT := target/bench-fmi
 # ClosedLoop.fmu is fmpy's container_fmu (so the venv) around fmu/fmi3/*.fmu, wired from the SSD.

@@ -311,7 +311,8 @@ def test_a_campaign_bench_recording_renders_the_table_and_its_projection(copy, t
     assert "medians of 3 interleaved rounds" in shown
     # 0.170 CPU s x 10⁶ = 1.7·10⁵ CPU s = 47 core-hours; × 1.159 = 55 workers; 24 h on 2 cores.
     assert "costs 0.170 CPU s" in shown and "1.7·10⁵ CPU s = 47 core-hours" in shown
-    assert "55 at Dask's CPU ratio on 1 worker (1.16)" in shown and "2 cores take 24 hours" in shown
+    assert "55 at Dask's CPU ratio on 1 worker (1.16)" in shown
+    assert "2 cores take 24 hours" in shown
     empty = tmp_path / "empty.txt"
     empty.write_text("round 1: native K=1: 6.50 s wall\n", encoding="utf-8")
     with pytest.raises(SystemExit):
