@@ -172,6 +172,10 @@ def t_performance(f):
         b = f.get("bounds", bound)
         rows.append([label, duration(v), duration(b), sig(v / b, 2), f"≤ {duration(goal)}",
                      "yes" if v <= goal else "**no**"])
+    for key in f.keys("simulate"):
+        if key != "aftc":
+            rows.append([f"60 s {key.upper()} paper scenario, `crf simulate` (wall)",
+                         duration(f.get("simulate", key)), "", "", "", ""])
     camp = f.group("campaign")["figures"]
     for key in camp:
         c = f.get("campaign", key)
@@ -561,7 +565,16 @@ def store(root, group, figures, command, merge=False, extra=None):
         g.setdefault("command", command)
         g.setdefault("measured", today)
         g.setdefault("provenance", "")
-        g["provenance"] = (g["provenance"] + f" {len(figures)} entries recorded {today}.").strip()
+        carried = [k for k, e in g["figures"].items()
+                   if not (isinstance(e, dict) and e.get("measured") == today)]
+        if carried:
+            g["provenance"] = (g["provenance"].split(" Recorded ")[0]
+                               + f" Recorded {today}: all but {', '.join(carried)}.").strip()
+        else:
+            # Every entry is fresh: the group is measured, nothing of it is carried.
+            g["measured"] = today
+            g["command"] = command
+            g.pop("provenance", None)
         promote(data, here)
         write(root, data, group, figures)
         return
