@@ -40,22 +40,24 @@ fn check_drift(folder: &str, suffix: &str, generate: fn(&ModelDescription) -> St
     }
 }
 
-/// docs/reference/variables.md against the Markdown generated from the variable tables; with
-/// CRF_REGENERATE set (`make generate`) the file is written first.
+/// docs/reference/variables.md and the page of each FMU against the Markdown generated from the
+/// variable tables; with CRF_REGENERATE set (`make generate`) the files are written first.
 #[test]
 fn checked_in_variable_reference_matches_the_tables() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference/variables.md");
-    let generated = crf::fmus::pages::variables_page();
-    if std::env::var_os("CRF_REGENERATE").is_some() {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        std::fs::write(&path, &generated).unwrap();
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference");
+    for (file, generated) in crf::fmus::pages::variable_pages() {
+        let path = dir.join(&file);
+        if std::env::var_os("CRF_REGENERATE").is_some() {
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(&path, &generated).unwrap();
+        }
+        let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            checked_in == generated,
+            "{} is out of date with the variable tables; regenerate with `make generate`",
+            path.display()
+        );
     }
-    let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        checked_in == generated,
-        "{} is out of date with the variable tables; regenerate with `make generate`",
-        path.display()
-    );
 }
 
 /// Every variable of both tables has its row in the reference, with its value reference,
@@ -63,13 +65,14 @@ fn checked_in_variable_reference_matches_the_tables() {
 #[test]
 fn variable_reference_has_a_row_per_variable() {
     use crf::fmi::reference::{start_text, type_text};
-    let page = crf::fmus::pages::variables_page();
+    let pages = crf::fmus::pages::variable_pages();
     for m in MODELS {
-        let section = page
-            .split(&format!("\n## {}\n", m.model_identifier))
-            .nth(1)
-            .unwrap_or_else(|| panic!("no section for {}", m.model_identifier));
-        let section = section.split("\n## ").next().unwrap();
+        let file = format!("{}.md", m.model_identifier);
+        let section = &pages
+            .iter()
+            .find(|(f, _)| *f == file)
+            .unwrap_or_else(|| panic!("no page for {}", m.model_identifier))
+            .1;
         let rows: Vec<Vec<&str>> = section
             .lines()
             .filter(|l| l.starts_with("| `"))

@@ -119,27 +119,40 @@ pub fn overview(desc: &ModelDescription) -> String {
     }
 }
 
-/// docs/reference/variables.md: every variable of both FMUs in both standards.
-pub fn variables_page() -> String {
-    let mut s = String::from(
-        "# Variable reference\n\n\
-         <!-- Generated from the variable tables (src/fmus/robot.rs, src/fmus/controller.rs) by \
-         `make generate`; tests/model_description.rs fails when this file differs. -->\n\n\
+/// The pages of the variable reference, as (file name in docs/reference/, Markdown):
+/// variables.md, which says what the tables hold and links one page per FMU, and that page,
+/// `<model identifier>.md`, with every variable of the FMU in both standards.
+pub fn variable_pages() -> Vec<(String, String)> {
+    const GENERATED: &str = "<!-- Generated from the variable tables (src/fmus/robot.rs, \
+         src/fmus/controller.rs) by `make generate`; tests/model_description.rs fails when \
+         this file differs. -->";
+    let mut index = format!(
+        "# Variable reference\n\n{GENERATED}\n\n\
          Every variable of the two FMUs, for FMI 2.0 and FMI 3.0: value reference (`vr`), \
          causality, variability, type, unit, start value, range and description. Outputs have \
          no start value (`initial=\"calculated\"`); parameters are `initial=\"exact\"` and can \
          be set until initialisation ends. Each FMU carries the same tables in its \
-         `documentation/index.html`.\n",
+         `documentation/index.html`.\n\n"
     );
+    let mut pages = Vec::new();
     for m in MODELS {
-        let _ = write!(
-            s,
-            "\n## {}\n\n{}\n\n{}\n{}",
+        let file = format!("{}.md", m.model_identifier);
+        let _ = writeln!(
+            index,
+            "- [{}]({file}): {}",
+            m.model_identifier,
+            reference::cell(m.description)
+        );
+        let page = format!(
+            "# {}: variable reference\n\n{GENERATED}\n\n{}\n\n{}\n\
+             What the columns hold: [variables.md](variables.md).\n\n{}",
             m.model_identifier,
             reference::cell(m.description),
             overview(m),
-            reference::model_reference(m, 3)
+            reference::model_reference(m, 2)
         );
+        pages.push((file, page));
     }
-    s
+    pages.insert(0, ("variables.md".to_string(), index));
+    pages
 }
