@@ -23,7 +23,7 @@ help: ## List every target with one line each (this list)
 	@awk -F':[^#]*## ' '/^[A-Za-z0-9_-]+:[^=].*## / { printf "  %-15s %s\n", $$1, $$2 }' $(MAKEFILE_LIST)
 
 build: ## Build the release library (libcrf) and the binaries crf and crf-fmu
-	$(CARGO) build --release --lib --bins
+	$(CARGO) build --release --workspace --lib --bins
 
 # Tools built from crates.io once per machine (fmi-sim), outside the clone and keyed by
 # version, so a second CI run on the same machine does not rebuild them (CRF_TOOLS moves it).
@@ -98,11 +98,11 @@ py-crf: wheel ## Install the crf wheel into .venv
 
 lint: ## cargo fmt --check and cargo clippy -D warnings
 	$(CARGO) fmt --all -- --check
-	$(CARGO) clippy --all-targets -- -D warnings
+	$(CARGO) clippy --workspace --all-targets -- -D warnings
 
 rust-test: ## cargo test, and the panic tests with the fault-injection feature
-	$(CARGO) test
-	$(CARGO) test --features fault-injection --test fmi2_panic --test fmi3_panic
+	$(CARGO) test --workspace
+	$(CARGO) test -p crf --features fault-injection --test fmi2_panic --test fmi3_panic
 
 py-test: fmu dist venv interop py-crf cff-venv ## The Python tests (pytest tests/python), after building what they need
 	$(PY) -m pytest -q tests/python
@@ -148,7 +148,7 @@ figures: fmu venv ## The demo's plots into results/ and the README's Fig. 2 into
 
 bench: ## The criterion benchmarks of the core (RECORD=1: and crf simulate, into docs/figures.json)
 	@mkdir -p target && touch target/.bench-start
-	$(CARGO) bench --bench core
+	$(CARGO) bench -p crf --bench core
 	$(if $(RECORD),$(FIGURES) record core && $(CARGO) build --release --bins && $(FIGURES) simulate)
 
 # FMI overhead (docs/performance.md §2): the C harness through dlopen, the adapter beside the
@@ -158,7 +158,7 @@ bench: ## The criterion benchmarks of the core (RECORD=1: and crf simulate, into
 bench-fmi: fmu venv ## FMI overhead: the C harness, the adapter in criterion, the fmpy loop
 	@mkdir -p $(BENCH_OUT)
 	PY=$(PY) benches/fmi_overhead.sh > $(BENCH_OUT)/harness.txt; s=$$?; cat $(BENCH_OUT)/harness.txt; exit $$s
-	$(CARGO) bench --bench fmi2
+	$(CARGO) bench -p crf --bench fmi2
 	$(PY) benches/fmpy_loop.py > $(BENCH_OUT)/fmpy_loop.txt; s=$$?; cat $(BENCH_OUT)/fmpy_loop.txt; exit $$s
 	$(if $(RECORD),$(FIGURES) record fmi-calls $(BENCH_OUT)/harness.txt)
 	$(if $(RECORD),$(FIGURES) record fmpy-loop $(BENCH_OUT)/fmpy_loop.txt)
@@ -188,9 +188,10 @@ record-masters: fmu venv interop ## Run the master tests and record their result
 # generated pages of docs/reference/: variables, C API, scenario keys, CSV columns, CLI, and the
 # figure tables of README.md and docs/ from docs/figures.json).
 generate: ## Regenerate the checked-in generated files (model descriptions, headers, docs/reference, fuzz corpus, figure tables)
-	CRF_REGENERATE=1 $(CARGO) test --test model_description --test header --test fmi2_header
-	CRF_REGENERATE=1 $(CARGO) test --test scenario --test campaign --test cli checked_in_
-	CRF_REGENERATE=1 $(CARGO) test --test fuzz_fmi seed_corpus
+	CRF_REGENERATE=1 $(CARGO) test -p crf --test model_description --test header --test fmi2_header
+	CRF_REGENERATE=1 $(CARGO) test -p crf --test scenario checked_in_
+	CRF_REGENERATE=1 $(CARGO) test -p crf-cli --test campaign --test cli checked_in_
+	CRF_REGENERATE=1 $(CARGO) test -p crf --test fuzz_fmi seed_corpus
 	$(FIGURES) render
 
 clean: ## Remove the build, the FMUs, results/, dist/ and the virtual environments
@@ -223,4 +224,4 @@ campaign-dask: py-crf ## The campaign as Dask tasks on a local cluster of 2 work
 # CRF_FUZZ_SECONDS is per fuzzer.
 .PHONY: fuzz-long
 fuzz-long: ## The long fuzz run (CRF_FUZZ_SECONDS per fuzzer, default 3600)
-	CRF_FUZZ_SECONDS=$${CRF_FUZZ_SECONDS:-3600} $(CARGO) test --release --test fuzz_fmi -- --nocapture
+	CRF_FUZZ_SECONDS=$${CRF_FUZZ_SECONDS:-3600} $(CARGO) test -p crf --release --test fuzz_fmi -- --nocapture

@@ -3,7 +3,7 @@ fmu/ClosedLoop.ssp, in one FMI 3.0 co-simulation FMU made by fmpy's container_fm
 (docs/interoperability.md §7).
 
 The components and connections are read from the SSD that `crf-fmu` generates, so the wiring
-is written once (src/bin/crf-fmu/ssp.rs). The container updates its connections in list order,
+is written once (tools/crf-fmu/src/ssp.rs). The container updates its connections in list order,
 each a get from the source then a set on the destination, after every fixed step (and once
 before the first): ordered by the components' declared output dependencies, the measurements
 reach the controller before its force is read, which is the native runner's Gauss-Seidel order.

@@ -131,7 +131,7 @@ fn afftc_reaches_the_limit_in_the_paper_scenario_but_the_robot_moves_the_same() 
     assert_eq!(off.results.peak_u_f, on.results.peak_u_f_raw);
 }
 
-/// The campaign's stuck-φ case (tests/campaign.rs): AFTC leaves the funnel and commands far more
+/// The campaign's stuck-φ case (tools/crf-cli/tests/campaign.rs): AFTC leaves the funnel and commands far more
 /// than 50 N.
 fn stuck_phi(algorithm: Algorithm, limit: bool) -> Scenario {
     let mut s = Scenario {

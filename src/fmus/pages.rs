@@ -15,7 +15,7 @@ use crate::fmi::variables::Variable;
 use crate::robot::PlantParams;
 
 /// `` `name` = value unit ``: a default as the pages state it, with the value formatted as the
-/// variable reference formats the variable's start (`tests/fmu_documentation.rs` reads these
+/// variable reference formats the variable's start (`tools/crf-fmu/tests/fmu_documentation.rs` reads these
 /// back and compares them with the table).
 fn stated(desc: &ModelDescription, name: &str, value: f64) -> String {
     let v: &Variable = desc

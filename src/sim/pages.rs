@@ -204,7 +204,7 @@ pub fn campaign_csv_page() -> String {
         "# CSV file reference\n\n\
          <!-- Generated from the column declarations of src/sim/campaign/report.rs and \
          src/sim/csv.rs (with the units and descriptions of the FMU variable tables) by `make \
-         generate`; tests/campaign.rs fails when this file differs. -->\n\n\
+         generate`; tools/crf-cli/tests/campaign.rs fails when this file differs. -->\n\n\
          The CSV files the simulator writes: `campaign.csv` and `summary.csv` of `crf campaign` \
          (also of `python -m crf.campaign` and the C API's `crf_campaign_row`), and the \
          trajectory of `crf simulate --out`. Each has one header line with the column names \

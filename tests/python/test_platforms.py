@@ -23,7 +23,7 @@ from test_fmi3 import CONTROLLER3, ROBOT3
 
 MODELS = {"ContinuumRobot": ROBOT, "AftcController": CONTROLLER}
 FMI3 = {"ContinuumRobot": ROBOT3, "AftcController": CONTROLLER3}
-# The folders each standard's FMUs carry (src/bin/crf-fmu/platforms.rs), and their files' suffix.
+# The folders each standard's FMUs carry (tools/crf-fmu/src/platforms.rs), and their files' suffix.
 EXT = {"linux64": "so", "aarch64-linux": "so", "win64": "dll", "darwin64": "dylib"}
 EXT3 = {"x86_64-linux": "so", "aarch64-linux": "so", "x86_64-windows": "dll",
         "x86_64-darwin": "dylib", "aarch64-darwin": "dylib"}

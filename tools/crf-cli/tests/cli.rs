@@ -379,7 +379,7 @@ fn every_campaign_flag_is_accepted() {
 }
 
 /// The binary's clap definition, compiled into this test as well.
-#[path = "../src/bin/crf/cli.rs"]
+#[path = "../src/cli.rs"]
 #[allow(dead_code)]
 mod crf_cli;
 
@@ -390,14 +390,14 @@ mod crf_cli;
 fn checked_in_cli_reference_matches_the_clap_definition() {
     use clap::CommandFactory;
     let generated = reference::page(crf_cli::Cli::command());
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference/cli.md");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/reference/cli.md");
     if std::env::var_os("CRF_REGENERATE").is_some() {
         std::fs::write(&path, &generated).unwrap();
     }
     let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         checked_in == generated,
-        "{} is out of date with src/bin/crf.rs; regenerate with `make generate`",
+        "{} is out of date with tools/crf-cli/src/cli.rs; regenerate with `make generate`",
         path.display()
     );
     let help = String::from_utf8(crf().arg("--help").output().unwrap().stdout).unwrap();
@@ -545,8 +545,8 @@ mod reference {
         cmd.build();
         let mut out = String::from(
             "# Command-line reference\n\n\
-             <!-- Generated from the clap definition of src/bin/crf.rs  by \
-             `make generate`; tests/cli.rs fails when this file differs. -->\n\n\
+             <!-- Generated from the clap definition of tools/crf-cli/src/cli.rs by \
+             `make generate`; tools/crf-cli/tests/cli.rs fails when this file differs. -->\n\n\
              Every command and option of `crf`, as `crf --help` and `crf COMMAND --help` print \
              them; every command also takes `-h`/`--help` and `-V`/`--version`. How to use \
              them, the exit status and the shell completions: [the command line](../cli.md).\n",

@@ -25,7 +25,6 @@ use crf::control::Algorithm;
 use crf::sim::campaign::{self, Config, Draw, output, progress};
 use crf::sim::{self, Scenario, csv};
 
-#[path = "crf/cli.rs"]
 mod cli;
 use cli::*;
 

@@ -83,7 +83,7 @@ fn package(args: &[String]) -> Result<(), String> {
     if libs.is_empty() {
         libs.push((Platform::Linux64, "target/release/libcrf.so".into()));
     }
-    let sources = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let sources = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../src")).to_path_buf();
     let mut binaries = Vec::new();
     for (platform, path) in &libs {
         binaries.push((*platform, platforms::load(*platform, path, &sources)?));

@@ -538,7 +538,7 @@ fn written_csv_headers_are_the_declared_columns() {
 /// with CRF_REGENERATE set (`make generate`) the file is written first.
 #[test]
 fn checked_in_csv_reference_matches_the_column_declarations() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference/campaign-csv.md");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/reference/campaign-csv.md");
     let generated = crf::sim::pages::campaign_csv_page();
     if std::env::var_os("CRF_REGENERATE").is_some() {
         std::fs::write(&path, &generated).unwrap();

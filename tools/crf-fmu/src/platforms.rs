@@ -189,9 +189,9 @@ fn modified(path: &Path) -> Result<SystemTime, String> {
         .map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// The most recently modified file of the library's sources: `src/` without `src/bin/` (the
-/// tools are not in the library, and editing them must not make every library look stale).
-/// None when the sources are not there, as for a packer run outside the repository.
+/// The most recently modified file of the library's sources, `src/` (the tools live in
+/// `tools/`, so editing them does not make every library look stale). None when the sources are
+/// not there, as for a packer run outside the repository.
 fn newest_source(src: &Path) -> Result<Option<(PathBuf, SystemTime)>, String> {
     let mut newest: Option<(PathBuf, SystemTime)> = None;
     let mut dirs = vec![src.to_path_buf()];
@@ -202,9 +202,7 @@ fn newest_source(src: &Path) -> Result<Option<(PathBuf, SystemTime)>, String> {
         for entry in entries {
             let path = entry.map_err(|e| format!("{}: {e}", dir.display()))?.path();
             if path.is_dir() {
-                if path != src.join("bin") {
-                    dirs.push(path);
-                }
+                dirs.push(path);
             } else if path.extension().is_some_and(|e| e == "rs") {
                 let when = modified(&path)?;
                 if newest.as_ref().is_none_or(|(_, t)| when > *t) {
@@ -338,7 +336,7 @@ mod tests {
     fn a_missing_or_stale_library_is_refused() {
         let dir = std::env::temp_dir().join(format!("crf-fmu-platforms-{}", std::process::id()));
         let src = dir.join("src");
-        std::fs::create_dir_all(src.join("bin")).unwrap();
+        std::fs::create_dir_all(src.join("robot")).unwrap();
         let lib = dir.join("libcrf.so");
         assert!(
             load(Platform::Linux64, &lib, &src)
@@ -360,14 +358,14 @@ mod tests {
                 .set_modified(later)
                 .unwrap();
         };
-        touch(&src.join("bin/tool.rs"));
+        std::fs::write(src.join("notes.txt"), "").unwrap();
         assert!(
             load(Platform::Linux64, &lib, &src).is_ok(),
-            "a tool's source is not the library's"
+            "only Rust sources count"
         );
-        touch(&src.join("lib.rs"));
+        touch(&src.join("robot/plant.rs"));
         let e = load(Platform::Linux64, &lib, &src).unwrap_err();
-        assert!(e.contains("is stale") && e.contains("lib.rs"), "{e}");
+        assert!(e.contains("is stale") && e.contains("plant.rs"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

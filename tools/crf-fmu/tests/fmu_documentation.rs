@@ -131,7 +131,7 @@ fn every_fmu_documents_itself_with_rendered_pages_and_the_licences() {
     let out = dir.join("fmu");
     packed(&dir, &out);
 
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     for id in ["ContinuumRobot", "AftcController"] {
         let docs = documentation(&out.join(format!("{id}.fmu")));
         let names: BTreeSet<&str> = docs.keys().map(String::as_str).collect();
@@ -296,7 +296,7 @@ fn every_fmu_carries_its_icons_and_terminals_and_packs_the_same_bytes_twice() {
     for out in &runs {
         packed(&dir, out);
     }
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     let mut archives = 0;
     for sub in ["", "fmi3"] {
         for id in ["ContinuumRobot", "AftcController"] {
@@ -562,7 +562,7 @@ fn outside_math(html: &str) -> String {
 
 #[test]
 fn the_repositorys_pages_render_their_math_as_mathml() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     let dir = tmp("repo-docs");
     let out = dir.join("fmu");
     packed_from(&dir, &out, &root.join("docs"));
@@ -620,7 +620,7 @@ fn math_spans(markdown: &str) -> Vec<String> {
 fn inline_math_in_the_docs_is_written_as_github_reads_it() {
     // GitHub takes `$…$` as math only when no space follows the opening `$` or precedes the
     // closing one; a formula written otherwise shows up as dollars on the repository.
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
     for stem in ["model", "equations", "results"]
         .into_iter()
         .chain(OTHER_PAGES)

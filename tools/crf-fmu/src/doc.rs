@@ -21,12 +21,12 @@ const LICENCES: [(&str, &str, &str); 2] = [
     (
         "LICENSE-MIT.txt",
         "MIT",
-        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/LICENSE-MIT")),
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../LICENSE-MIT")),
     ),
     (
         "LICENSE-APACHE.txt",
         "Apache-2.0",
-        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/LICENSE-APACHE")),
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../LICENSE-APACHE")),
     ),
 ];
 

@@ -1,4 +1,4 @@
-//! The clap definition of `crf`'s command line. tests/cli.rs includes this file and generates
+//! The clap definition of `crf`'s command line. tools/crf-cli/tests/cli.rs includes this file and generates
 //! docs/reference/cli.md from it, so it depends on nothing but the library and clap.
 
 use std::path::PathBuf;
