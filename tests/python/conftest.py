@@ -15,6 +15,15 @@ CONTROLLER = os.path.join(ROOT, "fmu", "AftcController.fmu")
 CRF = os.path.join(ROOT, "target", "release", "crf")
 
 
+def crate_package():
+    """Cargo.toml's [package] table, with the fields it takes from [workspace.package]."""
+    with open(os.path.join(ROOT, "Cargo.toml"), "rb") as f:
+        manifest = tomllib.load(f)
+    inherited = manifest.get("workspace", {}).get("package", {})
+    return {key: inherited[key] if isinstance(value, dict) and value.get("workspace") else value
+            for key, value in manifest["package"].items()}
+
+
 @pytest.fixture(scope="session")
 def fmus():
     for path in (ROBOT, CONTROLLER, CRF):

@@ -7,12 +7,12 @@ tests/python/requirements-cff.txt.
 import os
 import re
 import subprocess
-import tomllib
 
 import pytest
 import yaml
 
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+from conftest import ROOT, crate_package
+
 CFF = os.path.join(ROOT, "CITATION.cff")
 CFFCONVERT = os.path.join(ROOT, ".venv-cff", "bin", "cffconvert")
 
@@ -49,8 +49,7 @@ def test_cffconvert_rejects_an_invalid_file(tmp_path):
 
 
 def test_version_and_license_are_the_crates():
-    with open(os.path.join(ROOT, "Cargo.toml"), "rb") as f:
-        package = tomllib.load(f)["package"]
+    package = crate_package()
     cff = load()
     assert cff["cff-version"] == "1.2.0"
     assert str(cff["version"]) == package["version"]

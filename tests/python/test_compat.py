@@ -14,13 +14,12 @@ import shutil
 import subprocess
 import sys
 import time
-import tomllib
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import CRF, ROOT
+from conftest import CRF, ROOT, crate_package
 
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import compat  # noqa: E402
@@ -42,8 +41,7 @@ def tree(fmus, tmp_path_factory):
 
 
 def version():
-    with open(os.path.join(ROOT, "Cargo.toml"), "rb") as f:
-        return tomllib.load(f)["package"]["version"]
+    return crate_package()["version"]
 
 
 def folders(root):

@@ -7,7 +7,6 @@ MSVC's `lib /def:` does), so a missing export in the .def fails the link. The ma
 only be read here: its contents are checked."""
 
 import os
-import tomllib
 import shutil
 import subprocess
 import tarfile
@@ -15,14 +14,13 @@ import zipfile
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, crate_package
 from test_c_abi import STRICT, run
 from test_qemu import CROSS_GCC, QEMU, SYSROOT
 from test_wine import MINGW, wine_loader
 
 DIST = os.path.join(ROOT, "dist")
-with open(os.path.join(ROOT, "Cargo.toml"), "rb") as _f:
-    VERSION = tomllib.load(_f)["package"]["version"]
+VERSION = crate_package()["version"]
 EXAMPLE = os.path.join(ROOT, "examples", "c", "closed_loop.c")
 HEADERS = ["include/crf.h", "include/crf_fmi2.h"]
 

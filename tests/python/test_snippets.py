@@ -23,6 +23,7 @@ import hashlib
 import os
 import re
 import signal
+import shutil
 import subprocess
 import zipfile
 from pathlib import Path
@@ -146,6 +147,30 @@ def snippet_env():
     path = [p for p in env.get("PATH", os.defpath).split(os.pathsep) if p != venv_bin]
     env["PATH"] = os.pathsep.join([str(ROOT / "target" / "release"), *path])
     return env
+
+
+def outputs(code):
+    """The folders under results/ a snippet names as its output (`--out DIR`, `out="DIR"`)."""
+    return {m for m in re.findall(r"""(?:--out\s+|out=["'])(results/[\w.-]+)""", code)
+            if ".." not in m}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def fresh_outputs():
+    """The snippets' output folders start empty, as in a fresh clone: a campaign resumes from
+    its folder and refuses one written by another build of the library, rightly, which would
+    make a second run of the tests depend on the first."""
+    for param in snippets():
+        for folder in outputs(param.values[1]):
+            if (ROOT / folder).is_dir():
+                shutil.rmtree(ROOT / folder)
+    yield
+
+
+def test_outputs_are_read_from_the_snippet():
+    code = 'campaign.run(16, 42, out="results/c")\ncrf campaign --out results/campaign --only 1'
+    assert outputs(code) == {"results/c", "results/campaign"}
+    assert outputs('out="results/../x"') == set()
 
 
 @pytest.mark.parametrize("info, code", snippets())
