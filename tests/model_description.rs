@@ -25,38 +25,35 @@ fn checked_in_model_descriptions_match_the_tables() {
 fn check_drift(folder: &str, suffix: &str, generate: fn(&ModelDescription) -> String) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join(folder);
     for m in MODELS {
-        let path = dir.join(format!("{}{suffix}", m.model_identifier));
-        let generated = generate(m);
-        if std::env::var_os("CRF_REGENERATE").is_some() {
-            std::fs::create_dir_all(&dir).unwrap();
-            std::fs::write(&path, &generated).unwrap();
-        }
-        let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            checked_in == generated,
-            "{} is out of date with the variable table; regenerate with `make generate`",
-            path.display()
+        check_file(
+            &dir.join(format!("{}{suffix}", m.model_identifier)),
+            &generate(m),
         );
     }
 }
 
+/// One generated file against its checked-in copy; with CRF_REGENERATE set (`make generate`)
+/// the file is written first.
+fn check_file(path: &Path, generated: &str) {
+    if std::env::var_os("CRF_REGENERATE").is_some() {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, generated).unwrap();
+    }
+    let checked_in = std::fs::read_to_string(path).unwrap_or_default();
+    assert!(
+        checked_in == generated,
+        "{} is out of date with the variable tables; regenerate with `make generate`",
+        path.display()
+    );
+}
+
 /// docs/reference/variables.md and the page of each FMU against the Markdown generated from the
-/// variable tables; with CRF_REGENERATE set (`make generate`) the files are written first.
+/// variable tables.
 #[test]
 fn checked_in_variable_reference_matches_the_tables() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference");
     for (file, generated) in crf::fmus::pages::variable_pages() {
-        let path = dir.join(&file);
-        if std::env::var_os("CRF_REGENERATE").is_some() {
-            std::fs::create_dir_all(&dir).unwrap();
-            std::fs::write(&path, &generated).unwrap();
-        }
-        let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
-        assert!(
-            checked_in == generated,
-            "{} is out of date with the variable tables; regenerate with `make generate`",
-            path.display()
-        );
+        check_file(&dir.join(&file), &generated);
     }
 }
 
