@@ -18,7 +18,7 @@ use nalgebra::Vector2;
 use crf::control::{ControlUnit, ControllerParams};
 use crf::fmi2::exports::*;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use crf::robot::{Plant, PlantParams};
 
 #[path = "../tests/support/fmi.rs"]

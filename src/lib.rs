@@ -6,7 +6,7 @@
 //! - [`robot`], [`control`], [`sim`]: the pure-Rust plant, controllers and closed-loop runner,
 //!   free of FFI.
 //! - [`fmi`]: what both FMI adapters share; [`fmi2`], [`fmi3`]: the FMI 2.0 (34 exports) and
-//!   FMI 3.0 co-simulation adapters, thin over it; [`fmus`]: the two
+//!   FMI 3.0 co-simulation adapters, thin over it; [`models`]: the two
 //!   models' variable tables, bound to the core.
 //! - [`capi`]: the native C API (`crf_*`) over the core.
 
@@ -15,7 +15,7 @@ pub mod control;
 pub mod fmi;
 pub mod fmi2;
 pub mod fmi3;
-pub mod fmus;
+pub mod models;
 mod panic;
 pub mod params;
 pub mod robot;

@@ -1103,7 +1103,7 @@ fn the_history_check_catches_each_pattern_and_passes_legitimate_text() {
 /// (`src/fmi`) is handed its models and its logger sink by the adapters and names neither them
 /// nor the models. Comments may name them.
 fn upward_references(text: &str) -> Vec<String> {
-    const ABOVE: [&str; 3] = ["crate::fmi2", "crate::fmi3", "crate::fmus"];
+    const ABOVE: [&str; 3] = ["crate::fmi2", "crate::fmi3", "crate::models"];
     text.lines()
         .enumerate()
         .filter_map(|(i, line)| {
@@ -1133,7 +1133,7 @@ fn the_fmi_plumbing_names_no_adapter_and_no_model() {
         found.join("\n")
     );
     assert_eq!(
-        upward_references("//! see crate::fmus\nuse crate::fmi3::types::X; // the adapter\n"),
+        upward_references("//! see crate::models\nuse crate::fmi3::types::X; // the adapter\n"),
         ["2: crate::fmi3"],
         "the check itself"
     );

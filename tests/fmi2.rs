@@ -10,7 +10,7 @@ use std::ptr::{null, null_mut};
 use crf::control::Algorithm;
 use crf::fmi2::exports::*;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use crf::sim::{self, Scenario};
 use support::fmi::{Fmu, closed_loop};
 
@@ -106,7 +106,7 @@ fn instantiate_rejects_wrong_or_null_guid_and_null_callbacks() {
                 .contains("co-simulation")
         );
         // The same binary serves both models, chosen by GUID.
-        for m in crf::fmus::MODELS {
+        for m in crf::models::MODELS {
             let g = CString::new(m.guid()).unwrap();
             let c = fmi2Instantiate(
                 name.as_ptr(),

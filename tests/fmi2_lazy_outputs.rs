@@ -5,7 +5,7 @@
 #[path = "support/fmi.rs"]
 mod fmi;
 
-use crf::fmus::robot::*;
+use crf::models::robot::*;
 
 const DIAGNOSTICS: [u32; 8] = [U1, U2, D1, D2, XI1, XI2, F_B1, F_B2];
 const STATE: [u32; 4] = [THETA, PHI, THETA_DOT, PHI_DOT];

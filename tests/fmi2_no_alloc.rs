@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
 use crf::fmi2::exports::*;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;

@@ -19,7 +19,7 @@ use crf::fmi::variables::{Access, Causality};
 use crf::fmi2::exports::*;
 use crf::fmi2::state::State;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use panic::{Message, PanicHost, panics_become_fatal};
 use support::fmi::Fmu;
 use support::fmi2_table::*;

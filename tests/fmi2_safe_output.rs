@@ -8,7 +8,7 @@ use std::ffi::CString;
 
 use crf::fmi2::exports::*;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use support::fmi::Fmu;
 
 fn get_int(f: &Fmu, vr: u32) -> i32 {

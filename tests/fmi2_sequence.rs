@@ -14,7 +14,7 @@ use crf::fmi::model::ModelDescription;
 use crf::fmi2::exports::*;
 use crf::fmi2::state::State;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use support::fmi::Fmu;
 use support::fmi2_table::*;
 

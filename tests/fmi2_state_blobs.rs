@@ -15,7 +15,7 @@ use crf::fmi::variables::VarType;
 use crf::fmi2::exports::*;
 use crf::fmi2::state::State;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use crf::snapshot::crc32;
 use support::fmi::Fmu;
 use support::fmi2_table::state_of;

@@ -11,7 +11,7 @@ use std::sync::Barrier;
 
 use crf::fmi2::exports::*;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use support::host::Host;
 
 const THREADS: usize = 8;

@@ -9,7 +9,7 @@ use crf::fmi2::exports as f2;
 use crf::fmi2::types::*;
 use crf::fmi3::exports::*;
 use crf::fmi3::types::*;
-use crf::fmus::controller;
+use crf::models::controller;
 
 unsafe extern "C" fn log3(_: *mut std::ffi::c_void, _: fmi3Status, _: fmi3String, _: fmi3String) {}
 
@@ -271,7 +271,7 @@ fn declared_time_vr(model: &str) -> u32 {
 /// value reference past it, are refused with a message that names it and the valid range.
 #[test]
 fn the_independent_variable_reads_as_the_current_time() {
-    for desc in crf::fmus::MODELS {
+    for desc in crf::models::MODELS {
         let vr = declared_time_vr(desc.model_identifier);
         let h = host3::Host3::new(desc, "time");
         let time = |h: &host3::Host3| {

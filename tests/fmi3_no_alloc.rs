@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 use crf::fmi::model::ModelDescription;
 use crf::fmi3::exports::*;
 use crf::fmi3::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;

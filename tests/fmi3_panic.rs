@@ -27,7 +27,7 @@ use crf::fmi::variables::{Causality, VarType};
 use crf::fmi3::exports::*;
 use crf::fmi3::state::Function;
 use crf::fmi3::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use host3::Host3;
 use panic::{Message, PanicHost, panics_become_fatal};
 

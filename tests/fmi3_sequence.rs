@@ -22,7 +22,7 @@ use crf::fmi::variables::{Causality, VarType};
 use crf::fmi3::exports::*;
 use crf::fmi3::state::{Function, State};
 use crf::fmi3::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 
 #[path = "support/fmi3_calls.rs"]
 mod calls;

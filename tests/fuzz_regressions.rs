@@ -6,7 +6,7 @@ mod support;
 
 use crf::fmi2::exports::*;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use support::host::Host;
 
 fn running(desc: &'static crf::fmi::model::ModelDescription) -> Host {

@@ -12,7 +12,7 @@ use crf::fmi::terminals::{self, Direction, MatchingRule, Member, Terminal, signa
 use crf::fmi::units;
 use crf::fmi::variables::{Causality, VarType};
 use crf::fmi2::xml::model_description;
-use crf::fmus::{MODELS, bind, controller, robot};
+use crf::models::{MODELS, bind, controller, robot};
 use crf::robot::PlantParams;
 
 #[test]
@@ -52,7 +52,7 @@ fn check_file(path: &Path, generated: &str) {
 #[test]
 fn checked_in_variable_reference_matches_the_tables() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference");
-    for (file, generated) in crf::fmus::pages::variable_pages() {
+    for (file, generated) in crf::models::pages::variable_pages() {
         check_file(&dir.join(&file), &generated);
     }
 }
@@ -62,7 +62,7 @@ fn checked_in_variable_reference_matches_the_tables() {
 #[test]
 fn variable_reference_has_a_row_per_variable() {
     use crf::fmi::reference::{start_text, type_text};
-    let pages = crf::fmus::pages::variable_pages();
+    let pages = crf::models::pages::variable_pages();
     for m in MODELS {
         let file = format!("{}.md", m.model_identifier);
         let section = &pages

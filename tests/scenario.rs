@@ -172,7 +172,7 @@ fn the_declared_keys_are_exactly_the_keys_of_a_scenario() {
 /// The default scenario with `value` at `path`, as a file.
 fn with(path: &str, value: toml::Value) -> String {
     let mut root = toml::Value::try_from(Scenario::default()).unwrap();
-    *crf::fmus::bind::slot(&mut root, path).unwrap() = value;
+    *crf::models::bind::slot(&mut root, path).unwrap() = value;
     toml::to_string(&root).unwrap()
 }
 
@@ -221,7 +221,7 @@ fn every_declared_key_is_accepted_and_read() {
 
 fn default_of_scenario(s: &Scenario, path: &str) -> toml::Value {
     let mut root = toml::Value::try_from(s).unwrap();
-    crf::fmus::bind::slot(&mut root, path).unwrap().clone()
+    crf::models::bind::slot(&mut root, path).unwrap().clone()
 }
 
 /// A key the declaration does not list is refused by name, in every table of the file, and so
@@ -240,7 +240,7 @@ fn an_undeclared_key_is_refused_in_every_table() {
         let parent = if table.is_empty() {
             &mut root
         } else {
-            crf::fmus::bind::slot(&mut root, &table).unwrap()
+            crf::models::bind::slot(&mut root, &table).unwrap()
         };
         parent
             .as_table_mut()

@@ -3,7 +3,7 @@
 //! building, panic catching and pointer checks at the C boundary ([`ffi`]), the XML writer's
 //! pieces, and the model trait with its variable tables. `crate::fmi2` and `crate::fmi3` are
 //! thin: their C signatures, their function × state tables and their model-description layout.
-//! The models (`crate::fmus`) know nothing of either standard.
+//! The models (`crate::models`) know nothing of either standard.
 
 #[cfg(feature = "fault-injection")]
 pub mod fault;

@@ -2,7 +2,7 @@
 //! (name, value reference, causality, variability, the FMI 2.0 and FMI 3.0 type names, unit,
 //! start, min, max, description, and FMI 3.0's independent variable `time`) and one table per
 //! enumeration. Pure formatting: docs/reference/variables.md and each FMU's
-//! `documentation/index.html` are both made of it (`crate::fmus::pages`).
+//! `documentation/index.html` are both made of it (`crate::models::pages`).
 
 use std::fmt::Write;
 

@@ -68,7 +68,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         sink: logger.map(|callback| Box::new(Logger2 { callback, env }) as Box<dyn Sink>),
         logging_on: loggingOn != fmi2False,
         standard: Standard::Fmi2,
-        models: &crate::fmus::MODELS,
+        models: &crate::models::MODELS,
     };
     // SAFETY: strings NUL-terminated per FMI.
     unsafe {

@@ -135,7 +135,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         sink: sink(logMessage, instanceEnvironment),
         logging_on: loggingOn,
         standard: Standard::Fmi3,
-        models: &crate::fmus::MODELS,
+        models: &crate::models::MODELS,
     };
     // SAFETY: strings NUL-terminated per FMI.
     unsafe {

@@ -11,7 +11,7 @@ use super::scenario::{KEYS, Key, KeyType, Scenario, default_of};
 use crate::fmi::reference::cell;
 use crate::fmi::variables::{Causality, Variable};
 use crate::fmi::xml::num;
-use crate::fmus::MODELS;
+use crate::models::MODELS;
 
 fn row(out: &mut String, cells: &[String]) {
     out.push('|');
@@ -97,7 +97,7 @@ pub fn scenario_page() -> String {
     let mut s = String::from(
         "# Scenario file reference\n\n\
          <!-- Generated from the key declaration of src/sim/scenario.rs (the run's keys and the \
-         parameter tables of src/fmus/robot.rs and src/fmus/controller.rs) by `make generate`; \
+         parameter tables of src/models/robot.rs and src/models/controller.rs) by `make generate`; \
          tests/scenario.rs fails when this file differs. -->\n\n\
          A scenario file is TOML: the run's keys at the top, the plant under `[plant]` and the \
          controller under `[controller]`, in the tables below. `crf scenario` prints the whole \

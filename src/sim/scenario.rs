@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::ControllerParams;
 use crate::fmi::variables::{Causality, EnumType, VarType, Variable};
-use crate::fmus::{bind, controller, robot};
+use crate::models::{bind, controller, robot};
 use crate::params::{self, ParamError, fail};
 use crate::robot::PlantParams;
 

@@ -11,7 +11,7 @@ use crf::fmi::variables::VarType;
 use crf::fmi2::exports::*;
 use crf::fmi2::state::{Function, State};
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 
 use crate::generate::{Guid, Mutation, Op};
 use crate::pool::Pool;

@@ -16,7 +16,7 @@ use crf::fmi::variables::{Causality, VarType};
 use crf::fmi3::exports::*;
 use crf::fmi3::state::Function;
 use crf::fmi3::types::*;
-use crf::fmus::controller;
+use crf::models::controller;
 
 use crate::generate::{Guid, Mutation, Op};
 use crate::host3::{Host3, Options};

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use crf::fmi2::exports::*;
 use crf::fmi2::types::*;
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 
 use super::host::Host;
 

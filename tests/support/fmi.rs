@@ -221,17 +221,17 @@ pub struct Loop {
 }
 
 const PLANT_OUT: [u32; 4] = {
-    use crf::fmus::robot::*;
+    use crf::models::robot::*;
     [THETA, PHI, THETA_DOT, PHI_DOT]
 };
 const CTRL_IN: [u32; 4] = {
-    use crf::fmus::controller::*;
+    use crf::models::controller::*;
     [THETA, PHI, THETA_DOT, PHI_DOT]
 };
 
 impl Loop {
     pub fn new(algorithm: i32) -> Self {
-        use crf::fmus::{controller, robot};
+        use crf::models::{controller, robot};
         let plant = Fmu::new(&robot::DESCRIPTION);
         let ctrl = Fmu::new(&controller::DESCRIPTION);
         Self::of(plant, ctrl, algorithm)
@@ -252,7 +252,7 @@ impl Loop {
 
     /// At a communication point: the plant's state into the controller, its force back.
     pub fn exchange(&mut self) {
-        use crf::fmus::{controller, robot};
+        use crf::models::{controller, robot};
         self.plant.get_many(&PLANT_OUT, &mut self.x);
         self.ctrl.set_many(&CTRL_IN, &self.x);
         self.ctrl
@@ -270,7 +270,7 @@ impl Loop {
 /// The paper scenario's closed loop through the two FMUs with the runner's clock (t += h);
 /// returns e1 of every sample.
 pub fn closed_loop(algorithm: i32, t_end: f64) -> Vec<[f64; 2]> {
-    use crf::fmus::controller::E1_1;
+    use crf::models::controller::E1_1;
     let mut l = Loop::new(algorithm);
     let (h, n) = (1e-3, (t_end / 1e-3).round() as usize);
     let mut e1 = Vec::with_capacity(n + 1);

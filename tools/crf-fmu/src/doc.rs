@@ -1,14 +1,14 @@
 //! `documentation/` of each FMU: index.html (what it is and its defaults, the paper, a plot from
 //! a native run of the paper scenario, the variable reference, links to the rest), the Markdown
 //! pages rendered to HTML (markdown.rs) and the licence texts. The overview and the variable
-//! reference are the Markdown of `crf::fmus::pages` and `crf::fmi::reference`, the text of
+//! reference are the Markdown of `crf::models::pages` and `crf::fmi::reference`, the text of
 //! docs/reference/variables.md, rendered here.
 
 use std::fmt::Write;
 
 use crf::fmi::model::ModelDescription;
 use crf::fmi::reference;
-use crf::fmus::pages;
+use crf::models::pages;
 use crf::sim::{self, Scenario};
 
 use super::markdown;

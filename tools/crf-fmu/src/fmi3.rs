@@ -8,7 +8,7 @@ use std::path::Path;
 
 use crf::fmi::model::ModelDescription;
 use crf::fmi3::xml::model_description;
-use crf::fmus::MODELS;
+use crf::models::MODELS;
 
 use super::write_fmu;
 

@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 use crf::fmi::model::ModelDescription;
 use crf::fmi::terminals::Direction;
 use crf::fmi3::terminals::{self, FOLDER, ICON, Placed};
-use crf::fmus::{controller, robot};
+use crf::models::{controller, robot};
 use crf::robot::RobotParams;
 use crf::robot::shape::shape_at;
 use crf::sim::{self, Scenario};

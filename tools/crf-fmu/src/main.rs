@@ -26,7 +26,7 @@ use std::process::ExitCode;
 
 use crf::fmi::model::ModelDescription;
 use crf::fmi2::xml::model_description;
-use crf::fmus::{MODELS, controller, robot};
+use crf::models::{MODELS, controller, robot};
 use platforms::Platform;
 use zip::write::SimpleFileOptions;
 

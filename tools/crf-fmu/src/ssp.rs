@@ -248,7 +248,7 @@ pub fn write_ssp(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crf::fmus::{controller, robot};
+    use crf::models::{controller, robot};
 
     fn closed_loop() -> [Component<'static>; 2] {
         [

@@ -457,7 +457,7 @@ fn every_index_html_states_the_defaults_of_the_table_and_the_core() {
     let plant = PlantParams::default();
     let scenario = Scenario::default();
     let mut pages = 0;
-    for m in crf::fmus::MODELS {
+    for m in crf::models::MODELS {
         let id = m.model_identifier;
         for fmu in [format!("{id}.fmu"), format!("fmi3/{id}.fmu")] {
             let what = |x: &str| format!("{fmu}: {x}");

@@ -123,8 +123,8 @@ pub fn overview(desc: &ModelDescription) -> String {
 /// variables.md, which says what the tables hold and links one page per FMU, and that page,
 /// `<model identifier>.md`, with every variable of the FMU in both standards.
 pub fn variable_pages() -> Vec<(String, String)> {
-    const GENERATED: &str = "<!-- Generated from the variable tables (src/fmus/robot.rs, \
-         src/fmus/controller.rs) by `make generate`; tests/model_description.rs fails when \
+    const GENERATED: &str = "<!-- Generated from the variable tables (src/models/robot.rs, \
+         src/models/controller.rs) by `make generate`; tests/model_description.rs fails when \
          this file differs. -->";
     let mut index = format!(
         "# Variable reference\n\n{GENERATED}\n\n\
