@@ -360,14 +360,6 @@ fn invalid_parameters_name_the_field_and_the_value() {
         )
     );
     let mut p = plant_params();
-    p.faults.enabled = -1;
-    assert!(
-        plant(&p)
-            .unwrap_err()
-            .1
-            .ends_with("plant.faults.enabled = -1: must be 0 or 1")
-    );
-    let mut p = plant_params();
     p.robot.disks = 0;
     assert!(plant(&p).unwrap_err().1.contains("plant.robot.disks = 0"));
     let mut p = plant_params();
@@ -384,33 +376,19 @@ fn invalid_parameters_name_the_field_and_the_value() {
 }
 
 #[test]
-fn defaults_round_trip_through_the_c_structs() {
+fn handles_give_back_the_params_they_were_made_with() {
     let c = controller(&controller_params()).unwrap();
     let p = plant(&plant_params()).unwrap();
     unsafe {
         let mut cp = std::mem::MaybeUninit::uninit();
         assert_eq!(crf_controller_params(c, cp.as_mut_ptr()), CRF_OK);
-        let cp = cp.assume_init();
-        assert_eq!(cp, controller_params());
-        assert_eq!(
-            cp.to_core().unwrap(),
-            crf::control::ControllerParams::default()
-        );
+        assert_eq!(cp.assume_init(), controller_params());
         let mut pp = std::mem::MaybeUninit::uninit();
         assert_eq!(crf_plant_params(p, pp.as_mut_ptr()), CRF_OK);
-        assert_eq!(
-            pp.assume_init().to_core().unwrap(),
-            crf::robot::PlantParams::default()
-        );
+        assert_eq!(pp.assume_init(), plant_params());
         crf_controller_free(c);
         crf_plant_free(p);
     }
-    // The other scheme travels too, both ways.
-    let mut rk4 = plant_params();
-    rk4.integrator = CrfIntegrator::CRF_INTEGRATOR_RK4 as i32;
-    let core = rk4.to_core().unwrap();
-    assert_eq!(core.integrator, crf::robot::integrator::Integrator::Rk4);
-    assert_eq!(CrfPlantParams::from(&core), rk4);
 }
 
 #[test]

@@ -11,6 +11,7 @@ use crate::control::funnel::{Bound, FunnelParams};
 use crate::control::reference::{ReferenceParams, Sinusoid};
 use crate::control::{Algorithm, ControllerParams, OutputLimit};
 use crate::params::{ParamError, path};
+use serde::{Deserialize, Serialize};
 
 /// The control law in a controller; `CrfControllerParams::algorithm`.
 #[allow(non_camel_case_types)]
@@ -27,7 +28,7 @@ pub enum CrfAlgorithm {
 
 /// q_d(t) = offset + cos_amplitude cos(omega t) + sin_amplitude sin(omega t).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfSinusoid {
     /// rad
     pub offset: f64,
@@ -42,7 +43,7 @@ pub struct CrfSinusoid {
 /// The built-in reference trajectory (default: theta_d = 1 - cos(pi t/35),
 /// phi_d = (2 pi/3) sin(pi t/40)).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfReferenceParams {
     pub theta: CrfSinusoid,
     pub phi: CrfSinusoid,
@@ -50,7 +51,7 @@ pub struct CrfReferenceParams {
 
 /// k(t) = amplitude e^(-rate t) + offset, per joint.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfBound {
     /// rad
     pub amplitude: [f64; 2],
@@ -62,7 +63,7 @@ pub struct CrfBound {
 
 /// The prescribed-performance funnel k_b(t) < e1 < k_c(t): k_b < 0 < k_c for all t >= 0.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfFunnelParams {
     /// Lower bound (negative).
     pub k_b: CrfBound,
@@ -75,7 +76,7 @@ pub struct CrfFunnelParams {
 /// `CrfDiagnostics::u_f_raw` keeps the unclamped command and `CrfCounters::output_limited`
 /// counts the clamped samples.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfOutputLimit {
     /// 1: clamp u_F to [min, max] (the default); 0: output the law's command as computed.
     pub enabled: i32,
@@ -88,7 +89,7 @@ pub struct CrfOutputLimit {
 /// Every controller parameter. Fill with `crf_controller_default_params` (the paper scenario),
 /// then change what you need.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfControllerParams {
     /// A `CrfAlgorithm` value.
     pub algorithm: i32,

@@ -6,6 +6,7 @@ use crate::control::afftc::BarrierForm;
 use crate::control::aftc::PsiForm;
 use crate::control::{AfftcParams, AftcParams, PidParams};
 use crate::params::{ParamError, path};
+use serde::{Deserialize, Serialize};
 
 /// Reading of the observer's printed Psi(e2) = 3 e2^2 + 2 e2 (docs/equations.md §8); `CrfAftcParams::psi`.
 #[allow(non_camel_case_types)]
@@ -31,7 +32,7 @@ pub enum CrfBarrierForm {
 
 /// The paper's AFTC: virtual control (21), control law (28), FAT adaptation (26), observer (32).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfAftcParams {
     /// K1 of the virtual control, 1/s (> 0).
     pub k1: [f64; 2],
@@ -59,7 +60,7 @@ pub struct CrfAftcParams {
 
 /// PID baseline (docs/equations.md §11): u_F = -Kp e - Kd de/dt - Ki integral(e).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfPidParams {
     /// N/rad (>= 0).
     pub kp: [f64; 2],
@@ -77,7 +78,7 @@ pub struct CrfPidParams {
 
 /// AFFTC baseline (docs/equations.md §12).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfAfftcParams {
     /// Sliding-surface gain k_c, 1/s (> 0).
     pub k_c: f64,

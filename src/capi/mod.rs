@@ -14,6 +14,11 @@
 //! - Real time: sample, advance, step and the getters allocate nothing and take no lock, also on
 //!   their error paths (messages go to fixed buffers); create, free and the state functions
 //!   allocate.
+//!
+//! The parameter structs are written out field by field, not generated from the core's, because
+//! cbindgen reads the source without expanding macros. They derive serde's traits so that
+//! `tests/capi_mirrors.rs` can walk them beside the core's structs and fail on any field the two
+//! do not share or a conversion does not carry to its namesake.
 
 mod campaign;
 mod controller;

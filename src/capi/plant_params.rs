@@ -11,6 +11,7 @@ use crate::robot::disturbance::{DisturbanceParams, HARMONICS, Harmonic};
 use crate::robot::faults::FaultParams;
 use crate::robot::friction::FrictionParams;
 use crate::robot::integrator::Integrator;
+use serde::{Deserialize, Serialize};
 
 /// The plant's integration scheme; `CrfPlantParams::integrator`.
 #[allow(non_camel_case_types)]
@@ -38,7 +39,7 @@ const INTEGRATORS: [(Integrator, i32, &str); 2] = [
 
 /// Friction F_b = [c1 dtheta + a1 sin(w1 theta), c2 dphi + a2 cos(w2 dtheta)], N.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfFrictionParams {
     /// 1: friction on; 0: off.
     pub enabled: i32,
@@ -56,7 +57,7 @@ pub struct CrfFrictionParams {
 
 /// One term `sin` sin(omega t) + `cos` cos(omega t) of the disturbance.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfHarmonic {
     /// Angular frequency, rad/s.
     pub omega: f64,
@@ -69,7 +70,7 @@ pub struct CrfHarmonic {
 /// External disturbance d(t), a sum of harmonics per joint (default
 /// d = [2 sin t - cos t, sin 2t + 5 sin t], N).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfDisturbanceParams {
     /// 1: disturbance on; 0: off.
     pub enabled: i32,
@@ -81,7 +82,7 @@ pub struct CrfDisturbanceParams {
 
 /// Actuator faults u = rho(t) u_F + bias from `onset` on (default from 10 s).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfFaultParams {
     /// 1: faults on; 0: healthy actuators throughout.
     pub enabled: i32,
@@ -113,7 +114,7 @@ pub struct CrfFaultParams {
 /// Every plant parameter. Fill with `crf_plant_default_params` (the paper scenario's "true"
 /// plant), then change what you need.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfPlantParams {
     /// Robot model before the mass factor.
     pub robot: CrfRobotParams,

@@ -2,11 +2,12 @@
 //! model a controller uses. Mirrors `crf::robot::RobotParams`.
 
 use crate::robot::RobotParams;
+use serde::{Deserialize, Serialize};
 
 /// Physical parameters of the multi-backbone continuum robot (docs/model.md §5). The defaults are the
 /// paper scenario's; everything except `length` and `pitch_radius` is an assumption.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CrfRobotParams {
     /// Backbone length L, m (> 0).
     pub length: f64,
