@@ -148,68 +148,6 @@ fn value_references_are_positions_and_names_are_unique() {
             );
         }
     }
-    let check = |m: &ModelDescription, pairs: &[(u32, &str)]| {
-        for (vr, name) in pairs {
-            assert_eq!(m.variables[*vr as usize].name, *name);
-        }
-    };
-    use controller as c;
-    use robot as r;
-    check(
-        &r::DESCRIPTION,
-        &[
-            (r::U_F1, "u_F1"),
-            (r::U_F2, "u_F2"),
-            (r::THETA, "theta"),
-            (r::PHI, "phi"),
-            (r::THETA_DOT, "theta_dot"),
-            (r::PHI_DOT, "phi_dot"),
-            (r::U1, "u1"),
-            (r::U2, "u2"),
-            (r::D1, "d1"),
-            (r::D2, "d2"),
-            (r::XI1, "xi1"),
-            (r::XI2, "xi2"),
-            (r::F_B1, "F_b1"),
-            (r::F_B2, "F_b2"),
-        ],
-    );
-    check(
-        &c::DESCRIPTION,
-        &[
-            (c::THETA, "theta"),
-            (c::PHI, "phi"),
-            (c::THETA_DOT, "theta_dot"),
-            (c::PHI_DOT, "phi_dot"),
-            (c::U_F1, "u_F1"),
-            (c::U_F2, "u_F2"),
-            (c::THETA_D, "theta_d"),
-            (c::PHI_D, "phi_d"),
-            (c::E1_1, "e1_1"),
-            (c::E1_1 + 1, "e1_2"),
-            (c::K_B1, "k_b1"),
-            (c::K_B1 + 1, "k_b2"),
-            (c::K_C1, "k_c1"),
-            (c::K_C1 + 1, "k_c2"),
-            (c::MU1, "mu1"),
-            (c::MU1 + 1, "mu2"),
-            (c::DELTA_HAT1, "delta_hat1"),
-            (c::DELTA_HAT1 + 1, "delta_hat2"),
-            (c::FAT1, "fat1"),
-            (c::FAT1 + 1, "fat2"),
-            (c::BOUND_OK, "bound_ok"),
-            (c::ETA1_1, "eta1_1"),
-            (c::ETA1_1 + 1, "eta1_2"),
-            (c::E2_1, "e2_1"),
-            (c::E2_1 + 1, "e2_2"),
-            (c::S1, "s1"),
-            (c::S1 + 1, "s2"),
-            (c::FUZZY1, "fuzzy1"),
-            (c::FUZZY1 + 1, "fuzzy2"),
-            (c::SAMPLES_OUTSIDE, "samples_outside"),
-            (c::BARRIER_CLAMPS, "barrier_clamps"),
-        ],
-    );
 }
 
 /// Every leaf of a serialised parameter struct, as `a.b[0].c` paths.

@@ -47,18 +47,23 @@ pub struct AfftcParams {
     pub barrier: BarrierForm,
 }
 
+impl AfftcParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        k_c: 8.0,
+        lambda_b: 6.0,
+        c_a: 3.0,
+        b: [2.0, 0.6],
+        varpi: [0.2, 1.0],
+        gamma_f: 50.0,
+        sigma_f: 0.1,
+        barrier: BarrierForm::Symmetric,
+    };
+}
+
 impl Default for AfftcParams {
     fn default() -> Self {
-        Self {
-            k_c: 8.0,
-            lambda_b: 6.0,
-            c_a: 3.0,
-            b: [2.0, 0.6],
-            varpi: [0.2, 1.0],
-            gamma_f: 50.0,
-            sigma_f: 0.1,
-            barrier: BarrierForm::Symmetric,
-        }
+        Self::DEFAULT
     }
 }
 

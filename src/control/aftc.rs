@@ -66,21 +66,26 @@ pub struct AftcParams {
     pub limit: [f64; 2],
 }
 
+impl AftcParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        k1: [5.0, 5.0],
+        k2: [10.0, 10.0],
+        chi_s: 0.5,
+        gamma: [0.1, 0.1],
+        adaptation: [2.0, 2.0],
+        omega_f: std::f64::consts::PI / 6.0,
+        psi: PsiForm::P1,
+        psi_quadratic: 3.0,
+        psi_linear: 2.0,
+        anti_windup: true,
+        limit: [50.0, 50.0],
+    };
+}
+
 impl Default for AftcParams {
     fn default() -> Self {
-        Self {
-            k1: [5.0, 5.0],
-            k2: [10.0, 10.0],
-            chi_s: 0.5,
-            gamma: [0.1, 0.1],
-            adaptation: [2.0, 2.0],
-            omega_f: std::f64::consts::PI / 6.0,
-            psi: PsiForm::P1,
-            psi_quadratic: 3.0,
-            psi_linear: 2.0,
-            anti_windup: true,
-            limit: [50.0, 50.0],
-        }
+        Self::DEFAULT
     }
 }
 

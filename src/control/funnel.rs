@@ -21,13 +21,18 @@ pub struct Bound {
     pub rate: f64,
 }
 
+impl Bound {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        amplitude: [0.0; 2],
+        offset: [0.0; 2],
+        rate: 1.0,
+    };
+}
+
 impl Default for Bound {
     fn default() -> Self {
-        Self {
-            amplitude: [0.0; 2],
-            offset: [0.0; 2],
-            rate: 1.0,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -39,21 +44,27 @@ pub struct FunnelParams {
     pub k_c: Bound,
 }
 
-impl Default for FunnelParams {
+impl FunnelParams {
     /// k_b = −[0.12e^(−t) + 0.03, 0.13e^(−t) + 0.05], k_c = [0.45e^(−t) + 0.05, 0.35e^(−t) + 0.07].
+    ///
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        k_b: Bound {
+            amplitude: [-0.12, -0.13],
+            offset: [-0.03, -0.05],
+            rate: 1.0,
+        },
+        k_c: Bound {
+            amplitude: [0.45, 0.35],
+            offset: [0.05, 0.07],
+            rate: 1.0,
+        },
+    };
+}
+
+impl Default for FunnelParams {
     fn default() -> Self {
-        Self {
-            k_b: Bound {
-                amplitude: [-0.12, -0.13],
-                offset: [-0.03, -0.05],
-                rate: 1.0,
-            },
-            k_c: Bound {
-                amplitude: [0.45, 0.35],
-                offset: [0.05, 0.07],
-                rate: 1.0,
-            },
-        }
+        Self::DEFAULT
     }
 }
 

@@ -166,18 +166,23 @@ pub struct ControllerParams {
     pub output_limit: OutputLimit,
 }
 
+impl ControllerParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        algorithm: Algorithm::Aftc,
+        reference: ReferenceParams::DEFAULT,
+        bounds: FunnelParams::DEFAULT,
+        nominal: RobotParams::DEFAULT,
+        aftc: AftcParams::DEFAULT,
+        pid: PidParams::DEFAULT,
+        afftc: AfftcParams::DEFAULT,
+        output_limit: OutputLimit::DEFAULT,
+    };
+}
+
 impl Default for ControllerParams {
     fn default() -> Self {
-        Self {
-            algorithm: Algorithm::Aftc,
-            reference: ReferenceParams::default(),
-            bounds: FunnelParams::default(),
-            nominal: RobotParams::default(),
-            aftc: AftcParams::default(),
-            pid: PidParams::default(),
-            afftc: AfftcParams::default(),
-            output_limit: OutputLimit::default(),
-        }
+        Self::DEFAULT
     }
 }
 
@@ -198,13 +203,18 @@ pub struct OutputLimit {
     pub max: [f64; 2],
 }
 
+impl OutputLimit {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        enabled: true,
+        min: [-50.0, -50.0],
+        max: [50.0, 50.0],
+    };
+}
+
 impl Default for OutputLimit {
     fn default() -> Self {
-        Self {
-            enabled: true,
-            min: [-50.0, -50.0],
-            max: [50.0, 50.0],
-        }
+        Self::DEFAULT
     }
 }
 

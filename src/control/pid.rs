@@ -28,16 +28,21 @@ pub struct PidParams {
     pub anti_windup: bool,
 }
 
+impl PidParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        kp: [10.0, 10.0],
+        ki: [8.0, 8.0],
+        kd: [20.0, 20.0],
+        saturate: false,
+        limit: [50.0, 50.0],
+        anti_windup: false,
+    };
+}
+
 impl Default for PidParams {
     fn default() -> Self {
-        Self {
-            kp: [10.0, 10.0],
-            ki: [8.0, 8.0],
-            kd: [20.0, 20.0],
-            saturate: false,
-            limit: [50.0, 50.0],
-            anti_windup: false,
-        }
+        Self::DEFAULT
     }
 }
 

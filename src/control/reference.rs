@@ -1,6 +1,8 @@
 //! Desired trajectory x₁d with analytic first and second derivatives (docs/equations.md §10):
 //! θ_d = 1 − cos(πt/35), φ_d = (2π/3) sin(πt/40) by default.
 
+use std::f64::consts::PI;
+
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -28,14 +30,19 @@ pub struct Sinusoid {
     pub omega: f64,
 }
 
+impl Sinusoid {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        offset: 0.0,
+        cos_amplitude: 0.0,
+        sin_amplitude: 0.0,
+        omega: 0.0,
+    };
+}
+
 impl Default for Sinusoid {
     fn default() -> Self {
-        Self {
-            offset: 0.0,
-            cos_amplitude: 0.0,
-            sin_amplitude: 0.0,
-            omega: 0.0,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -66,22 +73,26 @@ pub struct ReferenceParams {
     pub phi: Sinusoid,
 }
 
+impl ReferenceParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        theta: Sinusoid {
+            offset: 1.0,
+            cos_amplitude: -1.0,
+            omega: PI / 35.0,
+            ..Sinusoid::DEFAULT
+        },
+        phi: Sinusoid {
+            sin_amplitude: 2.0 * PI / 3.0,
+            omega: PI / 40.0,
+            ..Sinusoid::DEFAULT
+        },
+    };
+}
+
 impl Default for ReferenceParams {
     fn default() -> Self {
-        use std::f64::consts::PI;
-        Self {
-            theta: Sinusoid {
-                offset: 1.0,
-                cos_amplitude: -1.0,
-                omega: PI / 35.0,
-                ..Sinusoid::default()
-            },
-            phi: Sinusoid {
-                sin_amplitude: 2.0 * PI / 3.0,
-                omega: PI / 40.0,
-                ..Sinusoid::default()
-            },
-        }
+        Self::DEFAULT
     }
 }
 

@@ -176,7 +176,148 @@ pub enum SetPhase {
 }
 
 // Constructors that keep the tables short and uniform. Value references are assigned by
-// [`numbered`]: a variable's vr is its position in the table.
+// [`numbered`]: a variable's vr is its position in the table. A model writes its table with
+// [`variables!`], which calls them with the start values read from the core's defaults.
+
+/// Declares a model's variable table once, as rows of the constructors below with the name and
+/// the parameter path written as Rust tokens, not strings:
+///
+/// ```ignore
+/// variables! {
+///     pub static VARIABLES, const NAMES from ControllerParams;
+///     input(theta, "rad", "Measured bending angle theta"),
+///     output(e1_1, "rad", Q1, "Tracking error e1 = theta - theta_d (8)"),
+///     param(K1_1, aftc.k1[0], "1/s", "AFTC: K1 of the virtual control (21), theta").min(0.0),
+///     flag(pid_saturate, pid.saturate, "PID: clamp |u_F| at pid_limit"),
+///     integer(nominal_disks, nominal.disks, 1, 32, "Nominal model: moving disks"),
+///     choice(algorithm, algorithm, &ALGORITHM, "Control law: AFTC = 1, PID = 2, AFFTC = 3"),
+/// }
+/// ```
+///
+/// A parameter's start value is the field its path names in `ControllerParams::DEFAULT`, read at
+/// compile time, so the table cannot disagree with the core's `Default` and a misspelt path
+/// does not compile. The constructor's argument types check the field's: `param` takes an
+/// `f64`, `flag` a `bool`, `integer` a `u32`; `choice` takes the enumeration's discriminant.
+/// `NAMES` lists the names in table order, for [`position`] to derive value references from
+/// (the table's own output dependencies may name them without a cycle); a name declared twice
+/// does not compile.
+macro_rules! variables {
+    (
+        $vis:vis static $table:ident, const $names:ident from $defaults:ident;
+        $( $kind:ident ( $name:ident $(, $($arg:tt)*)? ) $( . $method:ident ( $($marg:tt)* ) )* ),* $(,)?
+    ) => {
+        const $names: &[&str] = &[$(stringify!($name)),*];
+        const _: () = $crate::fmi::variables::assert_unique($names);
+        $vis static $table: &[$crate::fmi::variables::Variable] =
+            &$crate::fmi::variables::numbered([$(
+                $crate::fmi::variables::variables!(@row $defaults; $kind $name; $($($arg)*)?)
+                    $( . $method ( $($marg)* ) )*
+            ),*]);
+    };
+    (@row $d:ident; input $name:ident; $unit:literal, $desc:literal) => {
+        $crate::fmi::variables::input(stringify!($name), $unit, $desc)
+    };
+    (@row $d:ident; output $name:ident; $unit:literal, $deps:expr, $desc:literal) => {
+        $crate::fmi::variables::output(stringify!($name), $unit, $deps, $desc)
+    };
+    (@row $d:ident; param $name:ident;
+        $head:ident $([$hi:literal])? $(. $seg:ident $([$i:literal])?)*, $unit:literal, $desc:literal
+    ) => {
+        $crate::fmi::variables::param(
+            stringify!($name),
+            $crate::fmi::variables::variables!(@path $head $([$hi])? $(. $seg $([$i])?)*),
+            $d::DEFAULT.$head $([$hi])? $(. $seg $([$i])?)*,
+            $unit,
+            $desc,
+        )
+    };
+    (@row $d:ident; flag $name:ident;
+        $head:ident $([$hi:literal])? $(. $seg:ident $([$i:literal])?)*, $desc:literal
+    ) => {
+        $crate::fmi::variables::flag(
+            stringify!($name),
+            $crate::fmi::variables::variables!(@path $head $([$hi])? $(. $seg $([$i])?)*),
+            $d::DEFAULT.$head $([$hi])? $(. $seg $([$i])?)*,
+            $desc,
+        )
+    };
+    (@row $d:ident; integer $name:ident;
+        $head:ident $([$hi:literal])? $(. $seg:ident $([$i:literal])?)*,
+        $min:literal, $max:literal, $desc:literal
+    ) => {
+        $crate::fmi::variables::integer(
+            stringify!($name),
+            $crate::fmi::variables::variables!(@path $head $([$hi])? $(. $seg $([$i])?)*),
+            $d::DEFAULT.$head $([$hi])? $(. $seg $([$i])?)*,
+            $min,
+            $max,
+            $desc,
+        )
+    };
+    (@row $d:ident; choice $name:ident;
+        $head:ident $([$hi:literal])? $(. $seg:ident $([$i:literal])?)*, $ty:expr, $desc:literal
+    ) => {
+        $crate::fmi::variables::choice(
+            stringify!($name),
+            $crate::fmi::variables::variables!(@path $head $([$hi])? $(. $seg $([$i])?)*),
+            $ty,
+            $d::DEFAULT.$head $([$hi])? $(. $seg $([$i])?)* as i32,
+            $desc,
+        )
+    };
+    // The path as the scenario files and `ParamError` spell it, `faults.rho_mean[0]`: built
+    // piece by piece because stringify! of the whole would space the tokens as it likes.
+    (@path $head:ident $([$hi:literal])? $(. $seg:ident $([$i:literal])?)*) => {
+        concat!(
+            stringify!($head) $(, "[", stringify!($hi), "]")?
+            $(, ".", stringify!($seg) $(, "[", stringify!($i), "]")?)*
+        )
+    };
+}
+pub(crate) use variables;
+
+/// The value reference of `name` in a table's names (`NAMES` of [`variables!`]). Called in a
+/// constant, a name the table lacks stops the build.
+pub const fn position(names: &[&str], name: &str) -> u32 {
+    let mut i = 0;
+    while i < names.len() {
+        if same(names[i], name) {
+            return i as u32;
+        }
+        i += 1;
+    }
+    panic!("the variable table has no variable of this name");
+}
+
+/// Stops the build when a table declares a name twice ([`position`] would find only the first).
+pub const fn assert_unique(names: &[&str]) {
+    let mut i = 0;
+    while i < names.len() {
+        let mut j = i + 1;
+        while j < names.len() {
+            if same(names[i], names[j]) {
+                panic!("the variable table declares a name twice");
+            }
+            j += 1;
+        }
+        i += 1;
+    }
+}
+
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
 
 /// Gives each variable its position as value reference.
 pub const fn numbered<const N: usize>(mut vars: [Variable; N]) -> [Variable; N] {
@@ -228,7 +369,7 @@ pub const fn flag(
 pub const fn integer(
     name: &'static str,
     path: &'static str,
-    start: i32,
+    start: u32,
     min: i32,
     max: i32,
     description: &'static str,

@@ -9,41 +9,67 @@ use super::{Events, bind, joint_name, terminals};
 use crate::control::{ControlUnit, ControllerParams};
 use crate::fmi::model::{BuildError, ModelDescription, Slave};
 use crate::fmi::terminals::{MatchingRule, Terminal, signal};
-use crate::fmi::variables::{
-    EnumType, VarType, Variable, choice, flag, input, integer, numbered, output, param,
-};
+use crate::fmi::variables::{self, EnumType, VarType, variables};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
-pub const THETA: u32 = 0;
-pub const PHI: u32 = 1;
-pub const THETA_DOT: u32 = 2;
-pub const PHI_DOT: u32 = 3;
-pub const U_F1: u32 = 4;
-pub const U_F2: u32 = 5;
-pub const THETA_D: u32 = 6;
-pub const PHI_D: u32 = 7;
-pub const E1_1: u32 = 8;
-pub const K_B1: u32 = 10;
-pub const K_C1: u32 = 12;
-pub const MU1: u32 = 14;
-pub const DELTA_HAT1: u32 = 16;
-pub const FAT1: u32 = 18;
-pub const BOUND_OK: u32 = 20;
-pub const ETA1_1: u32 = 21;
-pub const E2_1: u32 = 23;
-pub const S1: u32 = 25;
-pub const FUZZY1: u32 = 27;
-pub const SAMPLES_OUTSIDE: u32 = 29;
-pub const BARRIER_CLAMPS: u32 = 30;
+/// The value reference of a variable of [`VARIABLES`]; a name the table lacks does not compile.
+const fn vr(name: &str) -> u32 {
+    variables::position(NAMES, name)
+}
+
+pub const THETA: u32 = vr("theta");
+pub const PHI: u32 = vr("phi");
+pub const THETA_DOT: u32 = vr("theta_dot");
+pub const PHI_DOT: u32 = vr("phi_dot");
+pub const U_F1: u32 = vr("u_F1");
+pub const U_F2: u32 = vr("u_F2");
+pub const THETA_D: u32 = vr("theta_d");
+pub const PHI_D: u32 = vr("phi_d");
+pub const E1_1: u32 = vr("e1_1");
+pub const K_B1: u32 = vr("k_b1");
+pub const K_C1: u32 = vr("k_c1");
+pub const MU1: u32 = vr("mu1");
+pub const DELTA_HAT1: u32 = vr("delta_hat1");
+pub const FAT1: u32 = vr("fat1");
+pub const BOUND_OK: u32 = vr("bound_ok");
+pub const ETA1_1: u32 = vr("eta1_1");
+pub const E2_1: u32 = vr("e2_1");
+pub const S1: u32 = vr("s1");
+pub const FUZZY1: u32 = vr("fuzzy1");
+pub const SAMPLES_OUTSIDE: u32 = vr("samples_outside");
+pub const BARRIER_CLAMPS: u32 = vr("barrier_clamps");
 // Output limit (appended, so that the earlier value references stay).
-pub const U_F_RAW1: u32 = 103;
-pub const U_F_RAW2: u32 = 104;
-pub const SAMPLES_LIMITED: u32 = 105;
-pub const OUTPUT_LIMIT_ENABLED: u32 = 106;
-pub const U_F_MIN1: u32 = 107;
-pub const U_F_MIN2: u32 = 108;
-pub const U_F_MAX1: u32 = 109;
-pub const U_F_MAX2: u32 = 110;
+pub const U_F_RAW1: u32 = vr("u_F_raw1");
+pub const U_F_RAW2: u32 = vr("u_F_raw2");
+pub const SAMPLES_LIMITED: u32 = vr("samples_limited");
+pub const OUTPUT_LIMIT_ENABLED: u32 = vr("output_limit_enabled");
+pub const U_F_MIN1: u32 = vr("u_F_min1");
+pub const U_F_MIN2: u32 = vr("u_F_min2");
+pub const U_F_MAX1: u32 = vr("u_F_max1");
+pub const U_F_MAX2: u32 = vr("u_F_max2");
+
+// `Slave::update_outputs` writes each signal pair at vr (the first joint) and vr + 1.
+const _: () = {
+    let pairs = [
+        (U_F1, "u_F2"),
+        (THETA_D, "phi_d"),
+        (E1_1, "e1_2"),
+        (K_B1, "k_b2"),
+        (K_C1, "k_c2"),
+        (MU1, "mu2"),
+        (DELTA_HAT1, "delta_hat2"),
+        (FAT1, "fat2"),
+        (ETA1_1, "eta1_2"),
+        (E2_1, "e2_2"),
+        (S1, "s2"),
+        (FUZZY1, "fuzzy2"),
+    ];
+    let mut i = 0;
+    while i < pairs.len() {
+        assert!(vr(pairs[i].1) == pairs[i].0 + 1);
+        i += 1;
+    }
+};
 
 const NONE: &[u32] = &[];
 const ALL: &[u32] = &[THETA, PHI, THETA_DOT, PHI_DOT];
@@ -92,127 +118,127 @@ pub static BARRIER_FORM: EnumType = EnumType {
     ],
 };
 
-#[rustfmt::skip]
-pub static VARIABLES: &[Variable] = &numbered([
-    input("theta", "rad", "Measured bending angle theta"),
-    input("phi", "rad", "Measured bending-plane angle phi"),
-    input("theta_dot", "rad/s", "Measured bending angle rate"),
-    input("phi_dot", "rad/s", "Measured bending-plane angle rate"),
-    output("u_F1", "N", ALL, "Commanded force on theta: control law (28) for AFTC, within [u_F_min1, u_F_max1] when output_limit_enabled"),
-    output("u_F2", "N", ALL, "Commanded force on phi: control law (28) for AFTC, within [u_F_min2, u_F_max2] when output_limit_enabled"),
-    output("theta_d", "rad", NONE, "Desired theta_d"),
-    output("phi_d", "rad", NONE, "Desired phi_d"),
-    output("e1_1", "rad", Q1, "Tracking error e1 = theta - theta_d (8)"),
-    output("e1_2", "rad", Q2, "Tracking error e1 = phi - phi_d (8)"),
-    output("k_b1", "rad", NONE, "Lower bound k_b(t) < 0 on e1_1 (13)"),
-    output("k_b2", "rad", NONE, "Lower bound k_b(t) < 0 on e1_2 (13)"),
-    output("k_c1", "rad", NONE, "Upper bound k_c(t) > 0 on e1_1 (14)"),
-    output("k_c2", "rad", NONE, "Upper bound k_c(t) > 0 on e1_2 (14)"),
-    output("mu1", "", Q1, "Normalised error mu (18) of theta; >= 1 means the bound is violated"),
-    output("mu2", "", Q2, "Normalised error mu (18) of phi; >= 1 means the bound is violated"),
-    output("delta_hat1", "N", X1, "AFTC: disturbance estimate delta_hat (33) on theta"),
-    output("delta_hat2", "N", X2, "AFTC: disturbance estimate delta_hat (33) on phi"),
-    output("fat1", "N", NONE, "AFTC: FAT output W_hat^T phi (25) on theta"),
-    output("fat2", "N", NONE, "AFTC: FAT output W_hat^T phi (25) on phi"),
-    output("bound_ok", "", &[THETA, PHI], "e1 strictly inside (k_b, k_c) on both joints at this sample").discrete(VarType::Boolean),
-    output("eta1_1", "rad/s", Q1, "AFTC: virtual control eta1 (21) on theta; PID/AFFTC: theta_d_dot"),
-    output("eta1_2", "rad/s", Q2, "AFTC: virtual control eta1 (21) on phi; PID/AFFTC: phi_d_dot"),
-    output("e2_1", "rad/s", X1, "AFTC: e2 = theta_dot - eta1 (9); PID/AFFTC: velocity error"),
-    output("e2_2", "rad/s", X2, "AFTC: e2 = phi_dot - eta1 (9); PID/AFFTC: velocity error"),
-    output("s1", "rad/s", X1, "AFFTC: sliding variable s = lambda_b e + e_dot on theta"),
-    output("s2", "rad/s", X2, "AFFTC: sliding variable s = lambda_b e + e_dot on phi"),
-    output("fuzzy1", "rad/s2", X1, "AFFTC: fuzzy-system output on theta"),
-    output("fuzzy2", "rad/s2", X2, "AFFTC: fuzzy-system output on phi"),
-    output("samples_outside", "", NONE, "Committed samples with e1 on or outside the bounds").discrete(VarType::Integer),
-    output("barrier_clamps", "", NONE, "Committed samples whose barrier had to be clamped (docs/equations.md §13)").discrete(VarType::Integer),
-    choice("algorithm", "algorithm", &ALGORITHM, 1, "Control law: AFTC = 1, PID = 2, AFFTC = 3"),
+variables! {
+    pub static VARIABLES, const NAMES from ControllerParams;
+    input(theta, "rad", "Measured bending angle theta"),
+    input(phi, "rad", "Measured bending-plane angle phi"),
+    input(theta_dot, "rad/s", "Measured bending angle rate"),
+    input(phi_dot, "rad/s", "Measured bending-plane angle rate"),
+    output(u_F1, "N", ALL, "Commanded force on theta: control law (28) for AFTC, within [u_F_min1, u_F_max1] when output_limit_enabled"),
+    output(u_F2, "N", ALL, "Commanded force on phi: control law (28) for AFTC, within [u_F_min2, u_F_max2] when output_limit_enabled"),
+    output(theta_d, "rad", NONE, "Desired theta_d"),
+    output(phi_d, "rad", NONE, "Desired phi_d"),
+    output(e1_1, "rad", Q1, "Tracking error e1 = theta - theta_d (8)"),
+    output(e1_2, "rad", Q2, "Tracking error e1 = phi - phi_d (8)"),
+    output(k_b1, "rad", NONE, "Lower bound k_b(t) < 0 on e1_1 (13)"),
+    output(k_b2, "rad", NONE, "Lower bound k_b(t) < 0 on e1_2 (13)"),
+    output(k_c1, "rad", NONE, "Upper bound k_c(t) > 0 on e1_1 (14)"),
+    output(k_c2, "rad", NONE, "Upper bound k_c(t) > 0 on e1_2 (14)"),
+    output(mu1, "", Q1, "Normalised error mu (18) of theta; >= 1 means the bound is violated"),
+    output(mu2, "", Q2, "Normalised error mu (18) of phi; >= 1 means the bound is violated"),
+    output(delta_hat1, "N", X1, "AFTC: disturbance estimate delta_hat (33) on theta"),
+    output(delta_hat2, "N", X2, "AFTC: disturbance estimate delta_hat (33) on phi"),
+    output(fat1, "N", NONE, "AFTC: FAT output W_hat^T phi (25) on theta"),
+    output(fat2, "N", NONE, "AFTC: FAT output W_hat^T phi (25) on phi"),
+    output(bound_ok, "", &[THETA, PHI], "e1 strictly inside (k_b, k_c) on both joints at this sample").discrete(VarType::Boolean),
+    output(eta1_1, "rad/s", Q1, "AFTC: virtual control eta1 (21) on theta; PID/AFFTC: theta_d_dot"),
+    output(eta1_2, "rad/s", Q2, "AFTC: virtual control eta1 (21) on phi; PID/AFFTC: phi_d_dot"),
+    output(e2_1, "rad/s", X1, "AFTC: e2 = theta_dot - eta1 (9); PID/AFFTC: velocity error"),
+    output(e2_2, "rad/s", X2, "AFTC: e2 = phi_dot - eta1 (9); PID/AFFTC: velocity error"),
+    output(s1, "rad/s", X1, "AFFTC: sliding variable s = lambda_b e + e_dot on theta"),
+    output(s2, "rad/s", X2, "AFFTC: sliding variable s = lambda_b e + e_dot on phi"),
+    output(fuzzy1, "rad/s2", X1, "AFFTC: fuzzy-system output on theta"),
+    output(fuzzy2, "rad/s2", X2, "AFFTC: fuzzy-system output on phi"),
+    output(samples_outside, "", NONE, "Committed samples with e1 on or outside the bounds").discrete(VarType::Integer),
+    output(barrier_clamps, "", NONE, "Committed samples whose barrier had to be clamped (docs/equations.md §13)").discrete(VarType::Integer),
+    choice(algorithm, algorithm, &ALGORITHM, "Control law: AFTC = 1, PID = 2, AFFTC = 3"),
     // Reference trajectory q_d = offset + a cos(w t) + b sin(w t) (docs/equations.md §10).
-    param("theta_d_offset", "reference.theta.offset", 1.0, "rad", "theta_d offset"),
-    param("theta_d_cos_amplitude", "reference.theta.cos_amplitude", -1.0, "rad", "theta_d cosine amplitude"),
-    param("theta_d_sin_amplitude", "reference.theta.sin_amplitude", 0.0, "rad", "theta_d sine amplitude"),
-    param("theta_d_omega", "reference.theta.omega", std::f64::consts::PI / 35.0, "rad/s", "theta_d angular frequency (pi/35)"),
-    param("phi_d_offset", "reference.phi.offset", 0.0, "rad", "phi_d offset"),
-    param("phi_d_cos_amplitude", "reference.phi.cos_amplitude", 0.0, "rad", "phi_d cosine amplitude"),
-    param("phi_d_sin_amplitude", "reference.phi.sin_amplitude", 2.0 * std::f64::consts::PI / 3.0, "rad", "phi_d sine amplitude (2 pi/3)"),
-    param("phi_d_omega", "reference.phi.omega", std::f64::consts::PI / 40.0, "rad/s", "phi_d angular frequency (pi/40)"),
+    param(theta_d_offset, reference.theta.offset, "rad", "theta_d offset"),
+    param(theta_d_cos_amplitude, reference.theta.cos_amplitude, "rad", "theta_d cosine amplitude"),
+    param(theta_d_sin_amplitude, reference.theta.sin_amplitude, "rad", "theta_d sine amplitude"),
+    param(theta_d_omega, reference.theta.omega, "rad/s", "theta_d angular frequency (pi/35)"),
+    param(phi_d_offset, reference.phi.offset, "rad", "phi_d offset"),
+    param(phi_d_cos_amplitude, reference.phi.cos_amplitude, "rad", "phi_d cosine amplitude"),
+    param(phi_d_sin_amplitude, reference.phi.sin_amplitude, "rad", "phi_d sine amplitude (2 pi/3)"),
+    param(phi_d_omega, reference.phi.omega, "rad/s", "phi_d angular frequency (pi/40)"),
     // Bounds k(t) = amplitude e^(-rate t) + offset (docs/equations.md §3).
-    param("k_b_amplitude1", "bounds.k_b.amplitude[0]", -0.12, "rad", "k_b on theta: amplitude").max(0.0),
-    param("k_b_amplitude2", "bounds.k_b.amplitude[1]", -0.13, "rad", "k_b on phi: amplitude").max(0.0),
-    param("k_b_offset1", "bounds.k_b.offset[0]", -0.03, "rad", "k_b on theta: final value k_b(inf) < 0").max(0.0),
-    param("k_b_offset2", "bounds.k_b.offset[1]", -0.05, "rad", "k_b on phi: final value k_b(inf) < 0").max(0.0),
-    param("k_b_rate", "bounds.k_b.rate", 1.0, "1/s", "k_b decay rate").min(0.0),
-    param("k_c_amplitude1", "bounds.k_c.amplitude[0]", 0.45, "rad", "k_c on theta: amplitude").min(0.0),
-    param("k_c_amplitude2", "bounds.k_c.amplitude[1]", 0.35, "rad", "k_c on phi: amplitude").min(0.0),
-    param("k_c_offset1", "bounds.k_c.offset[0]", 0.05, "rad", "k_c on theta: final value k_c(inf) > 0").min(0.0),
-    param("k_c_offset2", "bounds.k_c.offset[1]", 0.07, "rad", "k_c on phi: final value k_c(inf) > 0").min(0.0),
-    param("k_c_rate", "bounds.k_c.rate", 1.0, "1/s", "k_c decay rate").min(0.0),
+    param(k_b_amplitude1, bounds.k_b.amplitude[0], "rad", "k_b on theta: amplitude").max(0.0),
+    param(k_b_amplitude2, bounds.k_b.amplitude[1], "rad", "k_b on phi: amplitude").max(0.0),
+    param(k_b_offset1, bounds.k_b.offset[0], "rad", "k_b on theta: final value k_b(inf) < 0").max(0.0),
+    param(k_b_offset2, bounds.k_b.offset[1], "rad", "k_b on phi: final value k_b(inf) < 0").max(0.0),
+    param(k_b_rate, bounds.k_b.rate, "1/s", "k_b decay rate").min(0.0),
+    param(k_c_amplitude1, bounds.k_c.amplitude[0], "rad", "k_c on theta: amplitude").min(0.0),
+    param(k_c_amplitude2, bounds.k_c.amplitude[1], "rad", "k_c on phi: amplitude").min(0.0),
+    param(k_c_offset1, bounds.k_c.offset[0], "rad", "k_c on theta: final value k_c(inf) > 0").min(0.0),
+    param(k_c_offset2, bounds.k_c.offset[1], "rad", "k_c on phi: final value k_c(inf) > 0").min(0.0),
+    param(k_c_rate, bounds.k_c.rate, "1/s", "k_c decay rate").min(0.0),
     // AFTC gains (Table 1).
-    param("K1_1", "aftc.k1[0]", 5.0, "1/s", "AFTC: K1 of the virtual control (21), theta").min(0.0),
-    param("K1_2", "aftc.k1[1]", 5.0, "1/s", "AFTC: K1 of the virtual control (21), phi").min(0.0),
-    param("K2_1", "aftc.k2[0]", 10.0, "N.s/rad", "AFTC: K2 of the control law (28), theta").min(0.0),
-    param("K2_2", "aftc.k2[1]", 10.0, "N.s/rad", "AFTC: K2 of the control law (28), phi").min(0.0),
-    param("chi_s", "aftc.chi_s", 0.5, "1/s2", "AFTC: chi_s of Lambda1 (22)").min(0.0),
-    param("gamma1", "aftc.gamma[0]", 0.1, "1/N", "AFTC: leakage gamma of the adaptation law (26), theta").min(0.0),
-    param("gamma2", "aftc.gamma[1]", 0.1, "1/N", "AFTC: leakage gamma of (26), phi").min(0.0),
-    param("Gamma1", "aftc.adaptation[0]", 2.0, "N/rad", "AFTC: adaptation gain Gamma of (26), theta").min(0.0),
-    param("Gamma2", "aftc.adaptation[1]", 2.0, "N/rad", "AFTC: adaptation gain Gamma of (26), phi").min(0.0),
-    param("omega_f", "aftc.omega_f", std::f64::consts::PI / 6.0, "rad/s", "AFTC: base frequency of the Fourier basis (25), pi/6"),
-    choice("psi", "aftc.psi", &PSI_FORM, 1, "AFTC: reading of Psi(e2): P1 = 1 (printed), P3 = 3"),
-    param("psi_quadratic", "aftc.psi_quadratic", 3.0, "N.s2/rad2", "AFTC: a of Psi = a e2^2 + b e2"),
-    param("psi_linear", "aftc.psi_linear", 2.0, "N.s/rad", "AFTC: b of Psi = a e2^2 + b e2").min(0.0),
-    flag("aftc_anti_windup", "aftc.anti_windup", true, "AFTC: the observer (32) sees u_F clamped at aftc_limit (anti-windup; inactive below the limit)"),
-    param("aftc_limit1", "aftc.limit[0]", 50.0, "N", "AFTC: actuator range the anti-windup assumes, theta").min(1e-9),
-    param("aftc_limit2", "aftc.limit[1]", 50.0, "N", "AFTC: actuator range the anti-windup assumes, phi").min(1e-9),
+    param(K1_1, aftc.k1[0], "1/s", "AFTC: K1 of the virtual control (21), theta").min(0.0),
+    param(K1_2, aftc.k1[1], "1/s", "AFTC: K1 of the virtual control (21), phi").min(0.0),
+    param(K2_1, aftc.k2[0], "N.s/rad", "AFTC: K2 of the control law (28), theta").min(0.0),
+    param(K2_2, aftc.k2[1], "N.s/rad", "AFTC: K2 of the control law (28), phi").min(0.0),
+    param(chi_s, aftc.chi_s, "1/s2", "AFTC: chi_s of Lambda1 (22)").min(0.0),
+    param(gamma1, aftc.gamma[0], "1/N", "AFTC: leakage gamma of the adaptation law (26), theta").min(0.0),
+    param(gamma2, aftc.gamma[1], "1/N", "AFTC: leakage gamma of (26), phi").min(0.0),
+    param(Gamma1, aftc.adaptation[0], "N/rad", "AFTC: adaptation gain Gamma of (26), theta").min(0.0),
+    param(Gamma2, aftc.adaptation[1], "N/rad", "AFTC: adaptation gain Gamma of (26), phi").min(0.0),
+    param(omega_f, aftc.omega_f, "rad/s", "AFTC: base frequency of the Fourier basis (25), pi/6"),
+    choice(psi, aftc.psi, &PSI_FORM, "AFTC: reading of Psi(e2): P1 = 1 (printed), P3 = 3"),
+    param(psi_quadratic, aftc.psi_quadratic, "N.s2/rad2", "AFTC: a of Psi = a e2^2 + b e2"),
+    param(psi_linear, aftc.psi_linear, "N.s/rad", "AFTC: b of Psi = a e2^2 + b e2").min(0.0),
+    flag(aftc_anti_windup, aftc.anti_windup, "AFTC: the observer (32) sees u_F clamped at aftc_limit (anti-windup; inactive below the limit)"),
+    param(aftc_limit1, aftc.limit[0], "N", "AFTC: actuator range the anti-windup assumes, theta").min(1e-9),
+    param(aftc_limit2, aftc.limit[1], "N", "AFTC: actuator range the anti-windup assumes, phi").min(1e-9),
     // PID gains (Table 1).
-    param("Kp1", "pid.kp[0]", 10.0, "N/rad", "PID: proportional gain, theta").min(0.0),
-    param("Kp2", "pid.kp[1]", 10.0, "N/rad", "PID: proportional gain, phi").min(0.0),
-    param("Ki1", "pid.ki[0]", 8.0, "N/(rad.s)", "PID: integral gain, theta").min(0.0),
-    param("Ki2", "pid.ki[1]", 8.0, "N/(rad.s)", "PID: integral gain, phi").min(0.0),
-    param("Kd1", "pid.kd[0]", 20.0, "N.s/rad", "PID: derivative gain, theta").min(0.0),
-    param("Kd2", "pid.kd[1]", 20.0, "N.s/rad", "PID: derivative gain, phi").min(0.0),
-    flag("pid_saturate", "pid.saturate", false, "PID: clamp |u_F| at pid_limit"),
-    param("pid_limit1", "pid.limit[0]", 50.0, "N", "PID: output limit, theta").min(0.0),
-    param("pid_limit2", "pid.limit[1]", 50.0, "N", "PID: output limit, phi").min(0.0),
-    flag("pid_anti_windup", "pid.anti_windup", false, "PID: freeze the integral while saturated"),
+    param(Kp1, pid.kp[0], "N/rad", "PID: proportional gain, theta").min(0.0),
+    param(Kp2, pid.kp[1], "N/rad", "PID: proportional gain, phi").min(0.0),
+    param(Ki1, pid.ki[0], "N/(rad.s)", "PID: integral gain, theta").min(0.0),
+    param(Ki2, pid.ki[1], "N/(rad.s)", "PID: integral gain, phi").min(0.0),
+    param(Kd1, pid.kd[0], "N.s/rad", "PID: derivative gain, theta").min(0.0),
+    param(Kd2, pid.kd[1], "N.s/rad", "PID: derivative gain, phi").min(0.0),
+    flag(pid_saturate, pid.saturate, "PID: clamp |u_F| at pid_limit"),
+    param(pid_limit1, pid.limit[0], "N", "PID: output limit, theta").min(0.0),
+    param(pid_limit2, pid.limit[1], "N", "PID: output limit, phi").min(0.0),
+    flag(pid_anti_windup, pid.anti_windup, "PID: freeze the integral while saturated"),
     // AFFTC gains (Table 1; Gamma_f and sigma_f from docs/equations.md §12).
-    param("afftc_k_c", "afftc.k_c", 8.0, "1/s", "AFFTC: sliding gain k_c").min(0.0),
-    param("lambda_b", "afftc.lambda_b", 6.0, "1/s", "AFFTC: lambda_b of s = lambda_b e + e_dot").min(0.0),
-    param("c_a", "afftc.c_a", 3.0, "rad2/s3", "AFFTC: barrier gain c_a").min(0.0),
-    param("b1", "afftc.b[0]", 2.0, "rad/s", "AFFTC: barrier width b, theta").min(0.0),
-    param("b2", "afftc.b[1]", 0.6, "rad/s", "AFFTC: barrier width b, phi").min(0.0),
-    param("varpi1", "afftc.varpi[0]", 0.2, "rad/s", "AFFTC: admissible |s(0)|, theta").min(0.0),
-    param("varpi2", "afftc.varpi[1]", 1.0, "rad/s", "AFFTC: admissible |s(0)|, phi").min(0.0),
-    param("Gamma_f", "afftc.gamma_f", 50.0, "1/s2", "AFFTC: fuzzy adaptation gain").min(0.0),
-    param("sigma_f", "afftc.sigma_f", 0.1, "s", "AFFTC: sigma-modification").min(0.0),
-    choice("afftc_barrier", "afftc.barrier", &BARRIER_FORM, 1, "AFFTC: barrier variable: Symmetric = 1, Shifted = 2"),
+    param(afftc_k_c, afftc.k_c, "1/s", "AFFTC: sliding gain k_c").min(0.0),
+    param(lambda_b, afftc.lambda_b, "1/s", "AFFTC: lambda_b of s = lambda_b e + e_dot").min(0.0),
+    param(c_a, afftc.c_a, "rad2/s3", "AFFTC: barrier gain c_a").min(0.0),
+    param(b1, afftc.b[0], "rad/s", "AFFTC: barrier width b, theta").min(0.0),
+    param(b2, afftc.b[1], "rad/s", "AFFTC: barrier width b, phi").min(0.0),
+    param(varpi1, afftc.varpi[0], "rad/s", "AFFTC: admissible |s(0)|, theta").min(0.0),
+    param(varpi2, afftc.varpi[1], "rad/s", "AFFTC: admissible |s(0)|, phi").min(0.0),
+    param(Gamma_f, afftc.gamma_f, "1/s2", "AFFTC: fuzzy adaptation gain").min(0.0),
+    param(sigma_f, afftc.sigma_f, "s", "AFFTC: sigma-modification").min(0.0),
+    choice(afftc_barrier, afftc.barrier, &BARRIER_FORM, "AFFTC: barrier variable: Symmetric = 1, Shifted = 2"),
     // Nominal model M0, C0, G0 (mass factor 1; docs/model.md §5).
-    param("nominal_length", "nominal.length", 0.210, "m", "Nominal model: backbone length").min(1e-6),
-    param("nominal_pitch_radius", "nominal.pitch_radius", 0.005, "m", "Nominal model: pitch radius").min(0.0),
-    param("nominal_r_norm", "nominal.r_norm", 0.005, "m", "Nominal model: force-equivalent lever arm").min(1e-9),
-    integer("nominal_disks", "nominal.disks", 10, 1, 32, "Nominal model: moving disks"),
-    param("nominal_disk_diameter", "nominal.disk_diameter", 0.016, "m", "Nominal model: disk diameter").min(0.0),
-    param("nominal_spacer_thickness", "nominal.spacer_thickness", 0.003, "m", "Nominal model: spacer thickness").min(0.0),
-    param("nominal_end_disk_thickness", "nominal.end_disk_thickness", 0.005, "m", "Nominal model: end disk thickness").min(0.0),
-    param("nominal_disk_density", "nominal.disk_density", 2700.0, "kg/m3", "Nominal model: disk density").min(0.0),
-    param("nominal_tip_mass", "nominal.tip_mass", 0.020, "kg", "Nominal model: tool mass").min(0.0),
-    param("nominal_youngs_modulus", "nominal.youngs_modulus", 60e9, "Pa", "Nominal model: Young's modulus").min(0.0),
-    param("nominal_primary_diameter", "nominal.primary_diameter", 1.0e-3, "m", "Nominal model: primary backbone diameter").min(0.0),
-    param("nominal_secondary_diameter", "nominal.secondary_diameter", 0.8e-3, "m", "Nominal model: secondary backbone diameter").min(0.0),
-    param("nominal_backbone_density", "nominal.backbone_density", 6450.0, "kg/m3", "Nominal model: backbone density").min(0.0),
-    param("nominal_gravity_x", "nominal.gravity[0]", 0.0, "m/s2", "Nominal model: gravity x"),
-    param("nominal_gravity_y", "nominal.gravity[1]", 0.0, "m/s2", "Nominal model: gravity y"),
-    param("nominal_gravity_z", "nominal.gravity[2]", -9.81, "m/s2", "Nominal model: gravity z"),
-    param("nominal_epsilon_gen", "nominal.epsilon_gen", 1e-4, "kg.m2", "Nominal model: regularising inertia").min(1e-12),
+    param(nominal_length, nominal.length, "m", "Nominal model: backbone length").min(1e-6),
+    param(nominal_pitch_radius, nominal.pitch_radius, "m", "Nominal model: pitch radius").min(0.0),
+    param(nominal_r_norm, nominal.r_norm, "m", "Nominal model: force-equivalent lever arm").min(1e-9),
+    integer(nominal_disks, nominal.disks, 1, 32, "Nominal model: moving disks"),
+    param(nominal_disk_diameter, nominal.disk_diameter, "m", "Nominal model: disk diameter").min(0.0),
+    param(nominal_spacer_thickness, nominal.spacer_thickness, "m", "Nominal model: spacer thickness").min(0.0),
+    param(nominal_end_disk_thickness, nominal.end_disk_thickness, "m", "Nominal model: end disk thickness").min(0.0),
+    param(nominal_disk_density, nominal.disk_density, "kg/m3", "Nominal model: disk density").min(0.0),
+    param(nominal_tip_mass, nominal.tip_mass, "kg", "Nominal model: tool mass").min(0.0),
+    param(nominal_youngs_modulus, nominal.youngs_modulus, "Pa", "Nominal model: Young's modulus").min(0.0),
+    param(nominal_primary_diameter, nominal.primary_diameter, "m", "Nominal model: primary backbone diameter").min(0.0),
+    param(nominal_secondary_diameter, nominal.secondary_diameter, "m", "Nominal model: secondary backbone diameter").min(0.0),
+    param(nominal_backbone_density, nominal.backbone_density, "kg/m3", "Nominal model: backbone density").min(0.0),
+    param(nominal_gravity_x, nominal.gravity[0], "m/s2", "Nominal model: gravity x"),
+    param(nominal_gravity_y, nominal.gravity[1], "m/s2", "Nominal model: gravity y"),
+    param(nominal_gravity_z, nominal.gravity[2], "m/s2", "Nominal model: gravity z"),
+    param(nominal_epsilon_gen, nominal.epsilon_gen, "kg.m2", "Nominal model: regularising inertia").min(1e-12),
     // Output limit: the range of u_F the controller emits, for every algorithm.
-    output("u_F_raw1", "N", ALL, "The law's command on theta before the output limit"),
-    output("u_F_raw2", "N", ALL, "The law's command on phi before the output limit"),
-    output("samples_limited", "", NONE, "Committed samples whose u_F the output limit clamped on at least one joint").discrete(VarType::Integer),
-    flag("output_limit_enabled", "output_limit.enabled", true, "Clamp the output u_F to [u_F_min, u_F_max] (whatever the algorithm)"),
-    param("u_F_min1", "output_limit.min[0]", -50.0, "N", "Most negative u_F1 the controller emits").max(0.0),
-    param("u_F_min2", "output_limit.min[1]", -50.0, "N", "Most negative u_F2 the controller emits").max(0.0),
-    param("u_F_max1", "output_limit.max[0]", 50.0, "N", "Most positive u_F1 the controller emits (> u_F_min1)").min(0.0),
-    param("u_F_max2", "output_limit.max[1]", 50.0, "N", "Most positive u_F2 the controller emits (> u_F_min2)").min(0.0),
-]);
+    output(u_F_raw1, "N", ALL, "The law's command on theta before the output limit"),
+    output(u_F_raw2, "N", ALL, "The law's command on phi before the output limit"),
+    output(samples_limited, "", NONE, "Committed samples whose u_F the output limit clamped on at least one joint").discrete(VarType::Integer),
+    flag(output_limit_enabled, output_limit.enabled, "Clamp the output u_F to [u_F_min, u_F_max] (whatever the algorithm)"),
+    param(u_F_min1, output_limit.min[0], "N", "Most negative u_F1 the controller emits").max(0.0),
+    param(u_F_min2, output_limit.min[1], "N", "Most negative u_F2 the controller emits").max(0.0),
+    param(u_F_max1, output_limit.max[0], "N", "Most positive u_F1 the controller emits (> u_F_min1)").min(0.0),
+    param(u_F_max2, output_limit.max[1], "N", "Most positive u_F2 the controller emits (> u_F_min2)").min(0.0),
+}
 
 /// The controller's connectors: the joint state it feeds back and the force it commands (the
 /// plant's terminals of the same names, `super::terminals`), and what it tracks: the

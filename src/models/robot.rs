@@ -8,119 +8,127 @@ use nalgebra::Vector2;
 use super::{Events, bind, joint_name, terminals};
 use crate::fmi::model::{BuildError, ModelDescription, Slave};
 use crate::fmi::terminals::Terminal;
-use crate::fmi::variables::{
-    EnumType, Variable, choice, flag, input, integer, numbered, output, param,
-};
+use crate::fmi::variables::{self, EnumType, variables};
 use crate::robot::faults::FaultState;
 use crate::robot::{Plant, PlantParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
-pub const U_F1: u32 = 0;
-pub const U_F2: u32 = 1;
-pub const THETA: u32 = 2;
-pub const PHI: u32 = 3;
-pub const THETA_DOT: u32 = 4;
-pub const PHI_DOT: u32 = 5;
-pub const U1: u32 = 6;
-pub const U2: u32 = 7;
-pub const D1: u32 = 8;
-pub const D2: u32 = 9;
-pub const XI1: u32 = 10;
-pub const XI2: u32 = 11;
-pub const F_B1: u32 = 12;
-pub const F_B2: u32 = 13;
+/// The value reference of a variable of [`VARIABLES`]; a name the table lacks does not compile.
+const fn vr(name: &str) -> u32 {
+    variables::position(NAMES, name)
+}
+
+pub const U_F1: u32 = vr("u_F1");
+pub const U_F2: u32 = vr("u_F2");
+pub const THETA: u32 = vr("theta");
+pub const PHI: u32 = vr("phi");
+pub const THETA_DOT: u32 = vr("theta_dot");
+pub const PHI_DOT: u32 = vr("phi_dot");
+pub const U1: u32 = vr("u1");
+pub const U2: u32 = vr("u2");
+pub const D1: u32 = vr("d1");
+pub const D2: u32 = vr("d2");
+pub const XI1: u32 = vr("xi1");
+pub const XI2: u32 = vr("xi2");
+pub const F_B1: u32 = vr("F_b1");
+pub const F_B2: u32 = vr("F_b2");
+
+// `Slave::update_outputs` writes each diagnostic pair at vr and vr + 1, and
+// `update_requested_outputs` takes U1..=F_B2 to be exactly the diagnostics.
+const _: () = assert!(U2 == U1 + 1 && D2 == D1 + 1 && XI2 == XI1 + 1 && F_B2 == F_B1 + 1);
+const _: () = assert!(D1 == U2 + 1 && XI1 == D2 + 1 && F_B1 == XI2 + 1);
 
 const NONE: &[u32] = &[];
 
-#[rustfmt::skip]
-pub static VARIABLES: &[Variable] = &numbered([
-    input("u_F1", "N", "Commanded driving force of the theta actuator (force-equivalent, docs/model.md §3)"),
-    input("u_F2", "N", "Commanded driving force of the phi actuator (force-equivalent, docs/model.md §3)"),
-    output("theta", "rad", NONE, "Bending angle theta"),
-    output("phi", "rad", NONE, "Bending-plane angle phi"),
-    output("theta_dot", "rad/s", NONE, "Bending angle rate"),
-    output("phi_dot", "rad/s", NONE, "Bending-plane angle rate"),
-    output("u1", "N", NONE, "Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6), held over the last step"),
-    output("u2", "N", NONE, "Force applied by actuator 2 after saturation and fault (6), held over the last step"),
-    output("d1", "N", NONE, "External disturbance on theta"),
-    output("d2", "N", NONE, "External disturbance on phi"),
-    output("xi1", "N", NONE, "True lumped unknown term Delta xi of (7) on theta, for the force of the last step"),
-    output("xi2", "N", NONE, "True lumped unknown term Delta xi of (7) on phi, for the force of the last step"),
-    output("F_b1", "N", NONE, "Friction on theta"),
-    output("F_b2", "N", NONE, "Friction on phi"),
+variables! {
+    pub static VARIABLES, const NAMES from PlantParams;
+    input(u_F1, "N", "Commanded driving force of the theta actuator (force-equivalent, docs/model.md §3)"),
+    input(u_F2, "N", "Commanded driving force of the phi actuator (force-equivalent, docs/model.md §3)"),
+    output(theta, "rad", NONE, "Bending angle theta"),
+    output(phi, "rad", NONE, "Bending-plane angle phi"),
+    output(theta_dot, "rad/s", NONE, "Bending angle rate"),
+    output(phi_dot, "rad/s", NONE, "Bending-plane angle rate"),
+    output(u1, "N", NONE, "Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6), held over the last step"),
+    output(u2, "N", NONE, "Force applied by actuator 2 after saturation and fault (6), held over the last step"),
+    output(d1, "N", NONE, "External disturbance on theta"),
+    output(d2, "N", NONE, "External disturbance on phi"),
+    output(xi1, "N", NONE, "True lumped unknown term Delta xi of (7) on theta, for the force of the last step"),
+    output(xi2, "N", NONE, "True lumped unknown term Delta xi of (7) on phi, for the force of the last step"),
+    output(F_b1, "N", NONE, "Friction on theta"),
+    output(F_b2, "N", NONE, "Friction on phi"),
     // Robot geometry and materials (docs/model.md §5).
-    param("length", "robot.length", 0.210, "m", "Backbone length L (paper)").min(1e-6),
-    param("pitch_radius", "robot.pitch_radius", 0.005, "m", "Pitch radius r of the secondary backbones (paper)").min(0.0),
-    param("r_norm", "robot.r_norm", 0.005, "m", "Lever arm of the force-equivalent units (docs/model.md §3); 1 gives N.m").min(1e-9),
-    integer("disks", "robot.disks", 10, 1, 32, "Moving disks (spacers plus end disk), equally spaced"),
-    param("disk_diameter", "robot.disk_diameter", 0.016, "m", "Disk diameter").min(0.0),
-    param("spacer_thickness", "robot.spacer_thickness", 0.003, "m", "Spacer disk thickness").min(0.0),
-    param("end_disk_thickness", "robot.end_disk_thickness", 0.005, "m", "End disk thickness").min(0.0),
-    param("disk_density", "robot.disk_density", 2700.0, "kg/m3", "Disk density (Al 6061)").min(0.0),
-    param("tip_mass", "robot.tip_mass", 0.020, "kg", "Tool point mass at the end disk").min(0.0),
-    param("youngs_modulus", "robot.youngs_modulus", 60e9, "Pa", "Young's modulus of the NiTi backbones").min(0.0),
-    param("primary_diameter", "robot.primary_diameter", 1.0e-3, "m", "Primary backbone diameter").min(0.0),
-    param("secondary_diameter", "robot.secondary_diameter", 0.8e-3, "m", "Secondary backbone diameter").min(0.0),
-    param("backbone_density", "robot.backbone_density", 6450.0, "kg/m3", "Backbone density (NiTi)").min(0.0),
-    param("gravity_x", "robot.gravity[0]", 0.0, "m/s2", "Gravity, base-frame x component"),
-    param("gravity_y", "robot.gravity[1]", 0.0, "m/s2", "Gravity, base-frame y component"),
-    param("gravity_z", "robot.gravity[2]", -9.81, "m/s2", "Gravity, base-frame z component (robot upright)"),
-    param("epsilon_gen", "robot.epsilon_gen", 1e-4, "kg.m2", "Regularising inertia added to M (docs/model.md §4)").min(1e-12),
+    param(length, robot.length, "m", "Backbone length L (paper)").min(1e-6),
+    param(pitch_radius, robot.pitch_radius, "m", "Pitch radius r of the secondary backbones (paper)").min(0.0),
+    param(r_norm, robot.r_norm, "m", "Lever arm of the force-equivalent units (docs/model.md §3); 1 gives N.m").min(1e-9),
+    integer(disks, robot.disks, 1, 32, "Moving disks (spacers plus end disk), equally spaced"),
+    param(disk_diameter, robot.disk_diameter, "m", "Disk diameter").min(0.0),
+    param(spacer_thickness, robot.spacer_thickness, "m", "Spacer disk thickness").min(0.0),
+    param(end_disk_thickness, robot.end_disk_thickness, "m", "End disk thickness").min(0.0),
+    param(disk_density, robot.disk_density, "kg/m3", "Disk density (Al 6061)").min(0.0),
+    param(tip_mass, robot.tip_mass, "kg", "Tool point mass at the end disk").min(0.0),
+    param(youngs_modulus, robot.youngs_modulus, "Pa", "Young's modulus of the NiTi backbones").min(0.0),
+    param(primary_diameter, robot.primary_diameter, "m", "Primary backbone diameter").min(0.0),
+    param(secondary_diameter, robot.secondary_diameter, "m", "Secondary backbone diameter").min(0.0),
+    param(backbone_density, robot.backbone_density, "kg/m3", "Backbone density (NiTi)").min(0.0),
+    param(gravity_x, robot.gravity[0], "m/s2", "Gravity, base-frame x component"),
+    param(gravity_y, robot.gravity[1], "m/s2", "Gravity, base-frame y component"),
+    param(gravity_z, robot.gravity[2], "m/s2", "Gravity, base-frame z component (robot upright)"),
+    param(epsilon_gen, robot.epsilon_gen, "kg.m2", "Regularising inertia added to M (docs/model.md §4)").min(1e-12),
     // Uncertainty of the true plant against the nominal model.
-    param("mass_factor", "mass_factor", 1.2, "", "True masses and inertias = nominal x mass_factor (docs/model.md §5)").min(1e-6),
+    param(mass_factor, mass_factor, "", "True masses and inertias = nominal x mass_factor (docs/model.md §5)").min(1e-6),
     // Friction F_b (docs/equations.md §10).
-    flag("friction_enabled", "friction.enabled", true, "Apply the friction F_b"),
-    param("friction_viscous1", "friction.viscous[0]", 0.2, "N.s/rad", "Viscous friction on theta"),
-    param("friction_viscous2", "friction.viscous[1]", 1.3, "N.s/rad", "Viscous friction on phi"),
-    param("friction_theta_sin_amplitude", "friction.theta_sin_amplitude", -0.7, "N", "a1 of a1 sin(w1 theta) on theta"),
-    param("friction_theta_sin_frequency", "friction.theta_sin_frequency", 5.0, "1/rad", "w1 of a1 sin(w1 theta)"),
-    param("friction_phi_cos_amplitude", "friction.phi_cos_amplitude", 1.6, "N", "a2 of a2 cos(w2 theta_dot) on phi"),
-    param("friction_phi_cos_frequency", "friction.phi_cos_frequency", 3.0, "s/rad", "w2 of a2 cos(w2 theta_dot)"),
+    flag(friction_enabled, friction.enabled, "Apply the friction F_b"),
+    param(friction_viscous1, friction.viscous[0], "N.s/rad", "Viscous friction on theta"),
+    param(friction_viscous2, friction.viscous[1], "N.s/rad", "Viscous friction on phi"),
+    param(friction_theta_sin_amplitude, friction.theta_sin_amplitude, "N", "a1 of a1 sin(w1 theta) on theta"),
+    param(friction_theta_sin_frequency, friction.theta_sin_frequency, "1/rad", "w1 of a1 sin(w1 theta)"),
+    param(friction_phi_cos_amplitude, friction.phi_cos_amplitude, "N", "a2 of a2 cos(w2 theta_dot) on phi"),
+    param(friction_phi_cos_frequency, friction.phi_cos_frequency, "s/rad", "w2 of a2 cos(w2 theta_dot)"),
     // Disturbance d: two harmonics a sin(w t) + b cos(w t) per joint (docs/equations.md §10, reading (a)).
-    flag("disturbance_enabled", "disturbance.enabled", true, "Apply the disturbance d"),
-    param("d1_omega1", "disturbance.theta[0].omega", 1.0, "rad/s", "d1, first harmonic: angular frequency"),
-    param("d1_sin1", "disturbance.theta[0].sin", 2.0, "N", "d1, first harmonic: sine amplitude"),
-    param("d1_cos1", "disturbance.theta[0].cos", -1.0, "N", "d1, first harmonic: cosine amplitude"),
-    param("d1_omega2", "disturbance.theta[1].omega", 0.0, "rad/s", "d1, second harmonic: angular frequency"),
-    param("d1_sin2", "disturbance.theta[1].sin", 0.0, "N", "d1, second harmonic: sine amplitude"),
-    param("d1_cos2", "disturbance.theta[1].cos", 0.0, "N", "d1, second harmonic: cosine amplitude"),
-    param("d2_omega1", "disturbance.phi[0].omega", 1.0, "rad/s", "d2, first harmonic: angular frequency"),
-    param("d2_sin1", "disturbance.phi[0].sin", 5.0, "N", "d2, first harmonic: sine amplitude"),
-    param("d2_cos1", "disturbance.phi[0].cos", 0.0, "N", "d2, first harmonic: cosine amplitude"),
-    param("d2_omega2", "disturbance.phi[1].omega", 2.0, "rad/s", "d2, second harmonic: angular frequency"),
-    param("d2_sin2", "disturbance.phi[1].sin", 1.0, "N", "d2, second harmonic: sine amplitude"),
-    param("d2_cos2", "disturbance.phi[1].cos", 0.0, "N", "d2, second harmonic: cosine amplitude"),
+    flag(disturbance_enabled, disturbance.enabled, "Apply the disturbance d"),
+    param(d1_omega1, disturbance.theta[0].omega, "rad/s", "d1, first harmonic: angular frequency"),
+    param(d1_sin1, disturbance.theta[0].sin, "N", "d1, first harmonic: sine amplitude"),
+    param(d1_cos1, disturbance.theta[0].cos, "N", "d1, first harmonic: cosine amplitude"),
+    param(d1_omega2, disturbance.theta[1].omega, "rad/s", "d1, second harmonic: angular frequency"),
+    param(d1_sin2, disturbance.theta[1].sin, "N", "d1, second harmonic: sine amplitude"),
+    param(d1_cos2, disturbance.theta[1].cos, "N", "d1, second harmonic: cosine amplitude"),
+    param(d2_omega1, disturbance.phi[0].omega, "rad/s", "d2, first harmonic: angular frequency"),
+    param(d2_sin1, disturbance.phi[0].sin, "N", "d2, first harmonic: sine amplitude"),
+    param(d2_cos1, disturbance.phi[0].cos, "N", "d2, first harmonic: cosine amplitude"),
+    param(d2_omega2, disturbance.phi[1].omega, "rad/s", "d2, second harmonic: angular frequency"),
+    param(d2_sin2, disturbance.phi[1].sin, "N", "d2, second harmonic: sine amplitude"),
+    param(d2_cos2, disturbance.phi[1].cos, "N", "d2, second harmonic: cosine amplitude"),
     // Actuator faults (5)-(6), healthy before the onset (docs/equations.md §10).
-    flag("fault_enabled", "faults.enabled", true, "Apply the actuator faults"),
-    param("fault_onset", "faults.onset", 10.0, "s", "Fault onset time; the integrator lands on it"),
-    param("rho_mean1", "faults.rho_mean[0]", 0.7, "", "rho1 = rho_mean1 + rho_sin1 sin(w t) + rho_cos1 cos(w t) after the onset"),
-    param("rho_mean2", "faults.rho_mean[1]", 0.5, "", "rho2 = rho_mean2 + rho_sin2 sin(w t) + rho_cos2 cos(w t) after the onset"),
-    param("rho_sin1", "faults.rho_sin_amplitude[0]", 0.1, "", "Sine amplitude of rho1"),
-    param("rho_sin2", "faults.rho_sin_amplitude[1]", 0.0, "", "Sine amplitude of rho2"),
-    param("rho_cos1", "faults.rho_cos_amplitude[0]", 0.0, "", "Cosine amplitude of rho1"),
-    param("rho_cos2", "faults.rho_cos_amplitude[1]", 0.2, "", "Cosine amplitude of rho2"),
-    param("rho_omega", "faults.rho_omega", 1.0, "rad/s", "Angular frequency w of the gain faults"),
-    param("bias1", "faults.bias[0]", 0.6, "N", "Bias force varsigma1 after the onset"),
-    param("bias2", "faults.bias[1]", 0.8, "N", "Bias force varsigma2 after the onset"),
+    flag(fault_enabled, faults.enabled, "Apply the actuator faults"),
+    param(fault_onset, faults.onset, "s", "Fault onset time; the integrator lands on it"),
+    param(rho_mean1, faults.rho_mean[0], "", "rho1 = rho_mean1 + rho_sin1 sin(w t) + rho_cos1 cos(w t) after the onset"),
+    param(rho_mean2, faults.rho_mean[1], "", "rho2 = rho_mean2 + rho_sin2 sin(w t) + rho_cos2 cos(w t) after the onset"),
+    param(rho_sin1, faults.rho_sin_amplitude[0], "", "Sine amplitude of rho1"),
+    param(rho_sin2, faults.rho_sin_amplitude[1], "", "Sine amplitude of rho2"),
+    param(rho_cos1, faults.rho_cos_amplitude[0], "", "Cosine amplitude of rho1"),
+    param(rho_cos2, faults.rho_cos_amplitude[1], "", "Cosine amplitude of rho2"),
+    param(rho_omega, faults.rho_omega, "rad/s", "Angular frequency w of the gain faults"),
+    param(bias1, faults.bias[0], "N", "Bias force varsigma1 after the onset"),
+    param(bias2, faults.bias[1], "N", "Bias force varsigma2 after the onset"),
     // Beyond the paper, off by default: a fault that recovers, a stuck actuator (campaign).
-    flag("fault_recovers", "faults.recovers", false, "The gain and bias fault ends at fault_end (healthy again)"),
-    param("fault_end", "faults.end", 60.0, "s", "End of the gain and bias fault when fault_recovers; the integrator lands on it"),
-    flag("stuck_enabled", "faults.stuck", false, "One actuator delivers nothing of its command (rho = 0) over the stuck window"),
-    integer("stuck_joint", "faults.stuck_joint", 1, 1, 2, "The stuck actuator: 1 (theta) or 2 (phi)"),
-    param("stuck_start", "faults.stuck_start", 10.0, "s", "Start of the stuck window"),
-    param("stuck_duration", "faults.stuck_duration", 1.0, "s", "Length of the stuck window").min(1e-9),
+    flag(fault_recovers, faults.recovers, "The gain and bias fault ends at fault_end (healthy again)"),
+    param(fault_end, faults.end, "s", "End of the gain and bias fault when fault_recovers; the integrator lands on it"),
+    flag(stuck_enabled, faults.stuck, "One actuator delivers nothing of its command (rho = 0) over the stuck window"),
+    integer(stuck_joint, faults.stuck_joint, 1, 2, "The stuck actuator: 1 (theta) or 2 (phi)"),
+    param(stuck_start, faults.stuck_start, "s", "Start of the stuck window"),
+    param(stuck_duration, faults.stuck_duration, "s", "Length of the stuck window").min(1e-9),
     // Actuator range (an assumption of ours; the paper prints none).
-    flag("actuator_limit_enabled", "actuator_limit_enabled", true, "Saturate the commanded force at the actuator limit"),
-    param("actuator_limit1", "actuator_limit[0]", 50.0, "N", "Force range of actuator 1, |u_F1| <= limit").min(1e-9),
-    param("actuator_limit2", "actuator_limit[1]", 50.0, "N", "Force range of actuator 2, |u_F2| <= limit").min(1e-9),
+    flag(actuator_limit_enabled, actuator_limit_enabled, "Saturate the commanded force at the actuator limit"),
+    param(actuator_limit1, actuator_limit[0], "N", "Force range of actuator 1, |u_F1| <= limit").min(1e-9),
+    param(actuator_limit2, actuator_limit[1], "N", "Force range of actuator 2, |u_F2| <= limit").min(1e-9),
     // Initial state and integration.
-    param("theta0", "q0[0]", 0.0, "rad", "Initial theta"),
-    param("phi0", "q0[1]", 0.0, "rad", "Initial phi"),
-    param("theta_dot0", "q_dot0[0]", 0.0, "rad/s", "Initial theta rate"),
-    param("phi_dot0", "q_dot0[1]", 0.0, "rad/s", "Initial phi rate"),
-    choice("integrator", "integrator", &INTEGRATOR, 1, "Integration scheme: RK6 = 1, RK4 = 2"),
-    param("internal_step", "internal_step", 1e-3, "s", "Largest integrator step inside a communication step").min(1e-9),
-]);
+    param(theta0, q0[0], "rad", "Initial theta"),
+    param(phi0, q0[1], "rad", "Initial phi"),
+    param(theta_dot0, q_dot0[0], "rad/s", "Initial theta rate"),
+    param(phi_dot0, q_dot0[1], "rad/s", "Initial phi rate"),
+    choice(integrator, integrator, &INTEGRATOR, "Integration scheme: RK6 = 1, RK4 = 2"),
+    param(internal_step, internal_step, "s", "Largest integrator step inside a communication step").min(1e-9),
+}
 
 pub static INTEGRATOR: EnumType = EnumType {
     name: "Integrator",

@@ -51,13 +51,18 @@ pub struct DisturbanceParams {
     pub phi: [Harmonic; HARMONICS],
 }
 
+impl DisturbanceParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        enabled: true,
+        theta: [Harmonic::new(1.0, 2.0, -1.0), Harmonic::new(0.0, 0.0, 0.0)],
+        phi: [Harmonic::new(1.0, 5.0, 0.0), Harmonic::new(2.0, 1.0, 0.0)],
+    };
+}
+
 impl Default for DisturbanceParams {
     fn default() -> Self {
-        Self {
-            enabled: true,
-            theta: [Harmonic::new(1.0, 2.0, -1.0), Harmonic::default()],
-            phi: [Harmonic::new(1.0, 5.0, 0.0), Harmonic::new(2.0, 1.0, 0.0)],
-        }
+        Self::DEFAULT
     }
 }
 

@@ -38,23 +38,28 @@ pub struct FaultParams {
     pub stuck_duration: f64,
 }
 
+impl FaultParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        enabled: true,
+        onset: 10.0,
+        rho_mean: [0.7, 0.5],
+        rho_sin_amplitude: [0.1, 0.0],
+        rho_cos_amplitude: [0.0, 0.2],
+        rho_omega: 1.0,
+        bias: [0.6, 0.8],
+        recovers: false,
+        end: 60.0,
+        stuck: false,
+        stuck_joint: 1,
+        stuck_start: 10.0,
+        stuck_duration: 1.0,
+    };
+}
+
 impl Default for FaultParams {
     fn default() -> Self {
-        Self {
-            enabled: true,
-            onset: 10.0,
-            rho_mean: [0.7, 0.5],
-            rho_sin_amplitude: [0.1, 0.0],
-            rho_cos_amplitude: [0.0, 0.2],
-            rho_omega: 1.0,
-            bias: [0.6, 0.8],
-            recovers: false,
-            end: 60.0,
-            stuck: false,
-            stuck_joint: 1,
-            stuck_start: 10.0,
-            stuck_duration: 1.0,
-        }
+        Self::DEFAULT
     }
 }
 

@@ -23,16 +23,21 @@ pub struct FrictionParams {
     pub phi_cos_frequency: f64,
 }
 
+impl FrictionParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        enabled: true,
+        viscous: [0.2, 1.3],
+        theta_sin_amplitude: -0.7,
+        theta_sin_frequency: 5.0,
+        phi_cos_amplitude: 1.6,
+        phi_cos_frequency: 3.0,
+    };
+}
+
 impl Default for FrictionParams {
     fn default() -> Self {
-        Self {
-            enabled: true,
-            viscous: [0.2, 1.3],
-            theta_sin_amplitude: -0.7,
-            theta_sin_frequency: 5.0,
-            phi_cos_amplitude: 1.6,
-            phi_cos_frequency: 3.0,
-        }
+        Self::DEFAULT
     }
 }
 

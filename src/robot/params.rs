@@ -47,25 +47,30 @@ pub struct RobotParams {
     pub epsilon_gen: f64,
 }
 
+impl RobotParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        length: 0.210,
+        pitch_radius: 0.005,
+        r_norm: 0.005,
+        disks: 10,
+        disk_diameter: 0.016,
+        spacer_thickness: 0.003,
+        end_disk_thickness: 0.005,
+        disk_density: 2700.0,
+        tip_mass: 0.020,
+        youngs_modulus: 60e9,
+        primary_diameter: 1.0e-3,
+        secondary_diameter: 0.8e-3,
+        backbone_density: 6450.0,
+        gravity: [0.0, 0.0, -9.81],
+        epsilon_gen: 1e-4,
+    };
+}
+
 impl Default for RobotParams {
     fn default() -> Self {
-        Self {
-            length: 0.210,
-            pitch_radius: 0.005,
-            r_norm: 0.005,
-            disks: 10,
-            disk_diameter: 0.016,
-            spacer_thickness: 0.003,
-            end_disk_thickness: 0.005,
-            disk_density: 2700.0,
-            tip_mass: 0.020,
-            youngs_modulus: 60e9,
-            primary_diameter: 1.0e-3,
-            secondary_diameter: 0.8e-3,
-            backbone_density: 6450.0,
-            gravity: [0.0, 0.0, -9.81],
-            epsilon_gen: 1e-4,
-        }
+        Self::DEFAULT
     }
 }
 

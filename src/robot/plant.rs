@@ -59,21 +59,26 @@ pub struct PlantParams {
     pub internal_step: f64,
 }
 
+impl PlantParams {
+    /// The defaults as a constant, which the FMU variable tables read their start values from.
+    pub const DEFAULT: Self = Self {
+        robot: RobotParams::DEFAULT,
+        mass_factor: 1.2,
+        friction: FrictionParams::DEFAULT,
+        disturbance: DisturbanceParams::DEFAULT,
+        faults: FaultParams::DEFAULT,
+        actuator_limit_enabled: true,
+        actuator_limit: [50.0, 50.0],
+        q0: [0.0, 0.0],
+        q_dot0: [0.0, 0.0],
+        integrator: Integrator::Rk6,
+        internal_step: 1e-3,
+    };
+}
+
 impl Default for PlantParams {
     fn default() -> Self {
-        Self {
-            robot: RobotParams::default(),
-            mass_factor: 1.2,
-            friction: FrictionParams::default(),
-            disturbance: DisturbanceParams::default(),
-            faults: FaultParams::default(),
-            actuator_limit_enabled: true,
-            actuator_limit: [50.0, 50.0],
-            q0: [0.0, 0.0],
-            q_dot0: [0.0, 0.0],
-            integrator: Integrator::Rk6,
-            internal_step: 1e-3,
-        }
+        Self::DEFAULT
     }
 }
 
