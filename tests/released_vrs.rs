@@ -154,3 +154,26 @@ fn a_renamed_variable_breaks_its_released_row() {
     let renamed = rows[0].replacen(MODELS[0].variables[0].name, "renamed", 1);
     assert!(broken(&renamed).is_some(), "{renamed}");
 }
+
+/// FMI 3.0 declares `time` with the first value reference after a table's (`time_vr`), and a
+/// master may hold that number like any other, so it keeps its released number too: in a
+/// released list it is the model's row count. Appending a variable would move it, so a model
+/// that appends one must first give `time` a number of its own.
+#[test]
+fn fmi3_time_keeps_its_released_value_reference() {
+    for (file, rows) in released_lists() {
+        for m in MODELS {
+            let released = rows
+                .iter()
+                .filter(|r| r.split('\t').next() == Some(m.model_identifier))
+                .count() as u32;
+            assert_eq!(
+                m.time_vr(),
+                released,
+                "{file}: {} declares time with value reference {} in FMI 3.0, released as {released}",
+                m.model_identifier,
+                m.time_vr()
+            );
+        }
+    }
+}
