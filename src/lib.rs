@@ -5,7 +5,7 @@
 //! Layers (dependencies point down only):
 //! - [`robot`], [`control`], [`sim`]: the pure-Rust plant, controllers and closed-loop runner,
 //!   free of FFI.
-//! - [`fmi`]: what both FMI adapters share; [`fmi2`], [`fmi3`]: the FMI 2.0 (34 exports) and
+//! - [`fmi`]: what both FMI adapters share; [`fmi2`], [`fmi3`]: the FMI 2.0 and
 //!   FMI 3.0 co-simulation adapters, thin over it; [`models`]: the two
 //!   models' variable tables, bound to the core.
 //! - [`capi`]: the native C API (`crf_*`) over the core.

@@ -1,5 +1,5 @@
-//! The 34 functions of the FMI 2.0 co-simulation API (25 common, 9 co-simulation), written once
-//! for every model. Each converts its C types and hands over to the shared driver
+//! The functions of the FMI 2.0 co-simulation API, the common ones and the co-simulation ones,
+//! written once for every model. Each converts its C types and hands over to the shared driver
 //! (`crate::fmi::ffi`: pointer checks, state machine, panic barrier) and `crate::fmi::instance`.
 #![allow(non_snake_case, non_upper_case_globals)]
 
