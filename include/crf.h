@@ -45,9 +45,8 @@
 #define CRF_API_VERSION 3
 
 /**
- * Result of a `crf_*` call: `CRF_OK` (0) or a negative error code. The message of the failure is
- * in `crf_last_error()` (and in the handle's own last-error message when a valid handle was
- * passed).
+ * Result of a `crf_*` call: `CRF_OK` (0) or a negative error code. The message of the failure is in
+ * `crf_last_error()` (and in the handle's own last-error message when a valid handle was passed).
  */
 enum CrfStatus
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -113,7 +112,7 @@ typedef int32_t CrfStatus;
 #endif // __cplusplus
 
 /**
- * The control law in a controller; `CrfControllerParams::algorithm`.
+ * Control law in the controller slot.
  */
 enum CrfAlgorithm
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -121,15 +120,15 @@ enum CrfAlgorithm
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
     /**
-     * The paper's AFTC (the default).
+     * The paper's adaptive fault-tolerant control (BLF + FAT + disturbance observer).
      */
     CRF_ALGORITHM_AFTC = 1,
     /**
-     * PID baseline.
+     * PID baseline (docs/equations.md §11).
      */
     CRF_ALGORITHM_PID = 2,
     /**
-     * AFFTC baseline.
+     * Adaptive fuzzy fault-tolerant baseline, completion of docs/equations.md §12.
      */
     CRF_ALGORITHM_AFFTC = 3,
 };
@@ -142,7 +141,7 @@ typedef int32_t CrfAlgorithm;
 #endif // __cplusplus
 
 /**
- * Reading of the observer's printed Psi(e2) = 3 e2^2 + 2 e2 (docs/equations.md §8); `CrfAftcParams::psi`.
+ * Reading of the observer function Psi(e2) (docs/equations.md §8).
  */
 enum CrfPsiForm
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -150,7 +149,7 @@ enum CrfPsiForm
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
     /**
-     * Psi = a e2^2 + b e2, literal (the default).
+     * Psi = a e2^2 + b e2, as printed.
      */
     CRF_PSI_P1 = 1,
     /**
@@ -167,7 +166,7 @@ typedef int32_t CrfPsiForm;
 #endif // __cplusplus
 
 /**
- * AFFTC barrier variable (docs/equations.md §12); `CrfAfftcParams::barrier`.
+ * AFFTC barrier variable z (docs/equations.md §12).
  */
 enum CrfBarrierForm
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -175,11 +174,11 @@ enum CrfBarrierForm
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
     /**
-     * z = s, symmetric barrier |s| < b (the default).
+     * z = s, |s| < b (executable completion).
      */
     CRF_BARRIER_SYMMETRIC = 1,
     /**
-     * z = s -/+ b, as printed.
+     * z = s -/+ b as printed (not executable from the paper's initial state).
      */
     CRF_BARRIER_SHIFTED = 2,
 };
@@ -192,7 +191,7 @@ typedef int32_t CrfBarrierForm;
 #endif // __cplusplus
 
 /**
- * The plant's integration scheme; `CrfPlantParams::integrator`.
+ * The plant's fixed-step scheme inside a communication step (docs/model.md §6).
  */
 enum CrfIntegrator
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -200,7 +199,7 @@ enum CrfIntegrator
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
     /**
-     * Butcher's 7-stage sixth-order Runge-Kutta (the default, internal_step 1 ms).
+     * Butcher's 7-stage sixth-order Runge-Kutta: 7 evaluations per internal step.
      */
     CRF_INTEGRATOR_RK6 = 1,
     /**
@@ -1068,6 +1067,34 @@ const char *crf_controller_last_error(const struct CrfController *c);
  * memory for one `CrfControllerParams`. Thread-safe: touches no shared state.
  */
 CrfStatus crf_controller_default_params(struct CrfControllerParams *out);
+
+/**
+ * The C type name (`"CrfStatus"`) of enumeration number `enumeration`, numbered from 0 in the
+ * order of the enums in this header, or NULL for a number past the last one: count them by
+ * asking for 0, 1, ... until NULL.
+ *
+ * # Safety
+ * Always safe to call, from any thread. The string is static; do not free it.
+ */
+const char *crf_enumeration_name(uint32_t enumeration);
+
+/**
+ * Item number `item` (0, 1, ...) of enumeration number `enumeration` (as
+ * `crf_enumeration_name`): `*c_name` gets its C constant (`"CRF_ALGORITHM_PID"`), `*name` its
+ * name in the FMUs' model descriptions (`"PID"`; lower-cased, in scenario files) and `*value`
+ * its number. An index past the last returns `CRF_ERR_INVALID_ARGUMENT`, so a loop over `item`
+ * ends at the first error. Allocation-free.
+ *
+ * # Safety
+ * `c_name`, `name` and `value` must each be NULL (rejected with `CRF_ERR_NULL_POINTER`) or
+ * point to writable, aligned memory of their type; nothing is written on error. The strings are
+ * static; do not free them. Thread-safe: touches no shared state.
+ */
+CrfStatus crf_enumeration_item(uint32_t enumeration,
+                               uint32_t item,
+                               const char **c_name,
+                               const char **name,
+                               int32_t *value);
 
 /**
  * Message of the most recent failed `crf_*` call on the calling thread (including create

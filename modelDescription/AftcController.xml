@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{41cdab96-faed-7e4f-106d-d8b4b49fe954}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{9b2e8d9b-76a5-8004-c8b6-3ff49d5dc8bb}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="AftcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/N"><BaseUnit kg="-1" m="-1" s="2"/></Unit>
@@ -176,7 +176,7 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="algorithm" valueReference="31" description="Control law: AFTC = 1, PID = 2, AFFTC = 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="algorithm" valueReference="31" description="Control law (the items of Algorithm)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Algorithm" start="1"/>
     </ScalarVariable>
     <!-- index 33 -->
@@ -292,7 +292,7 @@
       <Real unit="rad/s" start="0.5235987755982988"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="psi" valueReference="60" description="AFTC: reading of Psi(e2): P1 = 1 (printed), P3 = 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="psi" valueReference="60" description="AFTC: reading of Psi(e2) (the items of PsiForm)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="PsiForm" start="1"/>
     </ScalarVariable>
     <!-- index 62 -->
@@ -392,7 +392,7 @@
       <Real unit="s" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="afftc_barrier" valueReference="85" description="AFFTC: barrier variable: Symmetric = 1, Shifted = 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="afftc_barrier" valueReference="85" description="AFFTC: barrier variable (the items of BarrierForm)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="BarrierForm" start="1"/>
     </ScalarVariable>
     <!-- index 87 -->

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ContinuumRobot" guid="{a6385ccc-36b1-fb2d-b726-d244d542868a}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="ContinuumRobot" guid="{8038cc44-8c61-5934-5e00-cdbff1c2c61b}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ContinuumRobot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
@@ -337,7 +337,7 @@
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="integrator" valueReference="76" description="Integration scheme: RK6 = 1, RK4 = 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="integrator" valueReference="76" description="Integration scheme (the items of Integrator)" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Integrator" start="1"/>
     </ScalarVariable>
     <!-- index 78 -->

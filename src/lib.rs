@@ -9,9 +9,12 @@
 //!   FMI 3.0 co-simulation adapters, thin over it; [`models`]: the two
 //!   models' variable tables, bound to the core.
 //! - [`capi`]: the native C API (`crf_*`) over the core.
+//!
+//! [`enumeration`] declares every enumeration of the interface once, for all the layers.
 
 pub mod capi;
 pub mod control;
+pub mod enumeration;
 pub mod fmi;
 pub mod fmi2;
 pub mod fmi3;

@@ -31,8 +31,8 @@ fn text(
     Ok(t.to_str().unwrap().to_string())
 }
 
-const AFTC: i32 = CrfAlgorithm::CRF_ALGORITHM_AFTC as i32;
-const PID: i32 = CrfAlgorithm::CRF_ALGORITHM_PID as i32;
+const AFTC: i32 = Algorithm::Aftc as i32;
+const PID: i32 = Algorithm::Pid as i32;
 
 #[test]
 fn a_row_from_the_c_api_is_the_campaign_row() {

@@ -7,6 +7,7 @@ use std::ptr::{null, null_mut};
 
 use crf::capi::CrfStatus::{self, *};
 use crf::capi::*;
+use crf::robot::integrator::Integrator;
 
 fn text(p: *const std::ffi::c_char) -> String {
     assert!(!p.is_null(), "message pointers are never NULL");
@@ -407,7 +408,7 @@ fn defaults_round_trip_through_the_c_structs() {
     }
     // The other scheme travels too, both ways.
     let mut rk4 = plant_params();
-    rk4.integrator = CrfIntegrator::CRF_INTEGRATOR_RK4 as i32;
+    rk4.integrator = Integrator::Rk4 as i32;
     let core = rk4.to_core().unwrap();
     assert_eq!(core.integrator, crf::robot::integrator::Integrator::Rk4);
     assert_eq!(CrfPlantParams::from(&core), rk4);
@@ -549,11 +550,139 @@ fn messages_belong_to_their_handle_and_thread_and_survive_success() {
 
 #[test]
 fn status_names_and_versions() {
-    for s in CrfStatus::all() {
-        assert_eq!(text(unsafe { crf_status_name(s as i32) }), s.name());
+    for s in CrfStatus::ALL {
+        assert_eq!(text(unsafe { crf_status_name(s as i32) }), s.c_name());
     }
     assert_eq!(text(unsafe { crf_status_name(-1) }), "CRF_ERR_NULL_POINTER");
     assert_eq!(text(unsafe { crf_status_name(42) }), "CRF_UNKNOWN_STATUS");
     assert_eq!(text(unsafe { crf_version() }), env!("CARGO_PKG_VERSION"));
     assert_eq!(unsafe { crf_api_version() }, CRF_API_VERSION);
+}
+
+/// Every (C name, name, value) `crf_enumeration_item` lists, until its first error.
+fn enumeration_items(e: u32) -> Vec<(String, String, i32)> {
+    let mut items = Vec::new();
+    for i in 0.. {
+        let (mut c_name, mut name, mut value) = (null(), null(), 0);
+        match unsafe { crf_enumeration_item(e, i, &mut c_name, &mut name, &mut value) } {
+            CRF_OK => items.push((text(c_name), text(name), value)),
+            status => {
+                assert_eq!(status, CRF_ERR_INVALID_ARGUMENT);
+                assert!(last().contains(&format!("item = {i}")), "{}", last());
+                break;
+            }
+        }
+    }
+    items
+}
+
+/// The enumerations the library lists are the header's enums with the numbers the functions
+/// take and return: each listed status is what `crf_status_name` names, each listed algorithm
+/// and integrator is accepted by create and the numbers between them are rejected.
+#[test]
+fn enumerations_list_the_numbers_the_functions_use() {
+    let names: Vec<String> = (0..)
+        .map(|e| unsafe { crf_enumeration_name(e) })
+        .take_while(|p| !p.is_null())
+        .map(text)
+        .collect();
+    let header =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/include/crf.h")).unwrap();
+    let in_header: Vec<&str> = header
+        .lines()
+        .filter_map(|l| l.strip_prefix("enum "))
+        .collect();
+    assert_eq!(names, in_header);
+    let index = |name: &str| names.iter().position(|n| n == name).unwrap() as u32;
+
+    let statuses = enumeration_items(index("CrfStatus"));
+    assert_eq!(statuses.len(), CrfStatus::ALL.len());
+    for (c_name, name, value) in &statuses {
+        assert_eq!(&text(unsafe { crf_status_name(*value) }), c_name);
+        assert_eq!(c_name.strip_prefix("CRF_"), Some(name.as_str()));
+    }
+
+    let algorithms = enumeration_items(index("CrfAlgorithm"));
+    let values: Vec<i32> = algorithms.iter().map(|a| a.2).collect();
+    for v in values[0] - 1..=values[values.len() - 1] + 1 {
+        let mut p = controller_params();
+        p.algorithm = v;
+        match controller(&p) {
+            Ok(c) => unsafe { crf_controller_free(c) },
+            Err((status, message)) => {
+                assert!(!values.contains(&v), "{v}: {message}");
+                assert_eq!(status, CRF_ERR_INVALID_PARAMETER);
+                for (c_name, _, value) in &algorithms {
+                    assert!(
+                        message.contains(&format!("{value} ({c_name})")),
+                        "{message}"
+                    );
+                }
+            }
+        }
+    }
+    // The name is the scenario files' spelling, in any case.
+    for (_, name, value) in &algorithms {
+        let a = crf::control::Algorithm::from_name(name);
+        assert_eq!(a.map(|a| a as i32), Some(*value), "{name}");
+    }
+    let integrators = enumeration_items(index("CrfIntegrator"));
+    for (_, _, v) in &integrators {
+        let mut p = plant_params();
+        p.integrator = *v;
+        let mut plant = null_mut();
+        assert_eq!(unsafe { crf_plant_create(&p, &mut plant) }, CRF_OK, "{v}");
+        unsafe { crf_plant_free(plant) };
+    }
+    for (_, name, value) in &integrators {
+        let i = Integrator::from_name(name);
+        assert_eq!(i.map(|i| i as i32), Some(*value), "{name}");
+    }
+}
+
+#[test]
+fn enumeration_functions_reject_bad_arguments() {
+    assert!(unsafe { crf_enumeration_name(u32::MAX) }.is_null());
+    let count = (0..)
+        .take_while(|e| !unsafe { crf_enumeration_name(*e) }.is_null())
+        .count() as u32;
+    let sentinel = 0x5a5a as *const std::ffi::c_char;
+    let (mut c_name, mut name, mut value) = (sentinel, sentinel, 77);
+    for e in [count, u32::MAX] {
+        let status = unsafe { crf_enumeration_item(e, 0, &mut c_name, &mut name, &mut value) };
+        assert_eq!(status, CRF_ERR_INVALID_ARGUMENT);
+        assert!(last().contains(&format!("enumeration = {e}")), "{}", last());
+    }
+    let status = unsafe { crf_enumeration_item(0, u32::MAX, &mut c_name, &mut name, &mut value) };
+    assert_eq!(status, CRF_ERR_INVALID_ARGUMENT);
+    assert_eq!(
+        (c_name, name, value),
+        (sentinel, sentinel, 77),
+        "written on error"
+    );
+    unsafe {
+        assert_eq!(
+            crf_enumeration_item(0, 0, null_mut(), &mut name, &mut value),
+            CRF_ERR_NULL_POINTER
+        );
+        assert_eq!(
+            crf_enumeration_item(0, 0, &mut c_name, null_mut(), &mut value),
+            CRF_ERR_NULL_POINTER
+        );
+        assert_eq!(
+            crf_enumeration_item(0, 0, &mut c_name, &mut name, null_mut()),
+            CRF_ERR_NULL_POINTER
+        );
+        let mut words = [0i32; 2];
+        let odd = words.as_mut_ptr().cast::<u8>().add(1).cast::<i32>();
+        assert_eq!(
+            crf_enumeration_item(0, 0, &mut c_name, &mut name, odd),
+            CRF_ERR_MISALIGNED_POINTER
+        );
+    }
+    assert_eq!(
+        (c_name, name, value),
+        (sentinel, sentinel, 77),
+        "written on error"
+    );
 }

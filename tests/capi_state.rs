@@ -7,6 +7,7 @@ use std::ptr::null_mut;
 
 use crf::capi::CrfStatus::*;
 use crf::capi::*;
+use crf::control::Algorithm;
 
 const T: f64 = 1e-3;
 
@@ -16,7 +17,7 @@ struct Loop {
 }
 
 impl Loop {
-    fn new(algorithm: CrfAlgorithm) -> Self {
+    fn new(algorithm: Algorithm) -> Self {
         unsafe {
             let mut pp = std::mem::MaybeUninit::uninit();
             let mut cp = std::mem::MaybeUninit::uninit();
@@ -127,11 +128,7 @@ fn controller_message(c: *const CrfController) -> String {
 
 #[test]
 fn restored_state_continues_bit_identically_across_the_fault_onset() {
-    for algorithm in [
-        CrfAlgorithm::CRF_ALGORITHM_AFTC,
-        CrfAlgorithm::CRF_ALGORITHM_PID,
-        CrfAlgorithm::CRF_ALGORITHM_AFFTC,
-    ] {
+    for algorithm in [Algorithm::Aftc, Algorithm::Pid, Algorithm::Afftc] {
         let mut a = Loop::new(algorithm);
         a.run(0, 9_900);
         let saved = a.save();
@@ -147,7 +144,7 @@ fn restored_state_continues_bit_identically_across_the_fault_onset() {
 
 #[test]
 fn size_query_and_buffer_too_small() {
-    let l = Loop::new(CrfAlgorithm::CRF_ALGORITHM_AFTC);
+    let l = Loop::new(Algorithm::Aftc);
     unsafe {
         let mut size = 0usize;
         assert_eq!(crf_controller_state_size(l.controller, &mut size), CRF_OK);
@@ -191,13 +188,13 @@ fn size_query_and_buffer_too_small() {
 
 #[test]
 fn bad_blobs_are_rejected_and_change_nothing() {
-    let mut l = Loop::new(CrfAlgorithm::CRF_ALGORITHM_AFTC);
+    let mut l = Loop::new(Algorithm::Aftc);
     l.run(0, 50);
     let (c_blob, p_blob) = l.save();
     // Move on, so that loading any part of the old blobs would show.
     l.run(50, 50);
     let now = l.save();
-    let pid = Loop::new(CrfAlgorithm::CRF_ALGORITHM_PID);
+    let pid = Loop::new(Algorithm::Pid);
     let (pid_blob, _) = pid.save();
 
     let mut flipped = c_blob.clone();
@@ -267,7 +264,7 @@ fn bad_blobs_are_rejected_and_change_nothing() {
 
 #[test]
 fn restore_discards_a_pending_sample() {
-    let mut l = Loop::new(CrfAlgorithm::CRF_ALGORITHM_AFTC);
+    let mut l = Loop::new(Algorithm::Aftc);
     let saved = l.save();
     let (q, mut u) = ([0.0; 2], [0.0; 2]);
     unsafe {

@@ -22,15 +22,59 @@ fn generated() -> &'static str {
     HEADER.get_or_init(|| {
         let config = cbindgen::Config::from_file(root().join("cbindgen.toml"))
             .expect("cbindgen.toml parses");
-        let bindings = cbindgen::Builder::new()
+        let enums = Path::new(env!("CARGO_TARGET_TMPDIR")).join("crf_enumerations.rs");
+        std::fs::write(&enums, enumerations_source()).unwrap();
+        let mut builder = cbindgen::Builder::new()
             .with_config(config)
             .with_src(root().join("src/capi/mod.rs"))
-            .generate()
-            .expect("cbindgen generates the header");
+            .with_src(&enums);
+        // Also the enums no signature names (their struct fields are int32_t, so that any value
+        // a C caller writes is checked, not trusted).
+        for e in ENUMERATIONS {
+            builder = builder.include_item(e.c_type);
+        }
+        let bindings = builder.generate().expect("cbindgen generates the header");
         let mut out = Vec::new();
         bindings.write(&mut out);
         String::from_utf8(out).expect("UTF-8 header")
     })
+}
+
+/// The C enums as Rust source for cbindgen, which does not expand the `declare!` invocations
+/// they come from: one `#[repr(i32)]` enum per entry of `crf::capi::ENUMERATIONS`, each
+/// description a doc comment.
+fn enumerations_source() -> String {
+    fn doc(out: &mut String, indent: &str, text: &str) {
+        let mut text = text.to_string();
+        if !text.ends_with('.') {
+            text.push('.');
+        }
+        // The header's line: indent, " * ", the text; cbindgen's line_length is 100.
+        let width = 100 - indent.len() - 3;
+        let mut line = String::new();
+        for word in text.split_whitespace() {
+            if !line.is_empty() && line.len() + 1 + word.len() > width {
+                out.push_str(&format!("{indent}/// {line}\n"));
+                line.clear();
+            }
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            line.push_str(word);
+        }
+        out.push_str(&format!("{indent}/// {line}\n"));
+    }
+    let mut out = String::new();
+    for e in ENUMERATIONS {
+        doc(&mut out, "", e.description);
+        out.push_str(&format!("#[repr(i32)]\npub enum {} {{\n", e.c_type));
+        for i in e.items {
+            doc(&mut out, "    ", i.description);
+            out.push_str(&format!("    {} = {},\n", i.c_name, i.value));
+        }
+        out.push_str("}\n\n");
+    }
+    out
 }
 
 /// Writes the generated header into a fresh directory, so the compile tests do not race with a
@@ -204,8 +248,8 @@ fn c_layouts_and_constants_equal_rust() {
          int main(void) {\n",
     );
     program += lines;
-    for s in CrfStatus::all() {
-        program += &format!("  printf(\"{0} %d\\n\", (int){0});\n", s.name());
+    for s in CrfStatus::ALL {
+        program += &format!("  printf(\"{0} %d\\n\", (int){0});\n", s.c_name());
     }
     program += "  return 0;\n}\n";
     std::fs::write(dir.join("layout.c"), program).unwrap();
@@ -225,8 +269,11 @@ fn c_layouts_and_constants_equal_rust() {
             "C layout of {name} (sizeof, alignment)"
         );
     }
-    for s in CrfStatus::all() {
-        assert_eq!(lines.next().unwrap(), format!("{} {}", s.name(), s as i32));
+    for s in CrfStatus::ALL {
+        assert_eq!(
+            lines.next().unwrap(),
+            format!("{} {}", s.c_name(), s as i32)
+        );
     }
 }
 
@@ -276,7 +323,9 @@ fn checked_in_c_api_reference_matches_the_header() {
         for line in text.lines() {
             let words: Vec<&str> = line.split_whitespace().collect();
             let name = match words[..] {
-                ["pub", "struct" | "enum", name, ..] if name.starts_with("Crf") => name,
+                ["pub", "struct" | "enum", name, ..] if name.starts_with("Crf") => {
+                    name.trim_end_matches(':')
+                }
                 ["pub", "const", name, ..] if name.starts_with("CRF_") => {
                     name.trim_end_matches(':')
                 }
@@ -423,13 +472,14 @@ mod c_api {
     }
 
     /// The topics, by the file of src/capi/ that defines an item, in page order.
-    const TOPICS: [(&str, &[&str]); 9] = [
+    const TOPICS: [(&str, &[&str]); 10] = [
         ("Controller", &["controller.rs"]),
         ("Plant", &["plant.rs"]),
         ("Saving and restoring state", &["state.rs"]),
         ("Campaigns and scenarios", &["campaign.rs"]),
         ("Errors", &["status.rs", "message.rs"]),
         ("Versions", &["version.rs"]),
+        ("Enumerations", &["enumeration.rs"]),
         (
             "Controller parameters",
             &["controller_params.rs", "law_params.rs"],
@@ -451,12 +501,24 @@ mod c_api {
                 format!("fn {name}("),
                 format!("struct {name} "),
                 format!("enum {name} "),
+                format!("enum {name}: "),
                 format!("const {name}: "),
             ]
             .iter()
             .any(|d| text.contains(d.as_str()));
             if defines {
                 found.push(path.file_name().unwrap().to_string_lossy().into_owned());
+            }
+        }
+        // An enum of crf::capi::ENUMERATIONS is declared in the core; its topic is the file
+        // whose struct field holds it ("A `CrfAlgorithm` value.").
+        if found.is_empty() {
+            for entry in std::fs::read_dir(root().join("src/capi")).unwrap() {
+                let path = entry.unwrap().path();
+                let text = std::fs::read_to_string(&path).unwrap();
+                if text.contains(&format!("/// A `{name}` value.")) {
+                    found.push(path.file_name().unwrap().to_string_lossy().into_owned());
+                }
             }
         }
         assert_eq!(found.len(), 1, "{name} defined in {found:?}");
@@ -570,7 +632,7 @@ mod c_api {
 
     /// The topics of the first page (functions); the rest are the second (parameter and
     /// output types).
-    const FIRST_PAGE: usize = 6;
+    const FIRST_PAGE: usize = 7;
 
     /// docs/reference/c-api.md: the handles and functions, by topic.
     pub fn functions_page(items: &[Item]) -> String {

@@ -89,12 +89,13 @@ fn variable_reference_has_a_row_per_variable() {
         assert_eq!(time[1], m.time_vr().to_string());
         assert_eq!(time[2], "independent");
         for e in m.enumerations {
-            for (item, value, _) in e.items {
+            for i in e.items {
                 assert!(
                     rows.iter()
-                        .any(|r| r[0] == format!("`{item}`") && r[1] == value.to_string()),
-                    "{}: no item {item}",
-                    e.name
+                        .any(|r| r[0] == format!("`{}`", i.name) && r[1] == i.value.to_string()),
+                    "{}: no item {}",
+                    e.name,
+                    i.name
                 );
             }
         }

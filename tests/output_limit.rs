@@ -250,6 +250,7 @@ fn the_range_is_validated_and_named_in_scenario_files() {
 mod capi {
     use crf::capi::CrfStatus::{self, *};
     use crf::capi::*;
+    use crf::control::Algorithm;
 
     fn params() -> CrfControllerParams {
         let mut p = std::mem::MaybeUninit::uninit();
@@ -303,7 +304,7 @@ mod capi {
 
         // PID at θ = 10 rad: −K_p θ = −100 N, emitted as −50 N.
         let mut pid = params();
-        pid.algorithm = CrfAlgorithm::CRF_ALGORITHM_PID as i32;
+        pid.algorithm = Algorithm::Pid as i32;
         for (enabled, emitted) in [(1, -50.0), (0, -100.0)] {
             pid.output_limit.enabled = enabled;
             let c = create(&pid).unwrap();

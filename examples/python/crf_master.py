@@ -6,7 +6,7 @@ feedthrough: the control for this very state), set it as the robot's input, then
 from t_k over h. Every output of both FMUs is recorded at every t_k.
 
     from crf_master import closed_loop
-    run = closed_loop("fmu/ContinuumRobot.fmu", "fmu/AftcController.fmu", algorithm=1)
+    run = closed_loop("fmu/ContinuumRobot.fmu", "fmu/AftcController.fmu", algorithm="aftc")
     run["e1_1"], run["k_b1"], run["u_F1"], ...   # numpy arrays over run["time"]
 """
 
@@ -17,7 +17,13 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-ALGORITHMS = {"aftc": 1, "pid": 2, "afftc": 3}
+
+
+def enumeration(md, type_name):
+    """{lower-cased item name: value} of the Enumeration type `type_name` of a model
+    description: the numbers come from the FMU, as the FMU defines them."""
+    t = next(t for t in md.typeDefinitions if t.name == type_name)
+    return {item.name.lower(): int(item.value) for item in t.items}
 
 
 class Slave:
@@ -77,14 +83,16 @@ def outputs(slave, kind):
     return [v.name for v in slave.md.modelVariables if v.causality == "output" and v.type == kind]
 
 
-def closed_loop(robot_path, controller_path, algorithm=1, t_end=60.0, h=1e-3,
+def closed_loop(robot_path, controller_path, algorithm="aftc", t_end=60.0, h=1e-3,
                 robot_parameters=None, controller_parameters=None):
-    """Runs the loop from 0 to t_end with step h; returns {name: np.array} of all outputs."""
+    """Runs the loop from 0 to t_end with step h; returns {name: np.array} of all outputs.
+    `algorithm`: an item of the controller's Algorithm type by name ("pid") or number."""
     robot = Slave(robot_path, "robot")
     ctrl = Slave(controller_path, "controller")
     try:
         robot.set_parameters(robot_parameters or {})
-        ctrl.set_parameters({"algorithm": ALGORITHMS.get(algorithm, algorithm),
+        algorithms = enumeration(ctrl.md, "Algorithm")
+        ctrl.set_parameters({"algorithm": algorithms.get(str(algorithm).lower(), algorithm),
                              **(controller_parameters or {})})
         for s in (robot, ctrl):
             s.fmu.setupExperiment(startTime=0.0, stopTime=t_end)

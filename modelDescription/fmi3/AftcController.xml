@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="AftcController" instantiationToken="{41cdab96-faed-7e4f-106d-d8b4b49fe954}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="AftcController" instantiationToken="{9b2e8d9b-76a5-8004-c8b6-3ff49d5dc8bb}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="AftcController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1/N"><BaseUnit kg="-1" m="-1" s="2"/></Unit>
@@ -76,7 +76,7 @@
     <Float64 name="fuzzy2" valueReference="28" description="AFFTC: fuzzy-system output on phi" causality="output" variability="continuous" initial="calculated" unit="rad/s2"/>
     <Int32 name="samples_outside" valueReference="29" description="Committed samples with e1 on or outside the bounds" causality="output" variability="discrete" initial="calculated"/>
     <Int32 name="barrier_clamps" valueReference="30" description="Committed samples whose barrier had to be clamped (docs/equations.md §13)" causality="output" variability="discrete" initial="calculated"/>
-    <Enumeration name="algorithm" valueReference="31" description="Control law: AFTC = 1, PID = 2, AFFTC = 3" causality="parameter" variability="fixed" initial="exact" declaredType="Algorithm" start="1"/>
+    <Enumeration name="algorithm" valueReference="31" description="Control law (the items of Algorithm)" causality="parameter" variability="fixed" initial="exact" declaredType="Algorithm" start="1"/>
     <Float64 name="theta_d_offset" valueReference="32" description="theta_d offset" causality="parameter" variability="fixed" initial="exact" unit="rad" start="1.0"/>
     <Float64 name="theta_d_cos_amplitude" valueReference="33" description="theta_d cosine amplitude" causality="parameter" variability="fixed" initial="exact" unit="rad" start="-1.0"/>
     <Float64 name="theta_d_sin_amplitude" valueReference="34" description="theta_d sine amplitude" causality="parameter" variability="fixed" initial="exact" unit="rad" start="0.0"/>
@@ -105,7 +105,7 @@
     <Float64 name="Gamma1" valueReference="57" description="AFTC: adaptation gain Gamma of (26), theta" causality="parameter" variability="fixed" initial="exact" unit="N/rad" min="0.0" start="2.0"/>
     <Float64 name="Gamma2" valueReference="58" description="AFTC: adaptation gain Gamma of (26), phi" causality="parameter" variability="fixed" initial="exact" unit="N/rad" min="0.0" start="2.0"/>
     <Float64 name="omega_f" valueReference="59" description="AFTC: base frequency of the Fourier basis (25), pi/6" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.5235987755982988"/>
-    <Enumeration name="psi" valueReference="60" description="AFTC: reading of Psi(e2): P1 = 1 (printed), P3 = 3" causality="parameter" variability="fixed" initial="exact" declaredType="PsiForm" start="1"/>
+    <Enumeration name="psi" valueReference="60" description="AFTC: reading of Psi(e2) (the items of PsiForm)" causality="parameter" variability="fixed" initial="exact" declaredType="PsiForm" start="1"/>
     <Float64 name="psi_quadratic" valueReference="61" description="AFTC: a of Psi = a e2^2 + b e2" causality="parameter" variability="fixed" initial="exact" unit="N.s2/rad2" start="3.0"/>
     <Float64 name="psi_linear" valueReference="62" description="AFTC: b of Psi = a e2^2 + b e2" causality="parameter" variability="fixed" initial="exact" unit="N.s/rad" min="0.0" start="2.0"/>
     <Boolean name="aftc_anti_windup" valueReference="63" description="AFTC: the observer (32) sees u_F clamped at aftc_limit (anti-windup; inactive below the limit)" causality="parameter" variability="fixed" initial="exact" start="true"/>
@@ -130,7 +130,7 @@
     <Float64 name="varpi2" valueReference="82" description="AFFTC: admissible |s(0)|, phi" causality="parameter" variability="fixed" initial="exact" unit="rad/s" min="0.0" start="1.0"/>
     <Float64 name="Gamma_f" valueReference="83" description="AFFTC: fuzzy adaptation gain" causality="parameter" variability="fixed" initial="exact" unit="1/s2" min="0.0" start="50.0"/>
     <Float64 name="sigma_f" valueReference="84" description="AFFTC: sigma-modification" causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" start="0.1"/>
-    <Enumeration name="afftc_barrier" valueReference="85" description="AFFTC: barrier variable: Symmetric = 1, Shifted = 2" causality="parameter" variability="fixed" initial="exact" declaredType="BarrierForm" start="1"/>
+    <Enumeration name="afftc_barrier" valueReference="85" description="AFFTC: barrier variable (the items of BarrierForm)" causality="parameter" variability="fixed" initial="exact" declaredType="BarrierForm" start="1"/>
     <Float64 name="nominal_length" valueReference="86" description="Nominal model: backbone length" causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-6" start="0.21"/>
     <Float64 name="nominal_pitch_radius" valueReference="87" description="Nominal model: pitch radius" causality="parameter" variability="fixed" initial="exact" unit="m" min="0.0" start="0.005"/>
     <Float64 name="nominal_r_norm" valueReference="88" description="Nominal model: force-equivalent lever arm" causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-9" start="0.005"/>

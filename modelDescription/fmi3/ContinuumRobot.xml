@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ContinuumRobot" instantiationToken="{a6385ccc-36b1-fb2d-b726-d244d542868a}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ContinuumRobot" instantiationToken="{8038cc44-8c61-5934-5e00-cdbff1c2c61b}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="ContinuumRobot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
@@ -106,7 +106,7 @@
     <Float64 name="phi0" valueReference="73" description="Initial phi" causality="parameter" variability="fixed" initial="exact" unit="rad" start="0.0"/>
     <Float64 name="theta_dot0" valueReference="74" description="Initial theta rate" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.0"/>
     <Float64 name="phi_dot0" valueReference="75" description="Initial phi rate" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.0"/>
-    <Enumeration name="integrator" valueReference="76" description="Integration scheme: RK6 = 1, RK4 = 2" causality="parameter" variability="fixed" initial="exact" declaredType="Integrator" start="1"/>
+    <Enumeration name="integrator" valueReference="76" description="Integration scheme (the items of Integrator)" causality="parameter" variability="fixed" initial="exact" declaredType="Integrator" start="1"/>
     <Float64 name="internal_step" valueReference="77" description="Largest integrator step inside a communication step" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-9" start="0.001"/>
     <Float64 name="time" valueReference="78" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>

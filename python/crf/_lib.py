@@ -14,11 +14,6 @@ from pathlib import Path
 
 _NAMES = {"linux": "libcrf.so", "darwin": "libcrf.dylib", "win32": "crf.dll"}
 
-# CrfAlgorithm of include/crf.h.
-ALGORITHMS = {"aftc": 1, "pid": 2, "afftc": 3}
-
-_BUFFER_TOO_SMALL = -8
-
 
 class CrfError(RuntimeError):
     """A crf_* call returned an error status; the message is the library's."""
@@ -55,17 +50,50 @@ def _load():
         "crf_campaign_row": [c.c_uint64, c.c_uint64, c.c_double, c.c_int32] + text_out,
         "crf_campaign_header": text_out,
         "crf_campaign_report": [c.c_char_p, c.c_uint64, c.c_double],
+        "crf_enumeration_name": [c.c_uint32],
+        "crf_enumeration_item": [c.c_uint32, c.c_uint32, c.POINTER(c.c_char_p),
+                                 c.POINTER(c.c_char_p), c.POINTER(c.c_int32)],
     }.items():
         f = getattr(lib, name)
         f.argtypes = args
         f.restype = c.c_int32
-    for name in ("crf_version", "crf_last_error", "crf_status_name"):
+    for name in ("crf_version", "crf_last_error", "crf_status_name", "crf_enumeration_name"):
         getattr(lib, name).restype = c.c_char_p
     lib.crf_api_version.restype = c.c_uint32
     return lib, p
 
 
 _lib, _path = _load()
+
+
+def _enumerations():
+    """{C type: {C constant: (name, value)}} of every enum of include/crf.h, as the library
+    lists them (crf_enumeration_name, crf_enumeration_item)."""
+    out = {}
+    e = 0
+    while (ty := _lib.crf_enumeration_name(e)) is not None:
+        items, i = {}, 0
+        while True:
+            c_name, name, value = ctypes.c_char_p(), ctypes.c_char_p(), ctypes.c_int32()
+            if _lib.crf_enumeration_item(e, i, ctypes.byref(c_name), ctypes.byref(name),
+                                         ctypes.byref(value)) != 0:
+                break  # past the last item
+            items[c_name.value.decode()] = (name.value.decode(), value.value)
+            i += 1
+        out[ty.decode()] = items
+        e += 1
+    return out
+
+
+ENUMERATIONS = _enumerations()
+
+# The controllers by their scenario spelling ("aftc"), numbered as CrfAlgorithm.
+ALGORITHMS = {name.lower(): value for name, value in ENUMERATIONS["CrfAlgorithm"].values()}
+
+# CrfStatus by C name.
+STATUS = {c_name: value for c_name, (_, value) in ENUMERATIONS["CrfStatus"].items()}
+
+_BUFFER_TOO_SMALL = STATUS["CRF_ERR_BUFFER_TOO_SMALL"]
 
 
 def _check(function, status):

@@ -50,7 +50,7 @@ unsafe fn text_in<'a>(p: *const c_char, name: &str) -> Result<&'a str> {
 }
 
 fn algorithm(a: i32) -> Result<Algorithm> {
-    Algorithm::from_index(a.into()).ok_or_else(|| {
+    Algorithm::from_value(a).ok_or_else(|| {
         fail(
             CrfStatus::CRF_ERR_INVALID_ARGUMENT,
             format_args!("algorithm = {a}: must be CRF_ALGORITHM_AFTC, _PID or _AFFTC (1, 2, 3)"),

@@ -12,19 +12,6 @@ use crate::control::reference::{ReferenceParams, Sinusoid};
 use crate::control::{Algorithm, ControllerParams, OutputLimit};
 use crate::params::{ParamError, path};
 
-/// The control law in a controller; `CrfControllerParams::algorithm`.
-#[allow(non_camel_case_types)]
-#[repr(i32)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CrfAlgorithm {
-    /// The paper's AFTC (the default).
-    CRF_ALGORITHM_AFTC = 1,
-    /// PID baseline.
-    CRF_ALGORITHM_PID = 2,
-    /// AFFTC baseline.
-    CRF_ALGORITHM_AFFTC = 3,
-}
-
 /// q_d(t) = offset + cos_amplitude cos(omega t) + sin_amplitude sin(omega t).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -105,24 +92,6 @@ pub struct CrfControllerParams {
     pub output_limit: CrfOutputLimit,
 }
 
-const ALGORITHMS: [(Algorithm, i32, &str); 3] = [
-    (
-        Algorithm::Aftc,
-        CrfAlgorithm::CRF_ALGORITHM_AFTC as i32,
-        "CRF_ALGORITHM_AFTC",
-    ),
-    (
-        Algorithm::Pid,
-        CrfAlgorithm::CRF_ALGORITHM_PID as i32,
-        "CRF_ALGORITHM_PID",
-    ),
-    (
-        Algorithm::Afftc,
-        CrfAlgorithm::CRF_ALGORITHM_AFFTC as i32,
-        "CRF_ALGORITHM_AFFTC",
-    ),
-];
-
 fn sinusoid(s: &Sinusoid) -> CrfSinusoid {
     CrfSinusoid {
         offset: s.offset,
@@ -188,7 +157,13 @@ impl CrfControllerParams {
     pub fn to_core(self) -> Result<ControllerParams, ParamError> {
         let prefix = "controller";
         Ok(ControllerParams {
-            algorithm: choice(prefix, "algorithm", self.algorithm, &ALGORITHMS)?,
+            algorithm: choice(
+                prefix,
+                "algorithm",
+                self.algorithm,
+                Algorithm::from_value,
+                &Algorithm::ENUMERATION,
+            )?,
             reference: ReferenceParams {
                 theta: core_sinusoid(&self.reference.theta),
                 phi: core_sinusoid(&self.reference.phi),

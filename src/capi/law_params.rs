@@ -7,28 +7,6 @@ use crate::control::aftc::PsiForm;
 use crate::control::{AfftcParams, AftcParams, PidParams};
 use crate::params::{ParamError, path};
 
-/// Reading of the observer's printed Psi(e2) = 3 e2^2 + 2 e2 (docs/equations.md §8); `CrfAftcParams::psi`.
-#[allow(non_camel_case_types)]
-#[repr(i32)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CrfPsiForm {
-    /// Psi = a e2^2 + b e2, literal (the default).
-    CRF_PSI_P1 = 1,
-    /// Psi = a e2 |e2| + b e2, odd and monotone.
-    CRF_PSI_P3 = 3,
-}
-
-/// AFFTC barrier variable (docs/equations.md §12); `CrfAfftcParams::barrier`.
-#[allow(non_camel_case_types)]
-#[repr(i32)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CrfBarrierForm {
-    /// z = s, symmetric barrier |s| < b (the default).
-    CRF_BARRIER_SYMMETRIC = 1,
-    /// z = s -/+ b, as printed.
-    CRF_BARRIER_SHIFTED = 2,
-}
-
 /// The paper's AFTC: virtual control (21), control law (28), FAT adaptation (26), observer (32).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,24 +75,6 @@ pub struct CrfAfftcParams {
     pub barrier: i32,
 }
 
-const PSI: [(PsiForm, i32, &str); 2] = [
-    (PsiForm::P1, CrfPsiForm::CRF_PSI_P1 as i32, "CRF_PSI_P1"),
-    (PsiForm::P3, CrfPsiForm::CRF_PSI_P3 as i32, "CRF_PSI_P3"),
-];
-
-const BARRIER: [(BarrierForm, i32, &str); 2] = [
-    (
-        BarrierForm::Symmetric,
-        CrfBarrierForm::CRF_BARRIER_SYMMETRIC as i32,
-        "CRF_BARRIER_SYMMETRIC",
-    ),
-    (
-        BarrierForm::Shifted,
-        CrfBarrierForm::CRF_BARRIER_SHIFTED as i32,
-        "CRF_BARRIER_SHIFTED",
-    ),
-];
-
 impl From<&AftcParams> for CrfAftcParams {
     fn from(p: &AftcParams) -> Self {
         Self {
@@ -142,7 +102,13 @@ impl CrfAftcParams {
             gamma: self.gamma,
             adaptation: self.adaptation,
             omega_f: self.omega_f,
-            psi: choice(&path(prefix, "aftc"), "psi", self.psi, &PSI)?,
+            psi: choice(
+                &path(prefix, "aftc"),
+                "psi",
+                self.psi,
+                PsiForm::from_value,
+                &PsiForm::ENUMERATION,
+            )?,
             psi_quadratic: self.psi_quadratic,
             psi_linear: self.psi_linear,
             anti_windup: flag(&path(prefix, "aftc"), "anti_windup", self.anti_windup)?,
@@ -203,7 +169,13 @@ impl CrfAfftcParams {
             varpi: self.varpi,
             gamma_f: self.gamma_f,
             sigma_f: self.sigma_f,
-            barrier: choice(&path(prefix, "afftc"), "barrier", self.barrier, &BARRIER)?,
+            barrier: choice(
+                &path(prefix, "afftc"),
+                "barrier",
+                self.barrier,
+                BarrierForm::from_value,
+                &BarrierForm::ENUMERATION,
+            )?,
         })
     }
 }

@@ -12,30 +12,6 @@ use crate::robot::faults::FaultParams;
 use crate::robot::friction::FrictionParams;
 use crate::robot::integrator::Integrator;
 
-/// The plant's integration scheme; `CrfPlantParams::integrator`.
-#[allow(non_camel_case_types)]
-#[repr(i32)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CrfIntegrator {
-    /// Butcher's 7-stage sixth-order Runge-Kutta (the default, internal_step 1 ms).
-    CRF_INTEGRATOR_RK6 = 1,
-    /// Classical fourth-order Runge-Kutta: 4 evaluations per internal step.
-    CRF_INTEGRATOR_RK4 = 2,
-}
-
-const INTEGRATORS: [(Integrator, i32, &str); 2] = [
-    (
-        Integrator::Rk6,
-        CrfIntegrator::CRF_INTEGRATOR_RK6 as i32,
-        "CRF_INTEGRATOR_RK6",
-    ),
-    (
-        Integrator::Rk4,
-        CrfIntegrator::CRF_INTEGRATOR_RK4 as i32,
-        "CRF_INTEGRATOR_RK4",
-    ),
-];
-
 /// Friction F_b = [c1 dtheta + a1 sin(w1 theta), c2 dphi + a2 cos(w2 dtheta)], N.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -237,7 +213,13 @@ impl CrfPlantParams {
             actuator_limit: self.actuator_limit,
             q0: self.q0,
             q_dot0: self.q_dot0,
-            integrator: choice(prefix, "integrator", self.integrator, &INTEGRATORS)?,
+            integrator: choice(
+                prefix,
+                "integrator",
+                self.integrator,
+                Integrator::from_value,
+                &Integrator::ENUMERATION,
+            )?,
             internal_step: self.internal_step,
         })
     }

@@ -18,13 +18,18 @@ use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 /// Largest |z|/b used in the tangent barrier; beyond it the sample is clamped and counted.
 pub const Z_CLAMP: f64 = 0.999;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum BarrierForm {
-    /// z = s: symmetric barrier |s| < b (proposed completion).
-    Symmetric = 1,
-    /// z = s − b if s(0) > 0, z = s + b otherwise (printed).
-    Shifted = 2,
+crate::enumeration::declare! {
+    /// The barrier variable z of AFFTC: Symmetric is the proposed completion, Shifted the
+    /// printed form.
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum BarrierForm: "BarrierForm", "AFFTC barrier variable z (docs/equations.md §12)";
+    C "CrfBarrierForm", "CRF_BARRIER_";
+    {
+        Symmetric = 1, "Symmetric", "SYMMETRIC", "z = s, |s| < b (executable completion)";
+        Shifted = 2, "Shifted", "SHIFTED",
+            "z = s -/+ b as printed (not executable from the paper's initial state)";
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

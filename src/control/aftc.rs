@@ -24,14 +24,17 @@ use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 pub const PSI_SLOPE_MIN_FRACTION: f64 = 0.25;
 pub const PSI_SLOPE_MAX: f64 = 25.0;
 
-/// Reading of the printed "Ψ(e₂) = 3e₂² + 2e₂" (docs/equations.md §8).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum PsiForm {
-    /// Ψ = a e₂² + b e₂, literal; Ψ′ > 0 only for e₂ > −b/(2a).
-    P1 = 1,
-    /// Ψ = a e₂|e₂| + b e₂, odd and monotone; Ψ′ ≥ b everywhere.
-    P3 = 3,
+crate::enumeration::declare! {
+    /// Reading of the printed "Ψ(e₂) = 3e₂² + 2e₂" (docs/equations.md §8): P1 is literal, with
+    /// Ψ′ > 0 only for e₂ > −b/(2a); P3 is odd and monotone, with Ψ′ ≥ b everywhere.
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum PsiForm: "PsiForm", "Reading of the observer function Psi(e2) (docs/equations.md §8)";
+    C "CrfPsiForm", "CRF_PSI_";
+    {
+        P1 = 1, "P1", "P1", "Psi = a e2^2 + b e2, as printed";
+        P3 = 3, "P3", "P3", "Psi = a e2 |e2| + b e2, odd and monotone";
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

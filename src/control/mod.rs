@@ -118,34 +118,18 @@ pub trait Controller {
     fn reset(&mut self);
 }
 
-/// The algorithm in a controller slot; the numbers are the FMU's Enumeration items.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Algorithm {
-    Aftc = 1,
-    Pid = 2,
-    Afftc = 3,
-}
-
-impl Algorithm {
-    pub const ALL: [Algorithm; 3] = [Algorithm::Aftc, Algorithm::Pid, Algorithm::Afftc];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Algorithm::Aftc => "aftc",
-            Algorithm::Pid => "pid",
-            Algorithm::Afftc => "afftc",
-        }
-    }
-
-    pub fn from_index(i: i64) -> Option<Self> {
-        Self::ALL.into_iter().find(|a| *a as i64 == i)
-    }
-
-    pub fn from_name(s: &str) -> Option<Self> {
-        Self::ALL
-            .into_iter()
-            .find(|a| a.name().eq_ignore_ascii_case(s))
+crate::enumeration::declare! {
+    /// The algorithm in a controller slot; the numbers are the FMU's Enumeration items.
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum Algorithm: "Algorithm", "Control law in the controller slot";
+    C "CrfAlgorithm", "CRF_ALGORITHM_";
+    {
+        Aftc = 1, "AFTC", "AFTC",
+            "The paper's adaptive fault-tolerant control (BLF + FAT + disturbance observer)";
+        Pid = 2, "PID", "PID", "PID baseline (docs/equations.md §11)";
+        Afftc = 3, "AFFTC", "AFFTC",
+            "Adaptive fuzzy fault-tolerant baseline, completion of docs/equations.md §12";
     }
 }
 

@@ -517,7 +517,7 @@ fn why_not_settable(v: &Variable, phase: SetPhase, x: f64) -> Result<(), Fail> {
         let items: Vec<String> = e
             .items
             .iter()
-            .map(|(n, i, _)| format!("{n} = {i}"))
+            .map(|i| format!("{} = {}", i.name, i.value))
             .collect();
         return error(format!(
             "vr {} ({}) = {x}: not an item of {} ({})",

@@ -8,20 +8,28 @@ use std::fmt;
 use super::model::LOG_CATEGORIES;
 use super::{ERROR, Status};
 
-/// Index of a category in [`LOG_CATEGORIES`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Category {
-    Error = 0,
-    Warning = 1,
-    Events = 2,
-    Calls = 3,
-}
-
-impl Category {
-    fn name(self) -> &'static str {
-        LOG_CATEGORIES[self as usize].0
+crate::enumeration::declare! {
+    /// The log categories every model declares (`LogCategories`, [`LOG_CATEGORIES`]); the value
+    /// is the category's position there and its bit in the enabled set.
+    pub enum Category: "LogCategory", "Log categories of the FMUs";
+    {
+        Error = 0, "logStatusError", "Errors: bad arguments, illegal call sequences, failed steps";
+        Warning = 1, "logStatusWarning", "Warnings";
+        Events = 2, "logEvents",
+            "Fault onset and end, stuck actuator, saturation and output-limit episodes, first \
+             bound exit";
+        Calls = 3, "logCalls", "Every FMI call (debug trace)";
     }
 }
+
+// The logger indexes its category names and bits by the value.
+const _: () = {
+    let mut i = 0;
+    while i < LOG_CATEGORIES.len() {
+        assert!(LOG_CATEGORIES[i].value == i as i32);
+        i += 1;
+    }
+};
 
 /// Where an instance's messages go: the master's callback with its environment pointer, called
 /// the way the instance's standard says.
@@ -36,7 +44,7 @@ pub struct Logger {
     instance: CString,
     /// Enabled categories, one bit per entry of [`LOG_CATEGORIES`].
     enabled: u32,
-    categories: [CString; 4],
+    categories: [CString; Category::ALL.len()],
 }
 
 // SAFETY: the sink's callback and environment pointer belong to the master, which by FMI rules
@@ -53,12 +61,7 @@ impl Logger {
             sink,
             instance,
             enabled: if logging_on { ALL } else { 0 },
-            categories: [
-                c_string(Category::Error.name()),
-                c_string(Category::Warning.name()),
-                c_string(Category::Events.name()),
-                c_string(Category::Calls.name()),
-            ],
+            categories: Category::ALL.map(|c| c_string(c.item().name)),
         }
     }
 
@@ -70,10 +73,10 @@ impl Logger {
     pub fn set(&mut self, on: bool, names: &[&str]) -> Result<(), String> {
         let mut bits = 0;
         for name in names {
-            match LOG_CATEGORIES.iter().position(|(n, _)| n == name) {
+            match LOG_CATEGORIES.iter().position(|c| c.name == *name) {
                 Some(i) => bits |= 1 << i,
                 None => {
-                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.0).collect();
+                    let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.name).collect();
                     return Err(format!(
                         "unknown log category \"{name}\" (declared: {})",
                         known.join(", ")

@@ -2,8 +2,10 @@
 //! default experiment) and a factory for the running slave. The layer itself knows nothing of
 //! robots or controllers.
 
+use super::logger::Category;
 use super::terminals::Terminal;
-use super::variables::{EnumType, VarType, Variable};
+use super::variables::{VarType, Variable};
+use crate::enumeration::{Enumeration, Item};
 use crate::snapshot::{Reader, SnapshotError, Writer};
 
 /// A running model, built from the parameter values when initialisation ends.
@@ -60,7 +62,7 @@ pub struct ModelDescription {
     pub model_identifier: &'static str,
     pub description: &'static str,
     pub variables: &'static [Variable],
-    pub enumerations: &'static [&'static EnumType],
+    pub enumerations: &'static [&'static Enumeration],
     /// The variables grouped for connection by terminal (`terminalsAndIcons.xml`); not part of
     /// the GUID, since they change no variable.
     pub terminals: &'static [Terminal],
@@ -71,19 +73,8 @@ pub struct ModelDescription {
     pub build: Factory,
 }
 
-/// Log categories every model declares (`LogCategories`).
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusError",
-        "Errors: bad arguments, illegal call sequences, failed steps",
-    ),
-    ("logStatusWarning", "Warnings"),
-    (
-        "logEvents",
-        "Fault onset and end, stuck actuator, saturation and output-limit episodes, first bound exit",
-    ),
-    ("logCalls", "Every FMI call (debug trace)"),
-];
+/// Log categories every model declares (`LogCategories`), in the order of their values.
+pub const LOG_CATEGORIES: &[Item] = Category::ENUMERATION.items;
 
 impl ModelDescription {
     pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
@@ -133,10 +124,10 @@ impl ModelDescription {
         h.str(self.description);
         for e in self.enumerations {
             h.str(e.name);
-            for (name, value, desc) in e.items {
-                h.str(name);
-                h.u64(*value as u64);
-                h.str(desc);
+            for i in e.items {
+                h.str(i.name);
+                h.u64(i.value as u64);
+                h.str(i.description);
             }
         }
         for v in self.variables {

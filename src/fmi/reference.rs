@@ -8,8 +8,9 @@ use std::fmt::Write;
 
 use super::Standard;
 use super::model::ModelDescription;
-use super::variables::{Causality, EnumType, VarType, Variable};
+use super::variables::{Causality, VarType, Variable};
 use super::xml::num;
+use crate::enumeration::Enumeration;
 
 /// Text for a Markdown table cell: the characters Markdown (with GitHub's tables and math)
 /// would read as syntax are escaped, so the cell shows the description as written.
@@ -151,17 +152,21 @@ pub fn variable_table(desc: &ModelDescription) -> String {
 }
 
 /// One table of the items of `e`.
-pub fn enumeration_table(e: &EnumType) -> String {
+pub fn enumeration_table(e: &Enumeration) -> String {
     let mut out = format!("`{}`: {}.\n\n", e.name, cell(e.description));
     row(
         &mut out,
         &["item", "value", "description"].map(String::from),
     );
     row(&mut out, &["---", "---", "---"].map(String::from));
-    for (name, value, description) in e.items {
+    for i in e.items {
         row(
             &mut out,
-            &[format!("`{name}`"), value.to_string(), cell(description)],
+            &[
+                format!("`{}`", i.name),
+                i.value.to_string(),
+                cell(i.description),
+            ],
         );
     }
     out

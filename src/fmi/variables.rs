@@ -2,6 +2,7 @@
 //! start values, `modelDescription.xml` and the GUID are all derived from it.
 
 use super::Standard;
+use crate::enumeration::Enumeration;
 
 /// Variable type. Values of every type are stored as `f64` (exact for fmi2Integer and booleans).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -9,7 +10,7 @@ pub enum VarType {
     Real,
     Integer,
     Boolean,
-    Enumeration(&'static EnumType),
+    Enumeration(&'static Enumeration),
 }
 
 impl VarType {
@@ -73,21 +74,6 @@ impl Access {
             Access::Int64 => "Int64",
             Access::None => "this type",
         }
-    }
-}
-
-/// An FMI enumeration type (`TypeDefinitions/SimpleType/Enumeration`).
-#[derive(Debug, PartialEq)]
-pub struct EnumType {
-    pub name: &'static str,
-    pub description: &'static str,
-    /// (item name, value, description); the lower-cased item name is the core's serde name.
-    pub items: &'static [(&'static str, i32, &'static str)],
-}
-
-impl EnumType {
-    pub fn item(&self, value: i32) -> Option<&'static str> {
-        self.items.iter().find(|i| i.1 == value).map(|i| i.0)
     }
 }
 
@@ -244,7 +230,7 @@ pub const fn integer(
 pub const fn choice(
     name: &'static str,
     path: &'static str,
-    ty: &'static EnumType,
+    ty: &'static Enumeration,
     start: i32,
     description: &'static str,
 ) -> Variable {

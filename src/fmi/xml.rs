@@ -99,12 +99,13 @@ pub fn type_definitions(w: &mut String, desc: &ModelDescription, open: &[&str], 
         for (depth, inner) in open.iter().enumerate().skip(1) {
             let _ = writeln!(w, "{}<{inner}>", "  ".repeat(depth + 2));
         }
-        for (name, value, d) in e.items {
+        for i in e.items {
             let _ = writeln!(
                 w,
-                r#"{indent}<Item name="{}" value="{value}" description="{}"/>"#,
-                escape(name),
-                escape(d)
+                r#"{indent}<Item name="{}" value="{}" description="{}"/>"#,
+                escape(i.name),
+                i.value,
+                escape(i.description)
             );
         }
         for (depth, element) in close.iter().enumerate() {
@@ -117,11 +118,12 @@ pub fn type_definitions(w: &mut String, desc: &ModelDescription, open: &[&str], 
 /// `<LogCategories>` and `<DefaultExperiment>`, which the two standards spell alike.
 pub fn log_categories_and_experiment(w: &mut String, desc: &ModelDescription) {
     let _ = writeln!(w, "  <LogCategories>");
-    for (name, d) in LOG_CATEGORIES {
+    for c in LOG_CATEGORIES {
         let _ = writeln!(
             w,
-            r#"    <Category name="{name}" description="{}"/>"#,
-            escape(d)
+            r#"    <Category name="{}" description="{}"/>"#,
+            c.name,
+            escape(c.description)
         );
     }
     let _ = writeln!(w, "  </LogCategories>");

@@ -51,8 +51,8 @@ pub fn number_of(v: &Variable, value: &toml::Value) -> Option<f64> {
         (VarType::Enumeration(e), toml::Value::String(s)) => e
             .items
             .iter()
-            .find(|i| i.0.eq_ignore_ascii_case(s))
-            .map(|i| i.1 as f64),
+            .find(|i| i.name.eq_ignore_ascii_case(s))
+            .map(|i| i.value as f64),
         _ => None,
     }
 }

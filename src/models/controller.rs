@@ -6,11 +6,14 @@
 use nalgebra::Vector2;
 
 use super::{Events, bind, joint_name, terminals};
-use crate::control::{ControlUnit, ControllerParams};
+use crate::control::afftc::BarrierForm;
+use crate::control::aftc::PsiForm;
+use crate::control::{Algorithm, ControlUnit, ControllerParams};
+use crate::enumeration::Enumeration;
 use crate::fmi::model::{BuildError, ModelDescription, Slave};
 use crate::fmi::terminals::{MatchingRule, Terminal, signal};
 use crate::fmi::variables::{
-    EnumType, VarType, Variable, choice, flag, input, integer, numbered, output, param,
+    VarType, Variable, choice, flag, input, integer, numbered, output, param,
 };
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
@@ -52,45 +55,11 @@ const Q2: &[u32] = &[PHI];
 const X1: &[u32] = &[THETA, THETA_DOT];
 const X2: &[u32] = &[PHI, PHI_DOT];
 
-pub static ALGORITHM: EnumType = EnumType {
-    name: "Algorithm",
-    description: "Control law in the controller slot",
-    items: &[
-        (
-            "AFTC",
-            1,
-            "The paper's adaptive fault-tolerant control (BLF + FAT + disturbance observer)",
-        ),
-        ("PID", 2, "PID baseline (docs/equations.md §11)"),
-        (
-            "AFFTC",
-            3,
-            "Adaptive fuzzy fault-tolerant baseline, completion of docs/equations.md §12",
-        ),
-    ],
-};
+pub static ALGORITHM: Enumeration = Algorithm::ENUMERATION;
 
-pub static PSI_FORM: EnumType = EnumType {
-    name: "PsiForm",
-    description: "Reading of the observer function Psi(e2) (docs/equations.md §8)",
-    items: &[
-        ("P1", 1, "Psi = a e2^2 + b e2, as printed"),
-        ("P3", 3, "Psi = a e2 |e2| + b e2, odd and monotone"),
-    ],
-};
+pub static PSI_FORM: Enumeration = PsiForm::ENUMERATION;
 
-pub static BARRIER_FORM: EnumType = EnumType {
-    name: "BarrierForm",
-    description: "AFFTC barrier variable z (docs/equations.md §12)",
-    items: &[
-        ("Symmetric", 1, "z = s, |s| < b (executable completion)"),
-        (
-            "Shifted",
-            2,
-            "z = s -/+ b as printed (not executable from the paper's initial state)",
-        ),
-    ],
-};
+pub static BARRIER_FORM: Enumeration = BarrierForm::ENUMERATION;
 
 #[rustfmt::skip]
 pub static VARIABLES: &[Variable] = &numbered([
@@ -125,7 +94,7 @@ pub static VARIABLES: &[Variable] = &numbered([
     output("fuzzy2", "rad/s2", X2, "AFFTC: fuzzy-system output on phi"),
     output("samples_outside", "", NONE, "Committed samples with e1 on or outside the bounds").discrete(VarType::Integer),
     output("barrier_clamps", "", NONE, "Committed samples whose barrier had to be clamped (docs/equations.md §13)").discrete(VarType::Integer),
-    choice("algorithm", "algorithm", &ALGORITHM, 1, "Control law: AFTC = 1, PID = 2, AFFTC = 3"),
+    choice("algorithm", "algorithm", &ALGORITHM, 1, "Control law (the items of Algorithm)"),
     // Reference trajectory q_d = offset + a cos(w t) + b sin(w t) (docs/equations.md §10).
     param("theta_d_offset", "reference.theta.offset", 1.0, "rad", "theta_d offset"),
     param("theta_d_cos_amplitude", "reference.theta.cos_amplitude", -1.0, "rad", "theta_d cosine amplitude"),
@@ -157,7 +126,7 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("Gamma1", "aftc.adaptation[0]", 2.0, "N/rad", "AFTC: adaptation gain Gamma of (26), theta").min(0.0),
     param("Gamma2", "aftc.adaptation[1]", 2.0, "N/rad", "AFTC: adaptation gain Gamma of (26), phi").min(0.0),
     param("omega_f", "aftc.omega_f", std::f64::consts::PI / 6.0, "rad/s", "AFTC: base frequency of the Fourier basis (25), pi/6"),
-    choice("psi", "aftc.psi", &PSI_FORM, 1, "AFTC: reading of Psi(e2): P1 = 1 (printed), P3 = 3"),
+    choice("psi", "aftc.psi", &PSI_FORM, 1, "AFTC: reading of Psi(e2) (the items of PsiForm)"),
     param("psi_quadratic", "aftc.psi_quadratic", 3.0, "N.s2/rad2", "AFTC: a of Psi = a e2^2 + b e2"),
     param("psi_linear", "aftc.psi_linear", 2.0, "N.s/rad", "AFTC: b of Psi = a e2^2 + b e2").min(0.0),
     flag("aftc_anti_windup", "aftc.anti_windup", true, "AFTC: the observer (32) sees u_F clamped at aftc_limit (anti-windup; inactive below the limit)"),
@@ -184,7 +153,7 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("varpi2", "afftc.varpi[1]", 1.0, "rad/s", "AFFTC: admissible |s(0)|, phi").min(0.0),
     param("Gamma_f", "afftc.gamma_f", 50.0, "1/s2", "AFFTC: fuzzy adaptation gain").min(0.0),
     param("sigma_f", "afftc.sigma_f", 0.1, "s", "AFFTC: sigma-modification").min(0.0),
-    choice("afftc_barrier", "afftc.barrier", &BARRIER_FORM, 1, "AFFTC: barrier variable: Symmetric = 1, Shifted = 2"),
+    choice("afftc_barrier", "afftc.barrier", &BARRIER_FORM, 1, "AFFTC: barrier variable (the items of BarrierForm)"),
     // Nominal model M0, C0, G0 (mass factor 1; docs/model.md §5).
     param("nominal_length", "nominal.length", 0.210, "m", "Nominal model: backbone length").min(1e-6),
     param("nominal_pitch_radius", "nominal.pitch_radius", 0.005, "m", "Nominal model: pitch radius").min(0.0),

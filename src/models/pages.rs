@@ -32,13 +32,8 @@ fn stated(desc: &ModelDescription, name: &str, value: f64) -> String {
 fn robot_overview() -> String {
     let d = &robot::DESCRIPTION;
     let p = PlantParams::default();
-    let integrator = p.integrator.name().to_uppercase();
-    let scheme = robot::INTEGRATOR
-        .items
-        .iter()
-        .find(|i| i.1 == p.integrator as i32)
-        .map(|i| i.2)
-        .unwrap_or_default();
+    let integrator = p.integrator.item().name;
+    let scheme = p.integrator.item().description;
     let mut s = String::new();
     let _ = write!(
         s,
@@ -83,7 +78,7 @@ fn controller_overview() -> String {
     let algorithms: Vec<String> = controller::ALGORITHM
         .items
         .iter()
-        .map(|(name, value, _)| format!("{name} ({value})"))
+        .map(|i| format!("{} ({})", i.name, i.value))
         .collect();
     format!(
         "The **controller**: the paper's adaptive fault-tolerant control (AFTC) with prescribed \

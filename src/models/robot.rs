@@ -6,12 +6,12 @@
 use nalgebra::Vector2;
 
 use super::{Events, bind, joint_name, terminals};
+use crate::enumeration::Enumeration;
 use crate::fmi::model::{BuildError, ModelDescription, Slave};
 use crate::fmi::terminals::Terminal;
-use crate::fmi::variables::{
-    EnumType, Variable, choice, flag, input, integer, numbered, output, param,
-};
+use crate::fmi::variables::{Variable, choice, flag, input, integer, numbered, output, param};
 use crate::robot::faults::FaultState;
+use crate::robot::integrator::Integrator;
 use crate::robot::{Plant, PlantParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
@@ -118,26 +118,11 @@ pub static VARIABLES: &[Variable] = &numbered([
     param("phi0", "q0[1]", 0.0, "rad", "Initial phi"),
     param("theta_dot0", "q_dot0[0]", 0.0, "rad/s", "Initial theta rate"),
     param("phi_dot0", "q_dot0[1]", 0.0, "rad/s", "Initial phi rate"),
-    choice("integrator", "integrator", &INTEGRATOR, 1, "Integration scheme: RK6 = 1, RK4 = 2"),
+    choice("integrator", "integrator", &INTEGRATOR, 1, "Integration scheme (the items of Integrator)"),
     param("internal_step", "internal_step", 1e-3, "s", "Largest integrator step inside a communication step").min(1e-9),
 ]);
 
-pub static INTEGRATOR: EnumType = EnumType {
-    name: "Integrator",
-    description: "The plant's fixed-step scheme inside a communication step (docs/model.md §6)",
-    items: &[
-        (
-            "RK6",
-            1,
-            "Butcher's 7-stage sixth-order Runge-Kutta: 7 evaluations per internal step",
-        ),
-        (
-            "RK4",
-            2,
-            "Classical fourth-order Runge-Kutta: 4 evaluations per internal step",
-        ),
-    ],
-};
+pub static INTEGRATOR: Enumeration = Integrator::ENUMERATION;
 
 /// The plant's connectors: its force inputs and its joint-state outputs, the controller's
 /// terminals of the same names (`super::terminals`).

@@ -3,23 +3,18 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Scheme of `Plant::step`; the numbers are the FMU's Enumeration items.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Integrator {
-    /// Butcher's 7-stage sixth-order explicit Runge–Kutta method (`PlantParams`' default, at
-    /// 1 ms).
-    Rk6 = 1,
-    /// The classical 4-stage RK4 (40 evaluations per 1 ms at a 0.1 ms internal step).
-    Rk4 = 2,
-}
-
-impl Integrator {
-    pub fn name(self) -> &'static str {
-        match self {
-            Integrator::Rk6 => "rk6",
-            Integrator::Rk4 => "rk4",
-        }
+crate::enumeration::declare! {
+    /// Scheme of `Plant::step`; the numbers are the FMU's Enumeration items.
+    #[derive(Serialize, Deserialize)]
+    #[serde(rename_all = "lowercase")]
+    pub enum Integrator: "Integrator",
+        "The plant's fixed-step scheme inside a communication step (docs/model.md §6)";
+    C "CrfIntegrator", "CRF_INTEGRATOR_";
+    {
+        Rk6 = 1, "RK6", "RK6",
+            "Butcher's 7-stage sixth-order Runge-Kutta: 7 evaluations per internal step";
+        Rk4 = 2, "RK4", "RK4",
+            "Classical fourth-order Runge-Kutta: 4 evaluations per internal step";
     }
 }
 

@@ -80,12 +80,12 @@ fn choice_lines(out: &mut String) {
             }
             seen.push(e.name);
             let _ = writeln!(out, "- `{}`: {}.", k.path, cell(e.description));
-            for (name, _, description) in e.items {
+            for i in e.items {
                 let _ = writeln!(
                     out,
                     "  - `\"{}\"`: {}",
-                    name.to_ascii_lowercase(),
-                    cell(description)
+                    i.name.to_ascii_lowercase(),
+                    cell(i.description)
                 );
             }
         }

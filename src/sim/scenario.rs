@@ -9,7 +9,8 @@ use std::sync::LazyLock;
 use serde::{Deserialize, Serialize};
 
 use crate::control::ControllerParams;
-use crate::fmi::variables::{Causality, EnumType, VarType, Variable};
+use crate::enumeration::Enumeration;
+use crate::fmi::variables::{Causality, VarType, Variable};
 use crate::models::{bind, controller, robot};
 use crate::params::{self, ParamError, fail};
 use crate::robot::PlantParams;
@@ -34,7 +35,7 @@ pub enum KeyType {
     Integer,
     Boolean,
     /// A string, one of the lower-cased item names of the enumeration.
-    Choice(&'static EnumType),
+    Choice(&'static Enumeration),
 }
 
 impl KeyType {
@@ -60,7 +61,11 @@ impl KeyType {
     /// The values a `Choice` allows, as a file writes them (`rk6`).
     pub fn choices(&self) -> Vec<String> {
         match self {
-            Self::Choice(e) => e.items.iter().map(|i| i.0.to_ascii_lowercase()).collect(),
+            Self::Choice(e) => e
+                .items
+                .iter()
+                .map(|i| i.name.to_ascii_lowercase())
+                .collect(),
             _ => Vec::new(),
         }
     }

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from conftest import CONTROLLER, ROBOT, ROOT
+from conftest import CONTROLLER, ROBOT, ROOT, enumeration_items
 # native_run: every signal of `crf simulate --out` for one algorithm.
 from test_fmi3 import ALGORITHMS, CONTROLLER3, ROBOT3, native_run  # noqa: F401
 
@@ -62,7 +62,7 @@ def args(libs, csv, algorithm, version, lib_name=str):
                                                                     VARIABLES["ctrl"])
     head = [lib_name(robot[0]), robot[1].guid, lib_name(ctrl[0]), ctrl[1].guid, str(csv), "60"]
     if version == "3.0":
-        head.append(str(ALGORITHMS[algorithm]))
+        head.append(str(enumeration_items(FMUS[version][1], "Algorithm")[algorithm]))
     else:
         assert algorithm == "aftc", "tests/c/fmi2_closed_loop.c runs AFTC only"
     return head + vrs

@@ -15,6 +15,15 @@ CONTROLLER = os.path.join(ROOT, "fmu", "AftcController.fmu")
 CRF = os.path.join(ROOT, "target", "release", "crf")
 
 
+def enumeration_items(path, type_name):
+    """{lower-cased item name: value} of the Enumeration type `type_name` in the model
+    description of the FMU at `path`."""
+    from fmpy import read_model_description
+
+    t = next(t for t in read_model_description(path).typeDefinitions if t.name == type_name)
+    return {item.name.lower(): int(item.value) for item in t.items}
+
+
 def crate_package():
     """Cargo.toml's [package] table, with the fields it takes from [workspace.package]."""
     with open(os.path.join(ROOT, "Cargo.toml"), "rb") as f:

@@ -31,6 +31,25 @@ def test_the_package_carries_this_build_of_the_library():
                                              text=True).stdout.split()[1]
 
 
+def test_the_enumerations_are_the_headers():
+    """crf._lib's numbers, read from the library at import, are the enum members of
+    include/crf.h, and ALGORITHMS spells the controllers as the CLI does."""
+    import re
+
+    header = (ROOT / "include/crf.h").read_text()
+    declared = {}
+    for ty, body in re.findall(r"^enum (Crf\w+)\n.*?\{(.*?)^\};", header, re.M | re.S):
+        declared[ty] = {m[0]: int(m[1]) for m in re.findall(r"^\s+(CRF_\w+) = (-?\d+),", body, re.M)}
+    assert declared and {ty: {c: v for c, (_, v) in items.items()}
+                         for ty, items in crf._lib.ENUMERATIONS.items()} == declared
+    assert crf._lib.STATUS == declared["CrfStatus"]
+    assert sorted(crf._lib.ALGORITHMS.values()) == sorted(declared["CrfAlgorithm"].values())
+    for name, value in crf._lib.ALGORITHMS.items():
+        assert crf._lib.algorithm(name.upper()) == value
+        text = crf.scenario(SEED, 0, name, DURATION)
+        assert tomllib.loads(text)["controller"]["algorithm"] == name
+
+
 def test_run_scenario_is_crf_simulate(tmp_path):
     text = crf.scenario(SEED, 5, "pid", DURATION)
     (tmp_path / "s.toml").write_text(text)

@@ -24,7 +24,7 @@ import zipfile
 
 import numpy as np
 import pytest
-from conftest import CRF, ROOT
+from conftest import CRF, ROOT, enumeration_items
 from fmpy import read_model_description, simulate_fmu
 from fmpy.ssp.ssd import read_ssd
 from fmpy.validation import validate_fmu
@@ -36,7 +36,6 @@ import closed_loop_fmu  # noqa: E402
 CLOSED_LOOP = os.path.join(ROOT, "fmu", "ClosedLoop.fmu")
 SSP = os.path.join(ROOT, "fmu", "ClosedLoop.ssp")
 FMI3 = os.path.join(ROOT, "fmu", "fmi3")
-ALGORITHMS = {"aftc": 1, "pid": 2, "afftc": 3}
 CLOCK = 1e-9  # rad (module docstring)
 # Two of the main gains, one per joint, and the scenario file that sets them natively.
 GAINS = {"K2_1": 20.0, "K1_2": 2.5}
@@ -128,7 +127,8 @@ def summary(run):
 @pytest.mark.parametrize("algorithm", ["pid", "afftc"])
 def test_the_algorithm_parameter_reaches_the_controller(closed_loop, native, algorithm):
     ref, aftc = native(algorithm), native("aftc")
-    run, seconds = simulate(closed_loop, algorithm=ALGORITHMS[algorithm])
+    run, seconds = simulate(closed_loop,
+                            algorithm=enumeration_items(closed_loop, "Algorithm")[algorithm])
     diff, got, want = max_diff(run, ref), summary(run), summary(ref)
     print(f"[interop] ClosedLoop.fmu {algorithm}: max|diff| e1_1 {diff['1']:.2e}, "
           f"e1_2 {diff['2']:.2e}; {got} (native {want}); {seconds:.1f} s")

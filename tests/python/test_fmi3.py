@@ -9,14 +9,15 @@ from ctypes import byref, c_bool, c_double, c_uint
 
 import numpy as np
 import pytest
-from conftest import CRF, ROOT
+from conftest import CRF, ROOT, enumeration_items
 from fmpy import extract, read_model_description
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
 ROBOT3 = os.path.join(ROOT, "fmu", "fmi3", "ContinuumRobot.fmu")
 CONTROLLER3 = os.path.join(ROOT, "fmu", "fmi3", "AftcController.fmu")
-ALGORITHMS = {"aftc": 1, "pid": 2, "afftc": 3}
+# The controllers by name; their numbers come from the FMU (enumeration_items).
+ALGORITHMS = ("aftc", "pid", "afftc")
 T_END, H = 60.0, 1e-3
 
 
@@ -102,7 +103,7 @@ def loop3(algorithm):
     try:
         vr = ctrl.vars["algorithm"].valueReference
         # The algorithm is an Enumeration: FMI 3.0 sets it through Int64.
-        ctrl.fmu.setInt64([vr], [ALGORITHMS[algorithm]])
+        ctrl.fmu.setInt64([vr], [enumeration_items(CONTROLLER3, "Algorithm")[algorithm]])
         for s in (robot, ctrl):
             s.fmu.enterInitializationMode(startTime=0.0, stopTime=T_END)
             s.fmu.exitInitializationMode()
@@ -138,7 +139,7 @@ def native_run(algorithm, tmp_path):
     return {name: data[name] for name in data.dtype.names}
 
 
-@pytest.mark.parametrize("algorithm", ["aftc", "pid", "afftc"])
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_fmu3slave_loop_matches_the_native_runner_at_every_sample(fmus3, algorithm, tmp_path):
     start = time.perf_counter()
     run = loop3(algorithm)
