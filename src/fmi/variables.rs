@@ -2,6 +2,7 @@
 //! start values, `modelDescription.xml` and the GUID are all derived from it.
 
 use super::Standard;
+use crate::enumeration::Enumeration;
 
 /// Variable type. Values of every type are stored as `f64` (exact for fmi2Integer and booleans).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -9,7 +10,7 @@ pub enum VarType {
     Real,
     Integer,
     Boolean,
-    Enumeration(&'static EnumType),
+    Enumeration(&'static Enumeration),
 }
 
 impl VarType {
@@ -73,21 +74,6 @@ impl Access {
             Access::Int64 => "Int64",
             Access::None => "this type",
         }
-    }
-}
-
-/// An FMI enumeration type (`TypeDefinitions/SimpleType/Enumeration`).
-#[derive(Debug, PartialEq)]
-pub struct EnumType {
-    pub name: &'static str,
-    pub description: &'static str,
-    /// (item name, value, description); the lower-cased item name is the core's serde name.
-    pub items: &'static [(&'static str, i32, &'static str)],
-}
-
-impl EnumType {
-    pub fn item(&self, value: i32) -> Option<&'static str> {
-        self.items.iter().find(|i| i.1 == value).map(|i| i.0)
     }
 }
 
@@ -190,7 +176,7 @@ pub enum SetPhase {
 ///     param(K1_1, aftc.k1[0], "1/s", "AFTC: K1 of the virtual control (21), theta").min(0.0),
 ///     flag(pid_saturate, pid.saturate, "PID: clamp |u_F| at pid_limit"),
 ///     integer(nominal_disks, nominal.disks, 1, 32, "Nominal model: moving disks"),
-///     choice(algorithm, algorithm, &ALGORITHM, "Control law: AFTC = 1, PID = 2, AFFTC = 3"),
+///     choice(algorithm, algorithm, &ALGORITHM, "Control law (the items of Algorithm)"),
 /// }
 /// ```
 ///
@@ -385,7 +371,7 @@ pub const fn integer(
 pub const fn choice(
     name: &'static str,
     path: &'static str,
-    ty: &'static EnumType,
+    ty: &'static Enumeration,
     start: i32,
     description: &'static str,
 ) -> Variable {
