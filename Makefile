@@ -102,7 +102,7 @@ lint: ## cargo fmt --check and cargo clippy -D warnings
 
 rust-test: ## cargo test, and the panic tests with the fault-injection feature
 	$(CARGO) test --workspace
-	$(CARGO) test -p crf --features fault-injection --test fmi2_panic --test fmi3_panic
+	$(CARGO) test -p crf --features fault-injection --test panic
 
 py-test: fmu dist venv interop py-crf cff-venv ## The Python tests (pytest tests/python), after building what they need
 	$(PY) -m pytest -q tests/python
@@ -188,10 +188,10 @@ record-masters: fmu venv interop ## Run the master tests and record their result
 # generated pages of docs/reference/: variables, C API, scenario keys, CSV columns, CLI, and the
 # figure tables of README.md and docs/ from docs/figures.json).
 generate: ## Regenerate the checked-in generated files (model descriptions, headers, docs/reference, fuzz corpus, figure tables)
-	CRF_REGENERATE=1 $(CARGO) test -p crf --test model_description --test header --test fmi2_header
-	CRF_REGENERATE=1 $(CARGO) test -p crf --test scenario checked_in_
+	CRF_REGENERATE=1 $(CARGO) test -p crf --test fmi -- model_description:: fuzz_fmi::seed_corpus
+	CRF_REGENERATE=1 $(CARGO) test -p crf --test capi -- header::
+	CRF_REGENERATE=1 $(CARGO) test -p crf --test core -- scenario::checked_in_
 	CRF_REGENERATE=1 $(CARGO) test -p crf-cli --test campaign --test cli checked_in_
-	CRF_REGENERATE=1 $(CARGO) test -p crf --test fuzz_fmi seed_corpus
 	$(FIGURES) render
 
 clean: ## Remove the build, the FMUs, results/, dist/ and the virtual environments
@@ -224,4 +224,4 @@ campaign-dask: py-crf ## The campaign as Dask tasks on a local cluster of 2 work
 # CRF_FUZZ_SECONDS is per fuzzer.
 .PHONY: fuzz-long
 fuzz-long: ## The long fuzz run (CRF_FUZZ_SECONDS per fuzzer, default 3600)
-	CRF_FUZZ_SECONDS=$${CRF_FUZZ_SECONDS:-3600} $(CARGO) test -p crf --release --test fuzz_fmi -- --nocapture
+	CRF_FUZZ_SECONDS=$${CRF_FUZZ_SECONDS:-3600} $(CARGO) test -p crf --release --test fmi -- fuzz_fmi:: --nocapture

@@ -21,7 +21,9 @@ use crf::fmi2::types::*;
 use crf::models::{controller, robot};
 use crf::robot::{Plant, PlantParams};
 
+// The FMI tests' host; the benchmark drives a part of it.
 #[path = "../tests/support/fmi.rs"]
+#[allow(dead_code)]
 mod fmi;
 
 const H: f64 = 1e-3;

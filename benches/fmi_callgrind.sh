@@ -8,7 +8,7 @@ set -eu
 cd "$(dirname "$0")/.."
 OUT=${OUT:-target/bench-fmi}
 harness=$OUT/fmi_overhead
-# The bench binary, not the test binary of tests/fmi2.rs (same name): ask cargo which it is.
+# The bench binary, whose file name carries a hash: ask cargo which it is.
 rust=$(cargo bench --bench fmi2 --no-run --message-format=json 2>/dev/null |
     grep '"kind":\["bench"\]' | sed -n 's/.*"executable":"\([^"]*\)".*/\1/p')
 lib=./target/release/libcrf.so

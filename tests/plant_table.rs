@@ -4,7 +4,7 @@
 //! sequences); same bits on repeated runs and on other threads. AFFTC leaves its
 //! bounds and amplifies any rounding (a 1e-15 rad change of θ(0) moves its e₁ by 5e-3 rad), so
 //! there the table may move e₁ no more than that change of θ(0) does. All with the 0.1 ms RK4 the
-//! fingerprints were taken with; the default scheme is tested in tests/integrator.rs.
+//! fingerprints were taken with; the default scheme is tested in tests/core/integrator.rs.
 
 use crf::control::Algorithm;
 use crf::robot::integrator::Integrator;

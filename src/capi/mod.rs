@@ -1,5 +1,5 @@
 //! Native C API (`crf_*`) over the pure core; `include/crf.h` is generated from this module by
-//! cbindgen (`CRF_REGENERATE=1 cargo test --test header`).
+//! cbindgen (`CRF_REGENERATE=1 cargo test -p crf --test capi header::`).
 //!
 //! Conventions shared by every function:
 //! - Every fallible call returns a [`CrfStatus`]; `CRF_OK` (0) is success, every error is negative.

@@ -76,7 +76,7 @@ pub fn layout(desc: &ModelDescription) -> Result<Vec<Placed>, String> {
 }
 
 /// The whole file. Panics if a terminal is inconsistent with the table, which
-/// `tests/model_description.rs` rules out for the shipped models.
+/// `tests/fmi/model_description.rs` rules out for the shipped models.
 pub fn terminals_and_icons(desc: &ModelDescription) -> String {
     let placed = layout(desc).unwrap_or_else(|e| panic!("{}: {e}", desc.model_identifier));
     let mut x = String::new();

@@ -124,8 +124,8 @@ pub fn overview(desc: &ModelDescription) -> String {
 /// `<model identifier>.md`, with every variable of the FMU in both standards.
 pub fn variable_pages() -> Vec<(String, String)> {
     const GENERATED: &str = "<!-- Generated from the variable tables (src/models/robot.rs, \
-         src/models/controller.rs) by `make generate`; tests/model_description.rs fails when \
-         this file differs. -->";
+         src/models/controller.rs) by `make generate`; tests/fmi/model_description.rs fails \
+         when this file differs. -->";
     let mut index = format!(
         "# Variable reference\n\n{GENERATED}\n\n\
          Every variable of the two FMUs, for FMI 2.0 and FMI 3.0: value reference (`vr`), \

@@ -25,7 +25,7 @@ impl Integrator {
 
 /// Butcher's (6, 7) tableau (J. C. Butcher, "On Runge–Kutta processes of high order",
 /// J. Austral. Math. Soc. 4, 1964): nodes c, rows of A without their zeros, weights b.
-/// `tests/integrator.rs` measures its sixth order on the plant.
+/// `tests/core/integrator.rs` measures its sixth order on the plant.
 pub mod rk6 {
     pub const C2: f64 = 1.0 / 3.0;
     pub const C3: f64 = 2.0 / 3.0;

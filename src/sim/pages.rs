@@ -98,7 +98,7 @@ pub fn scenario_page() -> String {
         "# Scenario file reference\n\n\
          <!-- Generated from the key declaration of src/sim/scenario.rs (the run's keys and the \
          parameter tables of src/models/robot.rs and src/models/controller.rs) by `make generate`; \
-         tests/scenario.rs fails when this file differs. -->\n\n\
+         tests/core/scenario.rs fails when this file differs. -->\n\n\
          A scenario file is TOML: the run's keys at the top, the plant under `[plant]` and the \
          controller under `[controller]`, in the tables below. `crf scenario` prints the whole \
          default scenario (the paper's); `crf simulate --scenario FILE`, the C API's \

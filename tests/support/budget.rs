@@ -2,7 +2,6 @@
 //! fixed seed, so two runs test the same inputs; `make fuzz-long` sets `CRF_FUZZ_SECONDS` and
 //! runs chunks of cases from fresh seeds until that time is spent. `CRF_FUZZ_SEED` replays a
 //! printed seed either way.
-#![allow(dead_code)]
 
 use std::time::{Duration, Instant};
 

@@ -1,13 +1,17 @@
 //! A global allocator that counts allocations and live bytes per thread, for the no-allocation
 //! tests and for checking that a free releases memory (the panic tests). Counting per thread
 //! keeps the test harness's own threads (which may allocate at any moment while a test runs)
-//! out of the count: only the measuring thread's path is judged.
-#![allow(dead_code)]
+//! out of the count: only the measuring thread's path is judged. A binary has one global
+//! allocator, so mounting this module installs it for every test of the binary; the counters
+//! cost a thread-local add per allocation, which no test beside the measuring ones notices.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 pub struct Counting;
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
 
 thread_local! {
     // const-initialised and without Drop: reading it never allocates or registers a destructor.
@@ -28,6 +32,7 @@ pub fn allocations() -> usize {
 }
 
 /// Bytes the calling thread holds: allocated minus freed.
+#[allow(dead_code)] // read by the panic tests only; the other binaries count allocations
 pub fn live_bytes() -> isize {
     LIVE.with(Cell::get)
 }

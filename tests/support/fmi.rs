@@ -1,5 +1,4 @@
 //! A minimal FMI 2.0 master over the exported functions, for the Rust-side tests.
-#![allow(dead_code)]
 
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::sync::Mutex;

@@ -7,7 +7,6 @@
 //!
 //! Also one call per function with valid arguments, and the statuses this FMU documents for a
 //! legal call (docs/reliability.md §1).
-#![allow(dead_code)]
 
 use std::ptr::{null, null_mut};
 

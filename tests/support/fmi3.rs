@@ -1,7 +1,6 @@
 //! An FMI 3.0 host for the Rust-side tests and the fuzzer: each instance owns its log (the
 //! `instanceEnvironment` passed to `logMessage`, so a message routed to another instance's log is
 //! caught), and its state can be read through the rlib.
-#![allow(dead_code)]
 
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::ptr::{null, null_mut};
@@ -57,7 +56,6 @@ pub struct Options {
 /// One instance with its own log; `c` is NULL when instantiation was refused.
 pub struct Host3 {
     pub c: fmi3Instance,
-    pub name: String,
     pub desc: &'static ModelDescription,
     pub log: Box<Log>,
 }
@@ -95,12 +93,7 @@ impl Host3 {
         };
         // The FMU must not keep pointers into the host's buffers.
         drop((cname, ctoken));
-        Self {
-            c,
-            name: name.unwrap_or_default().to_string(),
-            desc,
-            log,
-        }
+        Self { c, desc, log }
     }
 
     pub fn new(desc: &'static ModelDescription, name: &str) -> Self {

@@ -1,7 +1,6 @@
 //! Every FMI 3.0 instance function called with valid arguments, for the tests that need each
-//! one called in a given state: the calling-sequence matrix (`tests/fmi3_sequence.rs`) and the
-//! panic test (`tests/fmi3_panic.rs`). The including test mounts `support/fmi3.rs` as `host3`.
-#![allow(dead_code)]
+//! one called in a given state: the calling-sequence matrix (`tests/fmi/fmi3_sequence.rs`) and
+//! the panic test (`tests/panic/fmi3_panic.rs`), through the host of `support/fmi3.rs`.
 
 use std::ptr::{null, null_mut};
 
@@ -11,7 +10,7 @@ use crf::fmi::variables::{Causality, VarType};
 use crf::fmi3::exports::*;
 use crf::fmi3::types::*;
 
-use crate::host3::Host3;
+use super::fmi3::Host3;
 
 /// An FMU state of the model in Step Mode at t = 1 ms, owned by a helper instance, and its
 /// bytes.

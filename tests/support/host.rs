@@ -1,7 +1,6 @@
 //! An FMI host for the fuzzers and the thread tests: each instance owns its log (freed with it,
 //! so millions of instantiate/free cycles leak nothing), and the log keeps the instance name
 //! every message arrived with, so a message routed to the wrong instance is caught.
-#![allow(dead_code)]
 
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::ptr::null;

@@ -1,11 +1,10 @@
-//! The panic-safety check, written once for both standards (`tests/fmi2_panic.rs`,
-//! `tests/fmi3_panic.rs`, which need `--features fault-injection`): a panic forced inside the
-//! model at each place the FMI layer enters it comes back as the standard's Fatal with a log
+//! The panic-safety check, written once for both standards (`tests/panic/fmi2_panic.rs`,
+//! `tests/panic/fmi3_panic.rs`, which need `--features fault-injection`): a panic forced inside
+//! the model at each place the FMI layer enters it comes back as the standard's Fatal with a log
 //! message; the process goes on, the instance is Fatal and refuses every function but
 //! FreeInstance, FreeInstance still releases it, and another instance of the model is untouched.
-//! A standard's test implements [`PanicHost`] over its exports and mounts
-//! `support/counting_alloc.rs` as `counting_alloc`, installed as the global allocator.
-#![allow(dead_code)]
+//! A standard's test implements [`PanicHost`] over its exports; the binary mounts
+//! `support/counting_alloc.rs` beside this module, which installs the allocator that sees a free.
 
 use std::ffi::c_int;
 
@@ -14,7 +13,7 @@ use crf::fmi::instance::Instance;
 use crf::fmi::model::ModelDescription;
 use crf::fmi::state::State;
 
-use crate::counting_alloc::live_bytes;
+use super::counting_alloc::live_bytes;
 
 pub const SITES: [Site; 4] = [Site::Build, Site::Outputs, Site::Step, Site::Save];
 

@@ -10,6 +10,10 @@ use crf::control::aftc::AftcParams;
 use crf::sim::campaign::{self, Config, Draw, FaultClass, draw, output, parse, report};
 use crf::sim::{self, Scenario};
 
+/// The drift check the library's tests use for their generated files (std only).
+#[path = "../../../tests/support/regenerate.rs"]
+mod regenerate;
+
 /// The paper scenario with the φ actuator stuck (ρ₂ = 0) for 1.5 s from 10 s: only ς₂ = 0.8 N
 /// reaches φ against the 5 sin t disturbance, so e₁ leaves the funnel, and comes back once the
 /// actuator works again.
@@ -535,18 +539,11 @@ fn written_csv_headers_are_the_declared_columns() {
 }
 
 /// docs/reference/campaign-csv.md against the Markdown generated from the column declarations;
-/// with CRF_REGENERATE set (`make generate`) the file is written first.
+/// with CRF_REGENERATE=1 (`make generate`) the file is written first.
 #[test]
 fn checked_in_csv_reference_matches_the_column_declarations() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/reference/campaign-csv.md");
-    let generated = crf::sim::pages::campaign_csv_page();
-    if std::env::var_os("CRF_REGENERATE").is_some() {
-        std::fs::write(&path, &generated).unwrap();
-    }
-    let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        checked_in == generated,
-        "{} is out of date with the column declarations; regenerate with `make generate`",
-        path.display()
+    regenerate::check_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/reference/campaign-csv.md"),
+        &crf::sim::pages::campaign_csv_page(),
     );
 }

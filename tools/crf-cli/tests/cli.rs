@@ -5,6 +5,10 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+/// The drift check the library's tests use for their generated files (std only).
+#[path = "../../../tests/support/regenerate.rs"]
+mod regenerate;
+
 fn crf() -> Command {
     Command::new(env!("CARGO_BIN_EXE_crf"))
 }
@@ -384,22 +388,14 @@ fn every_campaign_flag_is_accepted() {
 mod crf_cli;
 
 /// docs/reference/cli.md against the page generated from the binary's clap definition; with
-/// CRF_REGENERATE set (`make generate`) the file is written first. Every command that the
+/// CRF_REGENERATE=1 (`make generate`) the file is written first. Every command that the
 /// built binary's `crf --help` lists has its section.
 #[test]
 fn checked_in_cli_reference_matches_the_clap_definition() {
     use clap::CommandFactory;
     let generated = reference::page(crf_cli::Cli::command());
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/reference/cli.md");
-    if std::env::var_os("CRF_REGENERATE").is_some() {
-        std::fs::write(&path, &generated).unwrap();
-    }
-    let checked_in = std::fs::read_to_string(&path).unwrap_or_default();
-    assert!(
-        checked_in == generated,
-        "{} is out of date with tools/crf-cli/src/cli.rs; regenerate with `make generate`",
-        path.display()
-    );
+    regenerate::check_file(&path, &generated);
     let help = String::from_utf8(crf().arg("--help").output().unwrap().stdout).unwrap();
     let commands: Vec<&str> = help
         .lines()

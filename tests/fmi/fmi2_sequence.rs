@@ -1,0 +1,268 @@
+//! Every (state × function) pair of the FMI 2.0 co-simulation state machine, for both FMUs, each
+//! on a fresh instance: a legal call does what the standard's transition says (or returns the
+//! status this FMU documents), an illegal one returns fmi2Error, logs "<function>: illegal call
+//! sequence", puts the instance into Error, and the instance (and the process) goes on: Reset
+//! recovers it, or fmi2SetFMUstate does. The expected table is `support::fmi2_table`, written from
+//! the standard, not from `src/fmi2/state.rs`.
+#![cfg(all(target_arch = "x86_64", target_os = "linux"))]
+
+use crate::support;
+
+use std::ptr::null_mut;
+
+use crf::fmi::model::ModelDescription;
+use crf::fmi2::exports::*;
+use crf::fmi2::state::State;
+use crf::fmi2::types::*;
+use crf::models::{controller, robot};
+use support::fmi::Fmu;
+use support::fmi2_table::*;
+
+/// The ways into the states this FMU can reach. StepInProgress (no asynchronous steps),
+/// StepFailed and StepCanceled (fmi2DoStep never returns fmi2Discard, so there is no failed or
+/// cancelled step) are unreachable; Fatal needs a panic, `tests/panic/fmi2_panic.rs` covers it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Reach {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    Terminated,
+    ErrorAfterIllegalCall,
+    ErrorAfterFailedStep,
+}
+
+const REACHES: [Reach; 6] = [
+    Reach::Instantiated,
+    Reach::InitializationMode,
+    Reach::StepComplete,
+    Reach::Terminated,
+    Reach::ErrorAfterIllegalCall,
+    Reach::ErrorAfterFailedStep,
+];
+
+/// A finite input that makes the next step fail: a force beyond any physical one into the plant
+/// with its actuator limit off; 10³⁰⁸ rad into the controller, whose error terms then overflow
+/// (at 10³⁰⁰ rad AFTC still commands a finite force, by its guards outside the bounds).
+fn step_breaking_input(is_plant: bool) -> (&'static str, f64) {
+    if is_plant {
+        ("u_F1", 1e300)
+    } else {
+        ("theta", 1e308)
+    }
+}
+
+/// Makes the model's next step fail (see `step_breaking_input`).
+fn fail_a_step(f: &Fmu) {
+    let is_plant = std::ptr::eq(f.desc, &robot::DESCRIPTION);
+    if is_plant {
+        let vr = f.vr("actuator_limit_enabled");
+        // SAFETY: one element each.
+        assert_eq!(unsafe { fmi2SetBoolean(f.c, &vr, 1, &fmi2False) }, fmi2OK);
+    }
+    f.init(None);
+    assert_eq!(f.step(0.0, 1e-3), fmi2OK);
+    let (name, value) = step_breaking_input(is_plant);
+    assert_eq!(f.set(name, value), fmi2OK);
+    assert_eq!(f.step(1e-3, 1e-3), fmi2Error, "{:?}", f.messages());
+    assert!(
+        f.last_message().contains("fmi2DoStep: step from"),
+        "{}",
+        f.last_message()
+    );
+}
+
+/// Drives a fresh instance into `reach`; returns the state and the FMU's time.
+fn drive(f: &Fmu, reach: Reach) -> (State, f64) {
+    match reach {
+        Reach::Instantiated => (State::Instantiated, 0.0),
+        Reach::InitializationMode => {
+            assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+            (State::InitializationMode, 0.0)
+        }
+        Reach::StepComplete => {
+            f.init(None);
+            assert_eq!(f.step(0.0, 1e-3), fmi2OK);
+            (State::StepComplete, 1e-3)
+        }
+        Reach::Terminated => {
+            f.init(None);
+            assert_eq!(f.step(0.0, 1e-3), fmi2OK);
+            assert_eq!(fmi2Terminate(f.c), fmi2OK);
+            (State::Terminated, 1e-3)
+        }
+        Reach::ErrorAfterIllegalCall => {
+            assert_eq!(f.step(0.0, 1e-3), fmi2Error);
+            (State::Error, 0.0)
+        }
+        Reach::ErrorAfterFailedStep => {
+            fail_a_step(f);
+            (State::Error, 1e-3)
+        }
+    }
+}
+
+/// An FMU state of the model taken in StepComplete, and its bytes.
+fn state_args(helper: &Fmu) -> StateArgs {
+    helper.init(None);
+    assert_eq!(helper.step(0.0, 1e-3), fmi2OK);
+    let mut s: fmi2FMUstate = null_mut();
+    let mut n = 0usize;
+    // SAFETY: a live instance, sized buffers.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(helper.c, &mut s), fmi2OK);
+        assert_eq!(fmi2SerializedFMUstateSize(helper.c, s, &mut n), fmi2OK);
+        let mut bytes = vec![0u8; n];
+        assert_eq!(
+            fmi2SerializeFMUstate(helper.c, s, bytes.as_mut_ptr() as *mut fmi2Byte, n),
+            fmi2OK
+        );
+        assert_eq!(fmi2FreeFMUstate(helper.c, &mut s), fmi2OK);
+        StateArgs {
+            helper: helper.c,
+            bytes,
+        }
+    }
+}
+
+/// What a legal call returns here; after a failed step the outputs are not finite and a getter
+/// that reads them says so instead of handing them out with fmi2OK.
+fn expected_status(function: &str, reach: Reach) -> (fmi2Status, &'static str) {
+    if reach == Reach::ErrorAfterFailedStep && function == "fmi2GetReal" {
+        return (fmi2Error, "not finite");
+    }
+    documented(function)
+}
+
+fn check_pair(desc: &'static ModelDescription, reach: Reach, function: &str) {
+    let helper = Fmu::new(desc);
+    let args = state_args(&helper);
+    let f = Fmu::new(desc);
+    let (state, t) = drive(&f, reach);
+    let at = format!("{} in {reach:?}: {function}", desc.model_name);
+    // SAFETY: a live instance.
+    assert_eq!(unsafe { state_of(f.c) }, state, "{at}: driver");
+    let before = f.messages().len();
+    // SAFETY: a live instance; FreeInstance frees it, after which it is not touched again.
+    let called = unsafe { call_valid(function, f.c, desc, t, &args) };
+    let free_created = |created: Option<Created>| {
+        if let Some(s) = created {
+            // SAFETY: the owner, `f` or the helper, is live.
+            assert_eq!(unsafe { s.free() }, fmi2OK, "{at}");
+        }
+    };
+    if function == "fmi2FreeInstance" {
+        // Freed: the guard must not free it again. What is left to check is that the process
+        // survived and that the helper, another instance, still works.
+        std::mem::forget(f);
+        free_created(called.created);
+        assert_eq!(helper.step(1e-3, 1e-3), fmi2OK, "{at}");
+        return;
+    }
+    let new: Vec<_> = f.messages()[before..].to_vec();
+    // SAFETY: a live instance.
+    let after = unsafe { state_of(f.c) };
+    if allowed(function, state) {
+        let (status, text) = expected_status(function, reach);
+        assert_eq!(called.status, Some(status), "{at}: {new:?}");
+        if status == fmi2OK {
+            assert!(new.is_empty(), "{at}: {new:?}");
+        } else {
+            assert_eq!(new.len(), 1, "{at}: {new:?}");
+            assert!(
+                new[0].2.starts_with(function)
+                    && new[0].2.contains(text)
+                    && !new[0].2.contains("illegal call sequence"),
+                "{at}: {new:?}"
+            );
+        }
+        assert_eq!(after, next_state(function, state), "{at}: transition");
+    } else {
+        assert_eq!(called.status, Some(fmi2Error), "{at}: an illegal call");
+        assert_eq!(new.len(), 1, "{at}: {new:?}");
+        let (status, category, text) = &new[0];
+        assert_eq!((*status, category.as_str()), (fmi2Error, "logStatusError"));
+        assert!(
+            text.starts_with(&format!("{function}: illegal call sequence")),
+            "{at}: {text}"
+        );
+        assert_eq!(after, State::Error, "{at}: an illegal call leads to Error");
+    }
+    free_created(called.created);
+
+    // The instance goes on: Reset is legal in every state reached here and gives a working
+    // instance again.
+    assert_eq!(fmi2Reset(f.c), fmi2OK, "{at}: {:?}", f.messages());
+    f.init(None);
+    assert_eq!(f.step(0.0, 1e-3), fmi2OK, "{at}: {:?}", f.messages());
+}
+
+fn every_pair(desc: &'static ModelDescription) {
+    for reach in REACHES {
+        for (function, _) in TABLE {
+            check_pair(desc, reach, function);
+        }
+    }
+}
+
+#[test]
+fn every_state_and_function_of_the_plant() {
+    every_pair(&robot::DESCRIPTION);
+}
+
+#[test]
+fn every_state_and_function_of_the_controller() {
+    every_pair(&controller::DESCRIPTION);
+}
+
+/// The standard's way out of Error besides Reset: a state saved before the error.
+#[test]
+fn a_state_saved_before_an_error_restores_the_run() {
+    for desc in [&robot::DESCRIPTION, &controller::DESCRIPTION] {
+        let f = Fmu::new(desc);
+        let reference = Fmu::new(desc);
+        let is_plant = std::ptr::eq(desc, &robot::DESCRIPTION);
+        for g in [&f, &reference] {
+            if is_plant {
+                let vr = g.vr("actuator_limit_enabled");
+                // SAFETY: one element each.
+                assert_eq!(unsafe { fmi2SetBoolean(g.c, &vr, 1, &fmi2False) }, fmi2OK);
+            }
+            g.init(None);
+            assert_eq!(g.step(0.0, 1e-3), fmi2OK);
+        }
+        let mut saved: fmi2FMUstate = null_mut();
+        // SAFETY: live instance.
+        assert_eq!(unsafe { fmi2GetFMUstate(f.c, &mut saved) }, fmi2OK);
+        let (name, value) = step_breaking_input(is_plant);
+        assert_eq!(f.set(name, value), fmi2OK);
+        assert_eq!(f.step(1e-3, 1e-3), fmi2Error);
+        // SAFETY: live instance.
+        assert_eq!(unsafe { state_of(f.c) }, State::Error);
+        assert_eq!(f.step(1e-3, 1e-3), fmi2Error, "DoStep is illegal in Error");
+        // SAFETY: our state, live instance.
+        unsafe {
+            assert_eq!(fmi2SetFMUstate(f.c, saved), fmi2OK);
+            assert_eq!(state_of(f.c), State::StepComplete);
+            assert_eq!(fmi2FreeFMUstate(f.c, &mut saved), fmi2OK);
+        }
+        let out = support::fmi2_table::first(
+            desc,
+            crf::fmi::variables::Access::Real,
+            crf::fmi::variables::Causality::Output,
+        );
+        let name = desc.variable(out).unwrap().name;
+        let mut t = 1e-3;
+        for _ in 0..50 {
+            assert_eq!(f.step(t, 1e-3), fmi2OK);
+            assert_eq!(reference.step(t, 1e-3), fmi2OK);
+            t += 1e-3;
+            assert_eq!(
+                f.get(name).to_bits(),
+                reference.get(name).to_bits(),
+                "{}: the restored run continues as if the error never happened",
+                desc.model_name
+            );
+        }
+    }
+}
