@@ -1,5 +1,5 @@
 //! Native C API (`crf_*`) over the pure core; `include/crf.h` is generated from this module by
-//! cbindgen (`CRF_REGENERATE=1 cargo test --test header`).
+//! cbindgen (`CRF_REGENERATE=1 cargo test -p crf --test capi header::`).
 //!
 //! Conventions shared by every function:
 //! - Every fallible call returns a [`CrfStatus`]; `CRF_OK` (0) is success, every error is negative.
@@ -17,8 +17,8 @@
 //!
 //! The parameter structs are written out field by field, not generated from the core's, because
 //! cbindgen reads the source without expanding macros. They derive serde's traits so that
-//! `tests/capi_mirrors.rs` can walk them beside the core's structs and fail on any field the two
-//! do not share or a conversion does not carry to its namesake.
+//! `tests/capi/capi_mirrors.rs` can walk them beside the core's structs and fail on any field
+//! the two do not share or a conversion does not carry to its namesake.
 
 mod campaign;
 mod controller;
