@@ -261,10 +261,10 @@ impl Instance {
         // After a failed step the model's state may be non-finite: say so rather than hand out
         // a NaN with OK (set and restore only ever store finite values; time is always finite).
         if let Some(vr) = vrs.iter().find(|vr| !self.value(**vr).is_finite()) {
-            let v = &self.desc.variables[*vr as usize];
+            let name = self.desc.variable(*vr).map_or("time", |v| v.name);
             return error(format!(
-                "vr {} ({}) = {} is not finite (the model failed in the last step)",
-                v.vr, v.name, self.values[*vr as usize]
+                "vr {vr} ({name}) = {} is not finite (the model failed in the last step)",
+                self.value(*vr)
             ));
         }
         for (i, vr) in vrs.iter().enumerate() {

@@ -61,7 +61,12 @@ pub struct ModelDescription {
     pub model_name: &'static str,
     pub model_identifier: &'static str,
     pub description: &'static str,
+    /// In value-reference order; the references skip `time_vr`.
     pub variables: &'static [Variable],
+    /// The value reference of the independent variable `time`, which FMI 3.0 requires and FMI
+    /// 2.0 leaves implicit. The table does not hold it; it is fixed, as released, so that
+    /// variables appended to the table do not move it.
+    pub time_vr: u32,
     pub enumerations: &'static [&'static Enumeration],
     /// The variables grouped for connection by terminal (`terminalsAndIcons.xml`); not part of
     /// the GUID, since they change no variable.
@@ -78,23 +83,31 @@ pub const LOG_CATEGORIES: &[Item] = Category::ENUMERATION.items;
 
 impl ModelDescription {
     pub fn variable(&self, vr: u32) -> Option<&'static Variable> {
-        self.variables.get(vr as usize).filter(|v| v.vr == vr)
+        let position = if vr > self.time_vr { vr - 1 } else { vr };
+        self.variables.get(position as usize).filter(|v| v.vr == vr)
     }
 
-    /// The value reference of the independent variable `time`, which FMI 3.0 requires and FMI
-    /// 2.0 leaves implicit. The table does not hold it: it takes the first value reference after
-    /// the table's.
+    /// The value reference of the independent variable `time` (FMI 3.0).
     pub fn time_vr(&self) -> u32 {
-        self.variables.len() as u32
+        self.time_vr
+    }
+
+    /// One more than the largest value reference of the table: the length of a value store
+    /// indexed by value reference.
+    pub fn vr_end(&self) -> usize {
+        self.variables.last().map_or(0, |v| v.vr as usize + 1)
     }
 
     /// The value references a getter of `standard` accepts, in words: "0 to 78".
     pub fn vr_range(&self, standard: super::Standard) -> String {
-        let last = match standard {
-            super::Standard::Fmi2 => self.time_vr() - 1,
-            super::Standard::Fmi3 => self.time_vr(),
-        };
-        format!("0 to {last}")
+        let end = self.vr_end() as u32;
+        match standard {
+            super::Standard::Fmi3 => format!("0 to {}", (end - 1).max(self.time_vr)),
+            super::Standard::Fmi2 if self.time_vr + 1 < end => {
+                format!("0 to {} except {}", end - 1, self.time_vr)
+            }
+            super::Standard::Fmi2 => format!("0 to {}", end - 1),
+        }
     }
 
     pub fn by_name(&self, name: &str) -> Option<&'static Variable> {
@@ -108,11 +121,13 @@ impl ModelDescription {
             .filter(|v| v.causality == super::variables::Causality::Output)
     }
 
+    /// The start values, indexed by value reference (0 for outputs and for `time_vr`).
     pub fn start_values(&self) -> Vec<f64> {
-        self.variables
-            .iter()
-            .map(|v| v.start.unwrap_or(0.0))
-            .collect()
+        let mut values = vec![0.0; self.vr_end()];
+        for v in self.variables {
+            values[v.vr as usize] = v.start.unwrap_or(0.0);
+        }
+        values
     }
 
     /// The GUID: a 128-bit hash of everything the interface declares, so it changes whenever

@@ -162,15 +162,16 @@ pub enum SetPhase {
 }
 
 // Constructors that keep the tables short and uniform. Value references are assigned by
-// [`numbered`]: a variable's vr is its position in the table. A model writes its table with
-// [`variables!`], which calls them with the start values read from the core's defaults.
+// [`numbered`]: a variable's vr is its position in the table, past the one FMI 3.0's `time`
+// holds. A model writes its table with [`variables!`], which calls them with the start values
+// read from the core's defaults.
 
 /// Declares a model's variable table once, as rows of the constructors below with the name and
 /// the parameter path written as Rust tokens, not strings:
 ///
 /// ```ignore
 /// variables! {
-///     pub static VARIABLES, const NAMES from ControllerParams;
+///     pub static VARIABLES, const NAMES from ControllerParams, const TIME_VR = 111;
 ///     input(theta, "rad", "Measured bending angle theta"),
 ///     output(e1_1, "rad", Q1, "Tracking error e1 = theta - theta_d (8)"),
 ///     param(K1_1, aftc.k1[0], "1/s", "AFTC: K1 of the virtual control (21), theta").min(0.0),
@@ -186,16 +187,20 @@ pub enum SetPhase {
 /// `f64`, `flag` a `bool`, `integer` a `u32`; `choice` takes the enumeration's discriminant.
 /// `NAMES` lists the names in table order, for [`position`] to derive value references from
 /// (the table's own output dependencies may name them without a cycle); a name declared twice
-/// does not compile.
+/// does not compile. `TIME_VR` is the value reference of FMI 3.0's `time`, which the rows skip:
+/// it is the one the model released `time` with, so that rows appended later leave it alone.
 macro_rules! variables {
     (
-        $vis:vis static $table:ident, const $names:ident from $defaults:ident;
+        $vis:vis static $table:ident, const $names:ident from $defaults:ident,
+        const $time:ident = $time_vr:literal;
         $( $kind:ident ( $name:ident $(, $($arg:tt)*)? ) $( . $method:ident ( $($marg:tt)* ) )* ),* $(,)?
     ) => {
         const $names: &[&str] = &[$(stringify!($name)),*];
         const _: () = $crate::fmi::variables::assert_unique($names);
+        /// The value reference of FMI 3.0's independent variable `time`.
+        pub const $time: u32 = $time_vr;
         $vis static $table: &[$crate::fmi::variables::Variable] =
-            &$crate::fmi::variables::numbered([$(
+            &$crate::fmi::variables::numbered($time, [$(
                 $crate::fmi::variables::variables!(@row $defaults; $kind $name; $($($arg)*)?)
                     $( . $method ( $($marg)* ) )*
             ),*]);
@@ -262,17 +267,23 @@ macro_rules! variables {
 }
 pub(crate) use variables;
 
-/// The value reference of `name` in a table's names (`NAMES` of [`variables!`]). Called in a
-/// constant, a name the table lacks stops the build.
-pub const fn position(names: &[&str], name: &str) -> u32 {
+/// The value reference of `name` in a table's names (`NAMES` of [`variables!`]) whose rows skip
+/// `time_vr` ([`numbered`]). Called in a constant, a name the table lacks stops the build.
+pub const fn position(names: &[&str], time_vr: u32, name: &str) -> u32 {
     let mut i = 0;
     while i < names.len() {
         if same(names[i], name) {
-            return i as u32;
+            return vr_at(i, time_vr);
         }
         i += 1;
     }
     panic!("the variable table has no variable of this name");
+}
+
+/// The value reference of the row at `position`: its position, or one more from `time_vr` on.
+const fn vr_at(position: usize, time_vr: u32) -> u32 {
+    let vr = position as u32;
+    if vr < time_vr { vr } else { vr + 1 }
 }
 
 /// Stops the build when a table declares a name twice ([`position`] would find only the first).
@@ -305,11 +316,16 @@ const fn same(a: &str, b: &str) -> bool {
     true
 }
 
-/// Gives each variable its position as value reference.
-pub const fn numbered<const N: usize>(mut vars: [Variable; N]) -> [Variable; N] {
+/// Gives each variable its position as value reference, skipping `time_vr`, the one FMI 3.0's
+/// `time` holds. `time_vr` may not leave a hole past the last row.
+pub const fn numbered<const N: usize>(time_vr: u32, mut vars: [Variable; N]) -> [Variable; N] {
+    assert!(
+        time_vr as usize <= N,
+        "time's value reference is past the end of the table"
+    );
     let mut i = 0;
     while i < N {
-        vars[i].vr = i as u32;
+        vars[i].vr = vr_at(i, time_vr);
         i += 1;
     }
     vars

@@ -45,8 +45,12 @@ pub fn model_description(desc: &ModelDescription) -> String {
     }
     let _ = writeln!(w, "  </ModelVariables>");
 
-    // ModelStructure indices are 1-based positions in ModelVariables; vr = position − 1.
-    let index = |vr: u32| vr + 1;
+    // ModelStructure indices are 1-based positions in ModelVariables, which the value
+    // references follow but for the one FMI 3.0's time holds.
+    let index = |vr: u32| {
+        let position = desc.variables.iter().position(|v| v.vr == vr);
+        position.expect("a dependency names a variable of the table") as u32 + 1
+    };
     let _ = writeln!(w, "  <ModelStructure>");
     let outputs: Vec<&Variable> = desc.outputs().collect();
     let _ = writeln!(w, "    <Outputs>");

@@ -37,7 +37,8 @@ pub fn model_description(desc: &ModelDescription) -> String {
         );
     }
     // FMI 3.0 requires exactly one independent variable; it is not in the table (FMI 2.0 has
-    // none) and takes the next free value reference, `ModelDescription::time_vr`.
+    // none) and keeps the value reference it was released with, `ModelDescription::time_vr`,
+    // which the table's rows skip.
     let _ = writeln!(
         w,
         r#"    <Float64 name="time" valueReference="{}" description="Simulation time" causality="independent" variability="continuous" unit="s"/>"#,

@@ -17,7 +17,7 @@ use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
 /// The value reference of a variable of [`VARIABLES`]; a name the table lacks does not compile.
 const fn vr(name: &str) -> u32 {
-    variables::position(NAMES, name)
+    variables::position(NAMES, TIME_VR, name)
 }
 
 pub const THETA: u32 = vr("theta");
@@ -88,7 +88,7 @@ pub static PSI_FORM: Enumeration = PsiForm::ENUMERATION;
 pub static BARRIER_FORM: Enumeration = BarrierForm::ENUMERATION;
 
 variables! {
-    pub static VARIABLES, const NAMES from ControllerParams;
+    pub static VARIABLES, const NAMES from ControllerParams, const TIME_VR = 111;
     input(theta, "rad", "Measured bending angle theta"),
     input(phi, "rad", "Measured bending-plane angle phi"),
     input(theta_dot, "rad/s", "Measured bending angle rate"),
@@ -244,6 +244,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
                   observer) of a continuum robot, with PID and AFFTC baselines, after Xu, \
                   Actuators 2024, 13(7), 267",
     variables: VARIABLES,
+    time_vr: TIME_VR,
     enumerations: &[&ALGORITHM, &PSI_FORM, &BARRIER_FORM],
     terminals: TERMINALS,
     default_experiment: (0.0, 60.0, 0.001),

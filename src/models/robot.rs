@@ -17,7 +17,7 @@ use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
 /// The value reference of a variable of [`VARIABLES`]; a name the table lacks does not compile.
 const fn vr(name: &str) -> u32 {
-    variables::position(NAMES, name)
+    variables::position(NAMES, TIME_VR, name)
 }
 
 pub const U_F1: u32 = vr("u_F1");
@@ -43,7 +43,7 @@ const _: () = assert!(D1 == U2 + 1 && XI1 == D2 + 1 && F_B1 == XI2 + 1);
 const NONE: &[u32] = &[];
 
 variables! {
-    pub static VARIABLES, const NAMES from PlantParams;
+    pub static VARIABLES, const NAMES from PlantParams, const TIME_VR = 78;
     input(u_F1, "N", "Commanded driving force of the theta actuator (force-equivalent, docs/model.md §3)"),
     input(u_F2, "N", "Commanded driving force of the phi actuator (force-equivalent, docs/model.md §3)"),
     output(theta, "rad", NONE, "Bending angle theta"),
@@ -145,6 +145,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
                   mass uncertainty, friction, disturbance and actuator faults, after Xu, \
                   Actuators 2024, 13(7), 267",
     variables: VARIABLES,
+    time_vr: TIME_VR,
     enumerations: &[&INTEGRATOR],
     terminals: TERMINALS,
     default_experiment: (0.0, 60.0, 0.001),

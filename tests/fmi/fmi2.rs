@@ -338,8 +338,9 @@ fn communication_points_step_sizes_and_stop_time() {
 
 fn run_to(f: &Fmu, t_end: f64) -> Vec<f64> {
     let n = (t_end / 1e-3).round() as usize;
-    let vrs: Vec<u32> = (0..f.desc.variables.len() as u32)
-        .filter(|vr| f.desc.variables[*vr as usize].ty == crf::fmi::variables::VarType::Real)
+    let vrs: Vec<u32> = (f.desc.variables.iter())
+        .filter(|v| v.ty == crf::fmi::variables::VarType::Real)
+        .map(|v| v.vr)
         .collect();
     let mut out = vec![0.0; vrs.len()];
     for k in 0..n {

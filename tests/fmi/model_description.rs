@@ -123,7 +123,7 @@ fn value_references_are_positions_and_names_are_unique() {
             }
             for d in v.depends_on {
                 assert_eq!(
-                    m.variables[*d as usize].causality,
+                    m.variable(*d).unwrap().causality,
                     Causality::Input,
                     "{}",
                     v.name
@@ -486,4 +486,51 @@ fn fmi3_declares_the_same_variables_as_fmi2() {
             }
         }
     }
+}
+
+/// A variable appended after the released ones goes around FMI 3.0's `time`: its value
+/// reference skips `time_vr`, getters find it there, and FMI 2.0's ModelStructure still names
+/// it by its position in ModelVariables, which is no longer its value reference plus one.
+#[test]
+fn appended_variables_skip_the_value_reference_of_time() {
+    use crf::fmi::Standard;
+    use crf::fmi::variables::{input, numbered, output, position};
+    let rows = numbered(
+        2,
+        [input("a", "", ""), input("b", "", ""), input("c", "", "")],
+    );
+    assert_eq!(rows.map(|v| v.vr), [0, 1, 3]);
+    assert_eq!(position(&["a", "b", "c"], 2, "c"), 3);
+
+    let time = robot::DESCRIPTION.time_vr();
+    assert_eq!(
+        time as usize,
+        robot::VARIABLES.len(),
+        "the released tables end at time"
+    );
+    let mut vars = robot::VARIABLES.to_vec();
+    let mut appended = output("appended", "N", &[robot::U_F2], "An appended output");
+    appended.vr = time + 1;
+    vars.push(appended);
+    let m = ModelDescription {
+        variables: Box::leak(vars.into_boxed_slice()),
+        ..robot::DESCRIPTION
+    };
+    assert_eq!(m.variable(time + 1).map(|v| v.name), Some("appended"));
+    assert_eq!(m.variable(time), None);
+    assert_eq!(m.variable(time - 1), robot::DESCRIPTION.variable(time - 1));
+    assert_eq!(m.start_values().len(), time as usize + 2);
+    assert_eq!(m.vr_range(Standard::Fmi3), format!("0 to {}", time + 1));
+    assert_eq!(
+        m.vr_range(Standard::Fmi2),
+        format!("0 to {} except {time}", time + 1)
+    );
+    let xml2 = model_description(&m);
+    let index = time + 1; // its 1-based position among the ModelVariables
+    let unknown =
+        format!(r#"<Unknown index="{index}" dependencies="2" dependenciesKind="dependent"/>"#);
+    assert!(xml2.contains(&unknown), "FMI 2.0: {unknown} missing");
+    let xml3 = crf::fmi3::xml::model_description(&m);
+    assert!(xml3.contains(&format!(r#"name="appended" valueReference="{}""#, time + 1)));
+    assert!(xml3.contains(&format!(r#"name="time" valueReference="{time}""#)));
 }

@@ -83,7 +83,7 @@ fn broken(row_text: &str) -> Option<String> {
     let Some(m) = MODELS.iter().find(|m| m.model_identifier == model) else {
         return Some(format!("model {model} is gone"));
     };
-    let Some(v) = vr.parse::<usize>().ok().and_then(|vr| m.variables.get(vr)) else {
+    let Some(v) = vr.parse::<u32>().ok().and_then(|vr| m.variable(vr)) else {
         return Some(format!(
             "{model} has no value reference {vr}: {row_text:?} was removed"
         ));
@@ -122,20 +122,33 @@ fn released_value_references_keep_their_meaning() {
     );
 }
 
-/// A list holds every value reference of each model from 0 up, in order, so that dropping a
-/// row from it to silence the test above shows.
+/// The value references of `m`'s rows in a list, in the list's order.
+fn vrs_of(rows: &[String], m: &ModelDescription) -> Vec<u32> {
+    rows.iter()
+        .filter_map(|r| r.split_once('\t'))
+        .filter(|(model, _)| *model == m.model_identifier)
+        .map(|(_, rest)| {
+            rest.split('\t')
+                .next()
+                .unwrap_or("")
+                .parse()
+                .unwrap_or(u32::MAX)
+        })
+        .collect()
+}
+
+/// A list holds every value reference of each model from 0 up, in order, but for the one
+/// FMI 3.0's `time` holds, so that dropping a row from it to silence the test above shows.
 #[test]
 fn released_lists_are_complete() {
     for (file, rows) in released_lists() {
         for m in MODELS {
-            let vrs: Vec<String> = rows
-                .iter()
-                .filter_map(|r| r.split_once('\t'))
-                .filter(|(model, _)| *model == m.model_identifier)
-                .map(|(_, rest)| rest.split('\t').next().unwrap_or("").to_string())
-                .collect();
+            let vrs = vrs_of(&rows, m);
             assert!(!vrs.is_empty(), "{file}: no row of {}", m.model_identifier);
-            let expected: Vec<String> = (0..vrs.len()).map(|i| i.to_string()).collect();
+            let expected: Vec<u32> = (0..)
+                .filter(|vr| *vr != m.time_vr())
+                .take(vrs.len())
+                .collect();
             assert_eq!(vrs, expected, "{file}: {} rows", m.model_identifier);
         }
     }
@@ -156,18 +169,15 @@ fn a_renamed_variable_breaks_its_released_row() {
     assert!(broken(&renamed).is_some(), "{renamed}");
 }
 
-/// FMI 3.0 declares `time` with the first value reference after a table's (`time_vr`), and a
-/// master may hold that number like any other, so it keeps its released number too: in a
-/// released list it is the model's row count. Appending a variable would move it, so a model
-/// that appends one must first give `time` a number of its own.
+/// FMI 3.0's `time` is not a row of the table, yet a master may hold its value reference like
+/// any other, so it keeps its released number too: the one number a released list skips, or
+/// the first after its last row. Appended variables must go around it (`TIME_VR`).
 #[test]
 fn fmi3_time_keeps_its_released_value_reference() {
     for (file, rows) in released_lists() {
         for m in MODELS {
-            let released = rows
-                .iter()
-                .filter(|r| r.split('\t').next() == Some(m.model_identifier))
-                .count() as u32;
+            let vrs = vrs_of(&rows, m);
+            let released = (0..).find(|vr| !vrs.contains(vr)).unwrap();
             assert_eq!(
                 m.time_vr(),
                 released,

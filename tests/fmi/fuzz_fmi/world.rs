@@ -309,7 +309,7 @@ impl World {
                 check!(
                     x.is_finite(),
                     "after {why}: {} (vr {vr}) = {x} with fmi2OK",
-                    MODELS[m].variables[*vr as usize].name
+                    MODELS[m].variable(*vr).map_or("time", |v| v.name)
                 );
             }
         }
