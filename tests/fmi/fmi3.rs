@@ -319,15 +319,17 @@ fn the_independent_variable_reads_as_the_current_time() {
             last.contains("(time) is of type Float64, not Int64"),
             "{last}"
         );
-        // One past the last value reference: the range is stated inclusively.
+        // One past the last value reference, time's or a variable's: the range is stated
+        // inclusively.
         assert_eq!(fmi3Reset(h.c), fmi3OK);
+        let end = desc.variables.iter().map(|v| v.vr).max().unwrap().max(vr);
         let mut t = [0.0];
-        assert_eq!(h.get_float64(&[vr + 1], &mut t), fmi3Error);
+        assert_eq!(h.get_float64(&[end + 1], &mut t), fmi3Error);
         let last = h.records().pop().unwrap().text;
         assert!(
             last.contains(&format!(
-                "vr {} is not a variable of {} (its value references are 0 to {vr})",
-                vr + 1,
+                "vr {} is not a variable of {} (its value references are 0 to {end})",
+                end + 1,
                 desc.model_name
             )),
             "{last}"

@@ -111,7 +111,11 @@ fn value_references_are_positions_and_names_are_unique() {
     for m in MODELS {
         let mut names = BTreeSet::new();
         for (i, v) in m.variables.iter().enumerate() {
-            assert_eq!(v.vr as usize, i, "{}", v.name);
+            // Positions, but for the one FMI 3.0's time holds.
+            let skip = usize::from(v.vr > m.time_vr());
+            assert_eq!(v.vr as usize, i + skip, "{}", v.name);
+            assert_ne!(v.vr, m.time_vr(), "{} takes the value reference of time", v.name);
+            assert_eq!(m.variable(v.vr), Some(v), "{}", v.name);
             assert!(names.insert(v.name), "duplicate name {}", v.name);
             assert!(!v.description.is_empty(), "{} has no description", v.name);
             if let Some(u) = v.unit {
