@@ -114,7 +114,12 @@ fn value_references_are_positions_and_names_are_unique() {
             // Positions, but for the one FMI 3.0's time holds.
             let skip = usize::from(v.vr > m.time_vr());
             assert_eq!(v.vr as usize, i + skip, "{}", v.name);
-            assert_ne!(v.vr, m.time_vr(), "{} takes the value reference of time", v.name);
+            assert_ne!(
+                v.vr,
+                m.time_vr(),
+                "{} takes the value reference of time",
+                v.name
+            );
             assert_eq!(m.variable(v.vr), Some(v), "{}", v.name);
             assert!(names.insert(v.name), "duplicate name {}", v.name);
             assert!(!v.description.is_empty(), "{} has no description", v.name);
@@ -494,7 +499,7 @@ fn fmi3_declares_the_same_variables_as_fmi2() {
 
 /// A variable appended after the released ones goes around FMI 3.0's `time`: its value
 /// reference skips `time_vr`, getters find it there, and FMI 2.0's ModelStructure still names
-/// it by its position in ModelVariables, which is no longer its value reference plus one.
+/// it by its position in ModelVariables, which past the gap is not its value reference plus one.
 #[test]
 fn appended_variables_skip_the_value_reference_of_time() {
     use crf::fmi::Standard;
