@@ -1,5 +1,5 @@
 /*
- * crf: the FMI 2.0 co-simulation functions exported by libcrf.so (and by the binaries inside
+ * crf: the FMI 2.0 functions (Model Exchange and Co-Simulation) exported by libcrf.so (and by the binaries inside
  * ContinuumRobot.fmu and AftcController.fmu), as the Rust sources declare them. Compile with the
  * directory of the official FMI 2.0 headers on the include path (fmpy ships them in
  * fmpy/c-code/).
@@ -221,6 +221,74 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                         size_t nKnown,
                                         const fmi2Real *dvKnown,
                                         fmi2Real *dvUnknown);
+
+/**
+ * From Continuous-Time Mode (or again in Event Mode) into Event Mode. Safety: `c` is an
+ * instance or NULL.
+ */
+fmi2Status fmi2EnterEventMode(fmi2Component c);
+
+/**
+ * Updates the discrete states at the current time and says when the next time event is.
+ *
+ * # Safety
+ * `fmi2eventInfo` is writable.
+ */
+fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *fmi2eventInfo);
+
+/**
+ * Safety: `c` is an instance or NULL.
+ */
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component c);
+
+/**
+ * Nothing happens at an integrator step (no step events): never asks for Event Mode.
+ *
+ * # Safety
+ * `enterEventMode` and `terminateSimulation` are writable.
+ */
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component c,
+                                       fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode,
+                                       fmi2Boolean *terminateSimulation);
+
+/**
+ * Safety: `c` is an instance or NULL.
+ */
+fmi2Status fmi2SetTime(fmi2Component c, fmi2Real time);
+
+/**
+ * # Safety
+ * `x` points to `nx` values.
+ */
+fmi2Status fmi2SetContinuousStates(fmi2Component c, const fmi2Real *x, size_t nx);
+
+/**
+ * # Safety
+ * `derivatives` points to `nx` writable values.
+ */
+fmi2Status fmi2GetDerivatives(fmi2Component c, fmi2Real *derivatives, size_t nx);
+
+/**
+ * The models have no event indicators (nothing is discontinuous in the states): `ni` must be
+ * 0.
+ *
+ * # Safety
+ * `eventIndicators` is not read.
+ */
+fmi2Status fmi2GetEventIndicators(fmi2Component c, fmi2Real *eventIndicators, size_t ni);
+
+/**
+ * # Safety
+ * `x` points to `nx` writable values.
+ */
+fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real *x, size_t nx);
+
+/**
+ * # Safety
+ * `x_nominal` points to `nx` writable values.
+ */
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real *x_nominal, size_t nx);
 
 /**
  * `canInterpolateInputs="false"`: input derivatives are not used; an error says so.

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ContinuumRobot" guid="{8038cc44-8c61-5934-5e00-cdbff1c2c61b}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="ContinuumRobot" guid="{2cf69c3e-be2f-7b57-ed18-d6473d6277b8}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="ContinuumRobot" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="ContinuumRobot" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
@@ -13,6 +14,7 @@
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="s/rad"><BaseUnit s="1" rad="-1"/></Unit>
   </UnitDefinitions>
@@ -42,26 +44,26 @@
     </ScalarVariable>
     <!-- index 3 -->
     <ScalarVariable name="theta" valueReference="2" description="Bending angle theta" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real unit="rad" nominal="1.0"/>
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="phi" valueReference="3" description="Bending-plane angle phi" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad"/>
+      <Real unit="rad" nominal="1.0"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="theta_dot" valueReference="4" description="Bending angle rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" nominal="1.0"/>
     </ScalarVariable>
     <!-- index 6 -->
     <ScalarVariable name="phi_dot" valueReference="5" description="Bending-plane angle rate" causality="output" variability="continuous" initial="calculated">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" nominal="1.0"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="u1" valueReference="6" description="Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6), held over the last step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u1" valueReference="6" description="Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6); Co-Simulation: held over the last step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="u2" valueReference="7" description="Force applied by actuator 2 after saturation and fault (6), held over the last step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="u2" valueReference="7" description="Force applied by actuator 2 after saturation and fault (6); Co-Simulation: held over the last step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 9 -->
@@ -73,11 +75,11 @@
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="xi1" valueReference="10" description="True lumped unknown term Delta xi of (7) on theta, for the force of the last step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="xi1" valueReference="10" description="True lumped unknown term Delta xi of (7) on theta; Co-Simulation: for the force of the last step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 12 -->
-    <ScalarVariable name="xi2" valueReference="11" description="True lumped unknown term Delta xi of (7) on phi, for the force of the last step" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="xi2" valueReference="11" description="True lumped unknown term Delta xi of (7) on phi; Co-Simulation: for the force of the last step" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 13 -->
@@ -344,6 +346,22 @@
     <ScalarVariable name="internal_step" valueReference="77" description="Largest integrator step inside a communication step" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-9" start="0.001"/>
     </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="der(theta)" valueReference="79" description="Derivative of theta (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="3"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="der(phi)" valueReference="80" description="Derivative of phi (Model Exchange)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="4"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="der(theta_dot)" valueReference="81" description="Bending angle acceleration, (1) solved for theta_ddot" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="5"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="der(phi_dot)" valueReference="82" description="Bending-plane angle acceleration, (1) solved for phi_ddot" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="6"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -351,15 +369,21 @@
       <Unknown index="4" dependencies=""/>
       <Unknown index="5" dependencies=""/>
       <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
+      <Unknown index="7" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="8" dependencies="2" dependenciesKind="dependent"/>
       <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
+      <Unknown index="11" dependencies="1 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="12" dependencies="2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="13" dependencies="3 5" dependenciesKind="dependent dependent"/>
+      <Unknown index="14" dependencies="5 6" dependenciesKind="dependent dependent"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="79" dependencies="5" dependenciesKind="dependent"/>
+      <Unknown index="80" dependencies="6" dependenciesKind="dependent"/>
+      <Unknown index="81" dependencies="1 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent"/>
+      <Unknown index="82" dependencies="2 3 4 5 6" dependenciesKind="dependent dependent dependent dependent dependent"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="3"/>
       <Unknown index="4"/>
@@ -373,6 +397,10 @@
       <Unknown index="12"/>
       <Unknown index="13"/>
       <Unknown index="14"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="ContinuumRobot" instantiationToken="{8038cc44-8c61-5934-5e00-cdbff1c2c61b}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="ContinuumRobot" instantiationToken="{2cf69c3e-be2f-7b57-ed18-d6473d6277b8}" description="2-DOF multi-backbone continuum robot (constant-curvature Lagrange model) with mass uncertainty, friction, disturbance and actuator faults, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
+  <ModelExchange modelIdentifier="ContinuumRobot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="ContinuumRobot" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="1/rad"><BaseUnit rad="-1"/></Unit>
@@ -13,6 +14,7 @@
     <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
     <Unit name="rad"><BaseUnit rad="1"/></Unit>
     <Unit name="rad/s"><BaseUnit s="-1" rad="1"/></Unit>
+    <Unit name="rad/s2"><BaseUnit s="-2" rad="1"/></Unit>
     <Unit name="s"><BaseUnit s="1"/></Unit>
     <Unit name="s/rad"><BaseUnit s="1" rad="-1"/></Unit>
   </UnitDefinitions>
@@ -32,16 +34,16 @@
   <ModelVariables>
     <Float64 name="u_F1" valueReference="0" description="Commanded driving force of the theta actuator (force-equivalent, docs/model.md §3)" causality="input" variability="continuous" unit="N" start="0.0"/>
     <Float64 name="u_F2" valueReference="1" description="Commanded driving force of the phi actuator (force-equivalent, docs/model.md §3)" causality="input" variability="continuous" unit="N" start="0.0"/>
-    <Float64 name="theta" valueReference="2" description="Bending angle theta" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="phi" valueReference="3" description="Bending-plane angle phi" causality="output" variability="continuous" initial="calculated" unit="rad"/>
-    <Float64 name="theta_dot" valueReference="4" description="Bending angle rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="phi_dot" valueReference="5" description="Bending-plane angle rate" causality="output" variability="continuous" initial="calculated" unit="rad/s"/>
-    <Float64 name="u1" valueReference="6" description="Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6), held over the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
-    <Float64 name="u2" valueReference="7" description="Force applied by actuator 2 after saturation and fault (6), held over the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="theta" valueReference="2" description="Bending angle theta" causality="output" variability="continuous" initial="calculated" unit="rad" nominal="1.0"/>
+    <Float64 name="phi" valueReference="3" description="Bending-plane angle phi" causality="output" variability="continuous" initial="calculated" unit="rad" nominal="1.0"/>
+    <Float64 name="theta_dot" valueReference="4" description="Bending angle rate" causality="output" variability="continuous" initial="calculated" unit="rad/s" nominal="1.0"/>
+    <Float64 name="phi_dot" valueReference="5" description="Bending-plane angle rate" causality="output" variability="continuous" initial="calculated" unit="rad/s" nominal="1.0"/>
+    <Float64 name="u1" valueReference="6" description="Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6); Co-Simulation: held over the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="u2" valueReference="7" description="Force applied by actuator 2 after saturation and fault (6); Co-Simulation: held over the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
     <Float64 name="d1" valueReference="8" description="External disturbance on theta" causality="output" variability="continuous" initial="calculated" unit="N"/>
     <Float64 name="d2" valueReference="9" description="External disturbance on phi" causality="output" variability="continuous" initial="calculated" unit="N"/>
-    <Float64 name="xi1" valueReference="10" description="True lumped unknown term Delta xi of (7) on theta, for the force of the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
-    <Float64 name="xi2" valueReference="11" description="True lumped unknown term Delta xi of (7) on phi, for the force of the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="xi1" valueReference="10" description="True lumped unknown term Delta xi of (7) on theta; Co-Simulation: for the force of the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Float64 name="xi2" valueReference="11" description="True lumped unknown term Delta xi of (7) on phi; Co-Simulation: for the force of the last step" causality="output" variability="continuous" initial="calculated" unit="N"/>
     <Float64 name="F_b1" valueReference="12" description="Friction on theta" causality="output" variability="continuous" initial="calculated" unit="N"/>
     <Float64 name="F_b2" valueReference="13" description="Friction on phi" causality="output" variability="continuous" initial="calculated" unit="N"/>
     <Float64 name="length" valueReference="14" description="Backbone length L (paper)" causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-6" start="0.21"/>
@@ -108,6 +110,10 @@
     <Float64 name="phi_dot0" valueReference="75" description="Initial phi rate" causality="parameter" variability="fixed" initial="exact" unit="rad/s" start="0.0"/>
     <Enumeration name="integrator" valueReference="76" description="Integration scheme (the items of Integrator)" causality="parameter" variability="fixed" initial="exact" declaredType="Integrator" start="1"/>
     <Float64 name="internal_step" valueReference="77" description="Largest integrator step inside a communication step" causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-9" start="0.001"/>
+    <Float64 name="der(theta)" valueReference="79" description="Derivative of theta (Model Exchange)" causality="local" variability="continuous" initial="calculated" unit="rad/s" derivative="2"/>
+    <Float64 name="der(phi)" valueReference="80" description="Derivative of phi (Model Exchange)" causality="local" variability="continuous" initial="calculated" unit="rad/s" derivative="3"/>
+    <Float64 name="der(theta_dot)" valueReference="81" description="Bending angle acceleration, (1) solved for theta_ddot" causality="local" variability="continuous" initial="calculated" unit="rad/s2" derivative="4"/>
+    <Float64 name="der(phi_dot)" valueReference="82" description="Bending-plane angle acceleration, (1) solved for phi_ddot" causality="local" variability="continuous" initial="calculated" unit="rad/s2" derivative="5"/>
     <Float64 name="time" valueReference="78" description="Simulation time" causality="independent" variability="continuous" unit="s"/>
   </ModelVariables>
   <ModelStructure>
@@ -115,14 +121,18 @@
     <Output valueReference="3" dependencies=""/>
     <Output valueReference="4" dependencies=""/>
     <Output valueReference="5" dependencies=""/>
-    <Output valueReference="6" dependencies=""/>
-    <Output valueReference="7" dependencies=""/>
+    <Output valueReference="6" dependencies="0" dependenciesKind="dependent"/>
+    <Output valueReference="7" dependencies="1" dependenciesKind="dependent"/>
     <Output valueReference="8" dependencies=""/>
     <Output valueReference="9" dependencies=""/>
-    <Output valueReference="10" dependencies=""/>
-    <Output valueReference="11" dependencies=""/>
-    <Output valueReference="12" dependencies=""/>
-    <Output valueReference="13" dependencies=""/>
+    <Output valueReference="10" dependencies="0 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+    <Output valueReference="11" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+    <Output valueReference="12" dependencies="2 4" dependenciesKind="dependent dependent"/>
+    <Output valueReference="13" dependencies="4 5" dependenciesKind="dependent dependent"/>
+    <ContinuousStateDerivative valueReference="79" dependencies="4" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="80" dependencies="5" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="81" dependencies="0 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="82" dependencies="1 2 3 4 5" dependenciesKind="dependent dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="2"/>
     <InitialUnknown valueReference="3"/>
     <InitialUnknown valueReference="4"/>
@@ -135,5 +145,9 @@
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
     <InitialUnknown valueReference="13"/>
+    <InitialUnknown valueReference="79"/>
+    <InitialUnknown valueReference="80"/>
+    <InitialUnknown valueReference="81"/>
+    <InitialUnknown valueReference="82"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -11,7 +11,7 @@ use super::logger::{Category, Logger, Sink};
 use super::model::ModelDescription;
 use super::state::{Api, State};
 use super::variables::Access;
-use super::{DISCARD, ERROR, FATAL, OK, Standard, Status};
+use super::{DISCARD, ERROR, FATAL, Interface, OK, Standard, Status};
 
 /// # Safety
 /// `c` is NULL or a pointer returned by an instantiate function and not yet freed.
@@ -118,6 +118,8 @@ pub struct Request {
     pub sink: Option<Box<dyn Sink>>,
     pub logging_on: bool,
     pub standard: Standard,
+    /// The interface type asked for; a model without Model Exchange refuses it.
+    pub interface: Interface,
     /// The models this library holds, one of which the token must name.
     pub models: &'static [&'static ModelDescription],
 }
@@ -164,7 +166,13 @@ pub unsafe fn instantiate(r: Request, check: impl FnOnce() -> Result<(), String>
                 known.join(", ")
             ));
         };
-        let inst = Instance::with_standard(desc, logger, r.standard);
+        if r.interface == Interface::ModelExchange && desc.model_exchange.is_none() {
+            return fail(format!(
+                "{} provides Co-Simulation only, not Model Exchange",
+                desc.model_identifier
+            ));
+        }
+        let inst = Instance::with_standard(desc, logger, r.standard, r.interface);
         Box::into_raw(Box::new(inst)) as *mut c_void
     }));
     made.unwrap_or(std::ptr::null_mut())
@@ -434,6 +442,63 @@ pub unsafe fn deserialize<F: Api>(
         let slot = unsafe { state_slot(inst, slot)? };
         inst.parse_state(bytes)?; // reject garbage now, not when it is set
         *slot = inst.saved.add(bytes.to_vec());
+        Ok(OK)
+    })
+}
+
+/// Shared body of the functions that fill an array of the continuous states' length
+/// (`GetContinuousStates`, `GetDerivatives`, `GetNominalsOfContinuousStates`).
+///
+/// # Safety
+/// `x` points to `n` writable values (or `n` is 0).
+pub unsafe fn state_array<F: Api>(
+    c: *mut c_void,
+    f: F,
+    x: *mut f64,
+    n: usize,
+    name: &'static str,
+    count_name: &'static str,
+    body: fn(&mut Instance, &mut [f64]) -> Outcome,
+) -> Status {
+    call(c, f, |inst| {
+        inst.check_count(count_name, n, inst.state_count())?;
+        // SAFETY: per the contract.
+        let x = unsafe { slice_mut(x, n, name)? };
+        body(inst, x)
+    })
+}
+
+/// Shared body of SetContinuousStates.
+///
+/// # Safety
+/// `x` points to `n` readable values (or `n` is 0).
+pub unsafe fn set_continuous_states<F: Api>(
+    c: *mut c_void,
+    f: F,
+    x: *const f64,
+    n: usize,
+    count_name: &'static str,
+) -> Status {
+    call(c, f, |inst| {
+        inst.check_count(count_name, n, inst.state_count())?;
+        // SAFETY: per the contract.
+        let x = unsafe { slice(x, n, "x")? };
+        inst.set_continuous_states(x)
+    })
+}
+
+/// Shared body of GetEventIndicators: the models have none, so only an empty array is right.
+///
+/// # Safety
+/// `z` is not read (its length must be 0).
+pub unsafe fn event_indicators<F: Api>(
+    c: *mut c_void,
+    f: F,
+    n: usize,
+    count_name: &'static str,
+) -> Status {
+    call(c, f, |inst| {
+        inst.check_count(count_name, n, 0)?;
         Ok(OK)
     })
 }

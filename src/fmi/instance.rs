@@ -1,12 +1,13 @@
-//! One FMU instance: the value store, the state machine, stepping and FMU states. Safe Rust;
-//! `exports` turns the C arguments into slices and statuses.
+//! One FMU instance: the value store, the state machine, stepping (Co-Simulation), continuous
+//! states and events (Model Exchange) and FMU states. Safe Rust; `exports` turns the C
+//! arguments into slices and statuses.
 
 use super::logger::{Category, Logger};
 use super::model::{ModelDescription, Slave};
 use super::saved::SavedStates;
 use super::state::State;
 use super::variables::{Access, Causality, SetPhase, VarType, Variable};
-use super::{OK, Standard, Status};
+use super::{Interface, OK, Standard, Status};
 use crate::snapshot::{Reader, SnapshotError, Writer};
 
 /// How a call failed; the message is logged with the function's name in front.
@@ -28,6 +29,8 @@ pub struct Instance {
     pub desc: &'static ModelDescription,
     /// The standard the instance was created through.
     pub standard: Standard,
+    /// Co-Simulation or Model Exchange, fixed at instantiation.
+    pub interface: Interface,
     pub logger: Logger,
     pub state: State,
     values: Vec<f64>,
@@ -51,6 +54,9 @@ macro_rules! fault_site {
 
 pub const MAGIC: u64 = 0x4352_4631_494E_5354; // "CRF1INST"
 
+/// The bit of a saved instance state word that marks a Model Exchange instance.
+const ME_BIT: u64 = 0x100;
+
 /// Communication points are compared with a tolerance far above the rounding of one t + h (the
 /// FMU re-synchronises on every step, so rounding never accumulates), while a skipped or shifted
 /// step is caught.
@@ -59,20 +65,22 @@ pub fn time_tolerance(t: f64, h: f64) -> f64 {
 }
 
 impl Instance {
-    /// An FMI 2.0 instance.
+    /// An FMI 2.0 Co-Simulation instance.
     pub fn new(desc: &'static ModelDescription, logger: Logger) -> Self {
-        Self::with_standard(desc, logger, Standard::Fmi2)
+        Self::with_standard(desc, logger, Standard::Fmi2, Interface::CoSimulation)
     }
 
     pub fn with_standard(
         desc: &'static ModelDescription,
         logger: Logger,
         standard: Standard,
+        interface: Interface,
     ) -> Self {
         Self {
             magic: MAGIC,
             desc,
             standard,
+            interface,
             logger,
             state: State::Instantiated,
             values: desc.start_values(),
@@ -151,10 +159,15 @@ impl Instance {
     }
 
     /// Builds the model from the parameters; a bad parameter leaves the instance in
-    /// initialisation mode so the master can correct it.
+    /// initialisation mode so the master can correct it. Co-Simulation continues in Step Mode,
+    /// Model Exchange in Event Mode (FMI 2.0 §3.2.3, FMI 3.0 §3.2), where the master's first
+    /// event update takes the model's initial discrete states.
     pub fn exit_initialization_mode(&mut self) -> Outcome {
         self.slave = Some(self.build()?);
-        self.state = State::StepComplete;
+        self.state = match self.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         self.outputs_stale = true;
         Ok(OK)
     }
@@ -229,7 +242,12 @@ impl Instance {
             return Ok(());
         }
         fault_site!(Outputs);
+        let event_mode = self.state == State::EventMode;
         match &mut self.slave {
+            Some(slave) if self.interface == Interface::ModelExchange => {
+                slave.model_exchange_outputs(self.time, &mut self.values, event_mode);
+                self.outputs_stale = false;
+            }
             Some(slave) => {
                 self.outputs_stale =
                     !slave.update_requested_outputs(self.time, &mut self.values, vrs);
@@ -253,7 +271,7 @@ impl Instance {
             if self.is_time(*vr) && access == Access::Real {
                 continue;
             }
-            any_output |= self.variable(*vr, access)?.causality == Causality::Output;
+            any_output |= self.variable(*vr, access)?.is_computed();
         }
         if any_output {
             self.refresh_outputs(vrs)?;
@@ -345,11 +363,153 @@ impl Instance {
         Ok(OK)
     }
 
+    // -----------------------------------------------------------------------------------------
+    // Model Exchange
+    // -----------------------------------------------------------------------------------------
+
+    /// The number of continuous states.
+    pub fn state_count(&self) -> usize {
+        self.desc.states().len()
+    }
+
+    /// Refuses an array whose length is not the number of continuous states (or, for event
+    /// indicators, zero: the models have none).
+    pub fn check_count(&self, what: &str, n: usize, expected: usize) -> Result<(), Fail> {
+        if n == expected {
+            return Ok(());
+        }
+        error(format!(
+            "{what} = {n}, but {} has {expected}",
+            self.desc.model_name
+        ))
+    }
+
+    /// `fmi2SetTime`, `fmi3SetTime`.
+    pub fn set_time(&mut self, t: f64) -> Outcome {
+        if !t.is_finite() {
+            return error(format!("time = {t} is not finite"));
+        }
+        self.time = t;
+        self.outputs_stale = true;
+        Ok(OK)
+    }
+
+    /// `fmi2SetContinuousStates`, `fmi3SetContinuousStates`: every value is checked before the
+    /// model sees any.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return error(format!(
+                "x[{i}] ({}) = {} is not finite",
+                self.state_name(i),
+                x[i]
+            ));
+        }
+        let slave = self
+            .slave
+            .as_mut()
+            .expect("Continuous-Time Mode has a model");
+        slave.set_continuous_states(x);
+        self.outputs_stale = true;
+        Ok(OK)
+    }
+
+    fn state_name(&self, i: usize) -> &'static str {
+        let state = self.desc.states().get(i);
+        state
+            .and_then(|s| self.desc.variable(s.state))
+            .map_or("?", |v| v.name)
+    }
+
+    /// Runs `f` on the model: the running one, or before initialisation ends one built from the
+    /// parameters set so far (the initial states and derivatives of Initialization Mode; that
+    /// build allocates, the running model never does).
+    fn with_model<R>(
+        &mut self,
+        f: impl FnOnce(&mut dyn Slave, &mut [f64], f64) -> R,
+    ) -> Result<R, Fail> {
+        let t = self.time;
+        if self.slave.is_none() {
+            let mut provisional = self.build()?;
+            provisional.update_outputs(t, &mut self.values);
+            return Ok(f(provisional.as_mut(), &mut self.values, t));
+        }
+        let slave = self.slave.as_mut().expect("checked above");
+        Ok(f(slave.as_mut(), &mut self.values, t))
+    }
+
+    /// `fmi2GetContinuousStates`, `fmi3GetContinuousStates`.
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Outcome {
+        self.with_model(|m, _, _| m.continuous_states(x))?;
+        Ok(OK)
+    }
+
+    /// `fmi2GetNominalsOfContinuousStates`, `fmi3GetNominalsOfContinuousStates`: declared, so
+    /// known from instantiation on.
+    pub fn get_nominals(&self, x: &mut [f64]) -> Outcome {
+        for (out, s) in x.iter_mut().zip(self.desc.states()) {
+            *out = s.nominal;
+        }
+        Ok(OK)
+    }
+
+    /// `fmi2GetDerivatives`, `fmi3GetContinuousStateDerivatives`. A non-finite derivative is
+    /// refused, not handed to the solver.
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Outcome {
+        fault_site!(Outputs);
+        let t = self.time;
+        self.with_model(|m, values, t| m.derivatives(t, values, dx))?;
+        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
+            return error(format!(
+                "der({}) = {} at t = {t}: the model cannot go on from these states",
+                self.state_name(i),
+                dx[i]
+            ));
+        }
+        Ok(OK)
+    }
+
+    /// `fmi2EnterEventMode`, `fmi3EnterEventMode` (Model Exchange).
+    pub fn enter_event_mode(&mut self) -> Outcome {
+        self.state = State::EventMode;
+        self.outputs_stale = true;
+        Ok(OK)
+    }
+
+    /// `fmi2EnterContinuousTimeMode`, `fmi3EnterContinuousTimeMode`.
+    pub fn enter_continuous_time_mode(&mut self) -> Outcome {
+        self.state = State::ContinuousTimeMode;
+        self.outputs_stale = true;
+        Ok(OK)
+    }
+
+    /// `fmi2NewDiscreteStates`, `fmi3UpdateDiscreteStates`: the model's discrete states at
+    /// this instant, and when the next time event is. The continuous states never jump and
+    /// their nominals never change; one update settles the event.
+    pub fn update_discrete_states(&mut self) -> Result<EventUpdate, Fail> {
+        let t = self.time;
+        let slave = self.slave.as_mut().expect("Event Mode has a model");
+        fault_site!(Step);
+        let next = match slave.event_update(t, &self.values) {
+            Ok(next) => next,
+            Err(e) => {
+                self.state = self.error_state();
+                self.outputs_stale = true;
+                return error(format!("the event at t = {t} failed: {e}"));
+            }
+        };
+        let logger = &self.logger;
+        slave.take_event(&mut |event| logger.log_args(OK, Category::Events, event));
+        self.outputs_stale = true;
+        Ok(EventUpdate {
+            next_event_time: next,
+        })
+    }
+
     /// The complete instance state as a sealed blob (see `crate::snapshot`).
     pub fn save_state(&self) -> Vec<u8> {
         let mut w = Writer::new(self.kind());
         w.u64(guid_hash(self.desc));
-        w.u64(self.state as u64);
+        w.u64(self.state as u64 | self.interface_bit());
         w.f64(self.time);
         w.f64(self.start_time);
         w.bool(self.stop_time.is_some());
@@ -360,8 +520,20 @@ impl Instance {
         if let Some(slave) = &self.slave {
             fault_site!(Save);
             slave.save(&mut w);
+            if self.interface == Interface::ModelExchange {
+                slave.save_event_state(&mut w);
+            }
         }
         w.finish()
+    }
+
+    /// Marks the saved instance state of a Model Exchange instance, so that each interface
+    /// refuses the other's FMU states (Co-Simulation states keep the layout they always had).
+    fn interface_bit(&self) -> u64 {
+        match self.interface {
+            Interface::CoSimulation => 0,
+            Interface::ModelExchange => ME_BIT,
+        }
     }
 
     /// The snapshot kind of this model under this instance's standard.
@@ -394,15 +566,32 @@ impl Instance {
         if r.u64().map_err(bad)? != guid_hash(self.desc) {
             return error("rejected FMU state: saved by an FMU with a different GUID");
         }
-        let state = u8::try_from(r.u64().map_err(bad)?)
+        let word = r.u64().map_err(bad)?;
+        if word & ME_BIT != self.interface_bit() {
+            let saved_by = match self.interface {
+                Interface::CoSimulation => Interface::ModelExchange,
+                Interface::ModelExchange => Interface::CoSimulation,
+            };
+            return error(format!(
+                "rejected FMU state: saved by a {} instance; this is a {} instance",
+                saved_by.name(),
+                self.interface.name()
+            ));
+        }
+        let state = u8::try_from(word & !ME_BIT)
             .ok()
             .and_then(State::from_u8)
-            // Only the states this FMU can be in when it saves one.
+            // Only the states this FMU can be in when it saves one, in its interface.
             .filter(|s| {
+                let me_only = matches!(s, State::EventMode | State::ContinuousTimeMode);
+                let cs_only = matches!(s, State::StepComplete);
                 !matches!(
                     s,
                     State::StepInProgress | State::StepFailed | State::StepCanceled | State::Fatal
-                )
+                ) && match self.interface {
+                    Interface::CoSimulation => !me_only,
+                    Interface::ModelExchange => !cs_only,
+                }
             })
             .ok_or_else(|| bad(SnapshotError::Invalid("instance state")))?;
         let time = r.f64().map_err(bad)?;
@@ -424,6 +613,9 @@ impl Instance {
             let mut slave = (self.desc.build)(&values, start_time)
                 .map_err(|e| Fail::Error(format!("rejected FMU state: {}", e.message)))?;
             slave.load(&mut r).map_err(bad)?;
+            if self.interface == Interface::ModelExchange {
+                slave.load_event_state(&mut r).map_err(bad)?;
+            }
             Some(slave)
         } else {
             None
@@ -431,7 +623,11 @@ impl Instance {
         r.finish().map_err(bad)?;
         let running = matches!(
             state,
-            State::StepComplete | State::StepFailed | State::StepCanceled
+            State::StepComplete
+                | State::StepFailed
+                | State::StepCanceled
+                | State::EventMode
+                | State::ContinuousTimeMode
         );
         if running && slave.is_none() {
             return error("rejected FMU state: a running state without its model");
@@ -458,6 +654,13 @@ impl Instance {
         self.outputs_stale = true;
         Ok(OK)
     }
+}
+
+/// What an event update tells the master (Model Exchange).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventUpdate {
+    /// The next time event, if any.
+    pub next_event_time: Option<f64>,
 }
 
 /// A checked FMU state, ready to be committed.

@@ -1,6 +1,6 @@
-//! What the FMI 2.0 and FMI 3.0 co-simulation adapters share, written once: the instance
-//! (value store, lifecycle, stepping, sealed state blobs), the state enum, the logger's message
-//! building, panic catching and pointer checks at the C boundary ([`ffi`]), the XML writer's
+//! What the FMI 2.0 and FMI 3.0 adapters share, for Co-Simulation and Model Exchange, written
+//! once: the instance (value store, lifecycle, stepping, continuous states and events, sealed
+//! state blobs), the state enum, the logger's message building, panic catching and pointer checks at the C boundary ([`ffi`]), the XML writer's
 //! pieces, and the model trait with its variable tables. `crate::fmi2` and `crate::fmi3` are
 //! thin: their C signatures, their function × state tables and their model-description layout.
 //! The models (`crate::models`) know nothing of either standard.
@@ -29,6 +29,23 @@ pub const WARNING: Status = 1;
 pub const DISCARD: Status = 2;
 pub const ERROR: Status = 3;
 pub const FATAL: Status = 4;
+
+/// The interface type an instance was created for: FMI 2.0's `fmuType`, FMI 3.0's instantiate
+/// function.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl Interface {
+    pub fn name(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "Co-Simulation",
+            Interface::ModelExchange => "Model Exchange",
+        }
+    }
+}
 
 /// The standard an instance was created through. It picks the getter family of each type and
 /// is recorded in the instance's state blobs, so a blob of one standard is refused by the other.

@@ -42,6 +42,43 @@ pub trait Slave: Send {
     fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {
         let _ = log;
     }
+    /// Model Exchange: writes the continuous states, in the order of
+    /// [`ModelExchange::states`], into `x`.
+    fn continuous_states(&self, x: &mut [f64]) {
+        let _ = x;
+    }
+    /// Model Exchange: takes the continuous states from the importer's solver.
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let _ = x;
+    }
+    /// Model Exchange: the states' derivatives at `t` with the inputs in `values`, into `dx`.
+    /// Called at every solver stage: must not allocate.
+    fn derivatives(&mut self, t: f64, values: &[f64], dx: &mut [f64]) {
+        let _ = (t, values, dx);
+    }
+    /// Model Exchange: writes the outputs (and state derivatives) for `t`, the current states
+    /// and the inputs in `values`. `event_mode`: discrete outputs may change now (Event Mode);
+    /// in Continuous-Time Mode they hold their values from the last event.
+    fn model_exchange_outputs(&mut self, t: f64, values: &mut [f64], event_mode: bool) {
+        let _ = event_mode;
+        self.update_outputs(t, values);
+    }
+    /// Model Exchange: an event at `t` (Event Mode, `fmi2NewDiscreteStates`,
+    /// `fmi3UpdateDiscreteStates`): updates the discrete states with the inputs in `values`
+    /// and returns the next time event, if any.
+    fn event_update(&mut self, t: f64, values: &[f64]) -> Result<Option<f64>, String> {
+        let _ = (t, values);
+        Ok(None)
+    }
+    /// Model Exchange's discrete states beyond [`Slave::save`] (saved with an FMU state of a
+    /// Model Exchange instance only, so Co-Simulation states keep their layout).
+    fn save_event_state(&self, w: &mut Writer) {
+        let _ = w;
+    }
+    fn load_event_state(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
+        let _ = r;
+        Ok(())
+    }
     /// Dynamic state (not the parameters, which the FMU state stores with all values).
     fn save(&self, w: &mut Writer);
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError>;
@@ -57,6 +94,22 @@ pub struct BuildError {
 
 pub type Factory = fn(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError>;
 
+/// A continuous state of Model Exchange: the variable that holds it, the variable that holds
+/// its derivative (`der(x)`) and its nominal magnitude (the importer's error scaling).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContinuousState {
+    pub state: u32,
+    pub derivative: u32,
+    pub nominal: f64,
+}
+
+/// What a model declares for Model Exchange beside Co-Simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelExchange {
+    /// In the order of the state vector x of `fmi2GetContinuousStates` and friends.
+    pub states: &'static [ContinuousState],
+}
+
 pub struct ModelDescription {
     pub model_name: &'static str,
     pub model_identifier: &'static str,
@@ -71,6 +124,8 @@ pub struct ModelDescription {
     /// The variables grouped for connection by terminal (`terminalsAndIcons.xml`); not part of
     /// the GUID, since they change no variable.
     pub terminals: &'static [Terminal],
+    /// Model Exchange beside Co-Simulation, if the model provides it.
+    pub model_exchange: Option<ModelExchange>,
     /// startTime, stopTime, stepSize.
     pub default_experiment: (f64, f64, f64),
     /// Distinguishes this model's saved states from another's.
@@ -112,6 +167,21 @@ impl ModelDescription {
 
     pub fn by_name(&self, name: &str) -> Option<&'static Variable> {
         self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The continuous states of Model Exchange (none without it).
+    pub fn states(&self) -> &'static [ContinuousState] {
+        self.model_exchange.map_or(&[], |me| me.states)
+    }
+
+    /// The state whose derivative `vr` holds, if it holds one.
+    pub fn state_of_derivative(&self, vr: u32) -> Option<&'static ContinuousState> {
+        self.states().iter().find(|s| s.derivative == vr)
+    }
+
+    /// The state `vr` holds, if it is one.
+    pub fn state(&self, vr: u32) -> Option<&'static ContinuousState> {
+        self.states().iter().find(|s| s.state == vr)
     }
 
     /// The outputs, in value-reference order (the `ModelStructure` of both standards).
@@ -164,6 +234,14 @@ impl ModelDescription {
                 h.u64(*d as u64);
             }
             h.u64(u64::MAX - 1);
+        }
+        if let Some(me) = self.model_exchange {
+            h.str("ModelExchange");
+            for s in me.states {
+                h.u64(s.state as u64);
+                h.u64(s.derivative as u64);
+                h.u64(s.nominal.to_bits());
+            }
         }
         let (a, b) = h.finish();
         format!(

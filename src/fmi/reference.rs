@@ -116,6 +116,7 @@ pub fn variable_table(desc: &ModelDescription) -> String {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         };
         row(
             &mut out,

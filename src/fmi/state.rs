@@ -1,10 +1,12 @@
-//! The instance states of both standards' co-simulation state machines, and what an adapter's
-//! function table provides to the shared call driver ([`crate::fmi::ffi::call`]).
+//! The instance states of both standards' state machines, Co-Simulation and Model Exchange, and
+//! what an adapter's function table provides to the shared call driver
+//! ([`crate::fmi::ffi::call`]).
 //!
-//! The states are FMI 2.0's (§4.2.4); FMI 3.0 co-simulation without event mode, clocks or
-//! structural parameters visits the same ones under other names: Step Mode is `StepComplete`
-//! (between two steps), and Configuration, Event and Intermediate Update Mode are never
-//! entered (their entry functions are refused).
+//! The states are FMI 2.0's (§3.2.3 for Model Exchange, §4.2.4 for Co-Simulation); FMI 3.0
+//! without clocks or structural parameters visits the same ones under other names: Step Mode is
+//! `StepComplete` (between two steps), and Configuration, Clock Activation and Intermediate
+//! Update Mode are never entered (their entry functions are refused). A Co-Simulation instance
+//! never enters Event or Continuous-Time Mode, a Model Exchange instance never a step state.
 
 /// Instance states. Steps are synchronous, so `StepInProgress` is never entered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -19,11 +21,15 @@ pub enum State {
     Terminated = 7,
     Error = 8,
     Fatal = 9,
+    /// Model Exchange: discrete states change, time stands still (FMI 2.0 §3.2.3, FMI 3.0 §3.2).
+    EventMode = 10,
+    /// Model Exchange: the importer's solver integrates the continuous states.
+    ContinuousTimeMode = 11,
 }
 
 impl State {
     /// Every state, in the order of their numbers.
-    pub const ALL: [State; 9] = {
+    pub const ALL: [State; 11] = {
         use State::*;
         [
             Instantiated,
@@ -35,6 +41,8 @@ impl State {
             Terminated,
             Error,
             Fatal,
+            EventMode,
+            ContinuousTimeMode,
         ]
     };
 

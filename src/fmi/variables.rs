@@ -82,6 +82,8 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// Computed but not an output: the state derivatives `der(x)` of Model Exchange.
+    Local,
 }
 
 impl Causality {
@@ -90,6 +92,7 @@ impl Causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }
@@ -125,8 +128,10 @@ pub struct Variable {
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub description: &'static str,
-    /// Outputs: value references of the inputs this output depends on at the same
-    /// communication point (`ModelStructure/Outputs` dependencies).
+    /// Outputs and state derivatives: value references of the knowns this one depends on
+    /// (`ModelStructure` dependencies): the inputs, and in Model Exchange the continuous
+    /// states. A Co-Simulation output's dependence on an input is its value at the same
+    /// communication point.
     pub depends_on: &'static [u32],
     /// Parameters: where the value goes in the core's parameter struct, as a path such as
     /// `faults.rho_mean[0]` (the same spelling as scenario files and `ParamError`).
@@ -139,14 +144,20 @@ impl Variable {
         match self.causality {
             Causality::Parameter => Some("exact"),
             Causality::Input => None,
-            Causality::Output => Some("calculated"),
+            Causality::Output | Causality::Local => Some("calculated"),
         }
+    }
+
+    /// Whether the model computes it (an output or a local), so that reading it needs the
+    /// model's current values.
+    pub fn is_computed(&self) -> bool {
+        matches!(self.causality, Causality::Output | Causality::Local)
     }
 
     /// Whether fmi2Set* may change it in the given phase.
     pub fn settable(&self, phase: SetPhase) -> bool {
         match (self.causality, phase) {
-            (Causality::Output, _) => false,
+            (Causality::Output | Causality::Local, _) => false,
             (Causality::Input, _) => true,
             (Causality::Parameter, SetPhase::BeforeInit) => true,
             (Causality::Parameter, SetPhase::Running) => false,
@@ -174,6 +185,7 @@ pub enum SetPhase {
 ///     pub static VARIABLES, const NAMES from ControllerParams, const TIME_VR = 111;
 ///     input(theta, "rad", "Measured bending angle theta"),
 ///     output(e1_1, "rad", Q1, "Tracking error e1 = theta - theta_d (8)"),
+///     derivative(theta, "rad/s", &[THETA_DOT], "Derivative of theta"), // named der(theta)
 ///     param(K1_1, aftc.k1[0], "1/s", "AFTC: K1 of the virtual control (21), theta").min(0.0),
 ///     flag(pid_saturate, pid.saturate, "PID: clamp |u_F| at pid_limit"),
 ///     integer(nominal_disks, nominal.disks, 1, 32, "Nominal model: moving disks"),
@@ -195,7 +207,7 @@ macro_rules! variables {
         const $time:ident = $time_vr:literal;
         $( $kind:ident ( $name:ident $(, $($arg:tt)*)? ) $( . $method:ident ( $($marg:tt)* ) )* ),* $(,)?
     ) => {
-        const $names: &[&str] = &[$(stringify!($name)),*];
+        const $names: &[&str] = &[$($crate::fmi::variables::variables!(@name $kind $name)),*];
         const _: () = $crate::fmi::variables::assert_unique($names);
         /// The value reference of FMI 3.0's independent variable `time`.
         pub const $time: u32 = $time_vr;
@@ -211,6 +223,15 @@ macro_rules! variables {
     (@row $d:ident; output $name:ident; $unit:literal, $deps:expr, $desc:literal) => {
         $crate::fmi::variables::output(stringify!($name), $unit, $deps, $desc)
     };
+    (@row $d:ident; derivative $name:ident; $unit:literal, $deps:expr, $desc:literal) => {
+        $crate::fmi::variables::derivative(
+            $crate::fmi::variables::variables!(@name derivative $name), $unit, $deps, $desc,
+        )
+    };
+    // A state derivative is named after its state, `der(theta)`, as FMI's naming convention
+    // and the Reference FMUs write it.
+    (@name derivative $name:ident) => { concat!("der(", stringify!($name), ")") };
+    (@name $kind:ident $name:ident) => { stringify!($name) };
     (@row $d:ident; param $name:ident;
         $head:ident $([$hi:literal])? $(. $seg:ident $([$i:literal])?)*, $unit:literal, $desc:literal
     ) => {
@@ -417,6 +438,19 @@ pub const fn output(
         start: None,
         depends_on,
         ..param(name, "", 0.0, unit, description)
+    }
+}
+
+/// The derivative of a continuous state (Model Exchange), named `der(state)`.
+pub const fn derivative(
+    name: &'static str,
+    unit: &'static str,
+    depends_on: &'static [u32],
+    description: &'static str,
+) -> Variable {
+    Variable {
+        causality: Causality::Local,
+        ..output(name, unit, depends_on, description)
     }
 }
 

@@ -55,11 +55,18 @@ pub fn value_attr(v: &Variable, x: f64) -> String {
 
 /// The XML declaration and the `<fmiModelDescription ...>` opening tag; `token` is the
 /// standard's attribute for the table hash (`guid`, `instantiationToken`).
-pub fn header(w: &mut String, desc: &ModelDescription, fmi_version: &str, token: &str) {
+/// `extra`: attributes of one standard's only (FMI 2.0's `numberOfEventIndicators`).
+pub fn header(
+    w: &mut String,
+    desc: &ModelDescription,
+    fmi_version: &str,
+    token: &str,
+    extra: &str,
+) {
     let _ = writeln!(w, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
     let _ = writeln!(
         w,
-        r#"<fmiModelDescription fmiVersion="{fmi_version}" modelName="{}" {token}="{}" description="{}" author="crf contributors" version="{}" generationTool="crf {} (generated from the variable table)" variableNamingConvention="flat">"#,
+        r#"<fmiModelDescription fmiVersion="{fmi_version}" modelName="{}" {token}="{}" description="{}" author="crf contributors" version="{}" generationTool="crf {} (generated from the variable table)" variableNamingConvention="flat"{extra}>"#,
         escape(desc.model_name),
         desc.guid(),
         escape(desc.description),
@@ -171,6 +178,19 @@ pub fn value_attrs(v: &Variable) -> String {
     }
     if let Some(s) = v.start {
         let _ = write!(w, r#" start="{}""#, value_attr(v, s));
+    }
+    w
+}
+
+/// ` derivative=".."` on a state derivative (naming its state by `id`: FMI 2.0's 1-based
+/// index, FMI 3.0's value reference) and ` nominal=".."` on a continuous state.
+pub fn state_attrs(desc: &ModelDescription, v: &Variable, id: impl Fn(u32) -> u32) -> String {
+    let mut w = String::new();
+    if let Some(s) = desc.state_of_derivative(v.vr) {
+        let _ = write!(w, r#" derivative="{}""#, id(s.state));
+    }
+    if let Some(s) = desc.state(v.vr) {
+        let _ = write!(w, r#" nominal="{}""#, num(s.nominal));
     }
     w
 }

@@ -1,5 +1,5 @@
-//! The functions of the FMI 2.0 co-simulation API, the common ones and the co-simulation ones,
-//! written once for every model. Each converts its C types and hands over to the shared driver
+//! The functions of the FMI 2.0 API, the common ones, the Model Exchange ones and the
+//! Co-Simulation ones, written once for every model. Each converts its C types and hands over to the shared driver
 //! (`crate::fmi::ffi`: pointer checks, state machine, panic barrier) and `crate::fmi::instance`.
 #![allow(non_snake_case, non_upper_case_globals)]
 
@@ -8,11 +8,11 @@ use std::panic::catch_unwind;
 
 use super::state::Function;
 use super::types::*;
-use crate::fmi::Standard;
 use crate::fmi::ffi::{self, call, out};
 use crate::fmi::instance::{Fail, error};
 use crate::fmi::logger::Sink;
 use crate::fmi::variables::Access;
+use crate::fmi::{Interface, Standard};
 
 // ---------------------------------------------------------------------------------------------
 // Common functions
@@ -68,16 +68,20 @@ pub unsafe extern "C" fn fmi2Instantiate(
         sink: logger.map(|callback| Box::new(Logger2 { callback, env }) as Box<dyn Sink>),
         logging_on: loggingOn != fmi2False,
         standard: Standard::Fmi2,
+        interface: match fmuType {
+            fmi2ModelExchange => Interface::ModelExchange,
+            _ => Interface::CoSimulation,
+        },
         models: &crate::models::MODELS,
     };
     // SAFETY: strings NUL-terminated per FMI.
     unsafe {
         ffi::instantiate(request, || {
-            if fmuType == fmi2CoSimulation {
+            if fmuType == fmi2CoSimulation || fmuType == fmi2ModelExchange {
                 Ok(())
             } else {
                 Err(format!(
-                    "fmuType = {fmuType}: only co-simulation (fmi2CoSimulation = 1) is provided"
+                    "fmuType = {fmuType} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
                 ))
             }
         })
@@ -460,6 +464,176 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     call(c, Function::GetDirectionalDerivative, |_| {
         error("not provided (providesDirectionalDerivative=\"false\")")
     })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange functions
+// ---------------------------------------------------------------------------------------------
+
+/// From Continuous-Time Mode (or again in Event Mode) into Event Mode. Safety: `c` is an
+/// instance or NULL.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    call(c, Function::EnterEventMode, |i| i.enter_event_mode())
+}
+
+/// Updates the discrete states at the current time and says when the next time event is.
+///
+/// # Safety
+/// `fmi2eventInfo` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    fmi2eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    call(c, Function::NewDiscreteStates, |inst| {
+        // SAFETY: per the contract; checked before the update so a bad pointer changes nothing.
+        let info = unsafe { out(fmi2eventInfo, "fmi2eventInfo")? };
+        let update = inst.update_discrete_states()?;
+        *info = fmi2EventInfo {
+            newDiscreteStatesNeeded: fmi2False,
+            terminateSimulation: fmi2False,
+            nominalsOfContinuousStatesChanged: fmi2False,
+            valuesOfContinuousStatesChanged: fmi2False,
+            nextEventTimeDefined: fmi2Boolean::from(update.next_event_time.is_some()),
+            nextEventTime: update.next_event_time.unwrap_or(0.0),
+        };
+        Ok(fmi2OK)
+    })
+}
+
+/// Safety: `c` is an instance or NULL.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    call(c, Function::EnterContinuousTimeMode, |i| {
+        i.enter_continuous_time_mode()
+    })
+}
+
+/// Nothing happens at an integrator step (no step events): never asks for Event Mode.
+///
+/// # Safety
+/// `enterEventMode` and `terminateSimulation` are writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    call(c, Function::CompletedIntegratorStep, |_| {
+        // SAFETY: per the contract.
+        let (event, terminate) = unsafe {
+            (
+                out(enterEventMode, "enterEventMode")?,
+                out(terminateSimulation, "terminateSimulation")?,
+            )
+        };
+        *event = fmi2False;
+        *terminate = fmi2False;
+        Ok(fmi2OK)
+    })
+}
+
+/// Safety: `c` is an instance or NULL.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    call(c, Function::SetTime, |i| i.set_time(time))
+}
+
+/// # Safety
+/// `x` points to `nx` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: per the contract.
+    unsafe { ffi::set_continuous_states(c, Function::SetContinuousStates, x, nx, "nx") }
+}
+
+/// # Safety
+/// `derivatives` points to `nx` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    derivatives: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::state_array(
+            c,
+            Function::GetDerivatives,
+            derivatives,
+            nx,
+            "derivatives",
+            "nx",
+            |i, dx| i.get_derivatives(dx),
+        )
+    }
+}
+
+/// The models have no event indicators (nothing is discontinuous in the states): `ni` must be
+/// 0.
+///
+/// # Safety
+/// `eventIndicators` is not read.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    let _ = eventIndicators;
+    // SAFETY: per the contract.
+    unsafe { ffi::event_indicators(c, Function::GetEventIndicators, ni, "ni") }
+}
+
+/// # Safety
+/// `x` points to `nx` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    x: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::state_array(
+            c,
+            Function::GetContinuousStates,
+            x,
+            nx,
+            "x",
+            "nx",
+            |i, x| i.get_continuous_states(x),
+        )
+    }
+}
+
+/// # Safety
+/// `x_nominal` points to `nx` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::state_array(
+            c,
+            Function::GetNominalsOfContinuousStates,
+            x_nominal,
+            nx,
+            "x_nominal",
+            "nx",
+            |i, x| i.get_nominals(x),
+        )
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,5 +1,7 @@
-//! The FMI 2.0 co-simulation state machine (FMI 2.0 §4.2.4): which function may be called in
-//! which state. A call outside its states is an illegal call sequence.
+//! The FMI 2.0 state machines, Model Exchange (FMI 2.0 §3.2.3) and Co-Simulation (§4.2.4):
+//! which function may be called in which state. A call outside its states is an illegal call
+//! sequence. A Model Exchange instance never enters a step state and a Co-Simulation instance
+//! never Event or Continuous-Time Mode, so one table serves both.
 
 pub use crate::fmi::state::State;
 use crate::fmi::state::mask;
@@ -11,6 +13,8 @@ const ANY_BUT_FATAL: u16 = mask(&State::ALL) & !Fatal.bit();
 const LIFECYCLE: u16 = mask(&[
     Instantiated,
     InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
     StepComplete,
     StepFailed,
     StepCanceled,
@@ -19,13 +23,34 @@ const LIFECYCLE: u16 = mask(&[
 ]);
 const GETTERS: u16 = mask(&[
     InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
     StepComplete,
     StepFailed,
     StepCanceled,
     Terminated,
     Error,
 ]);
-const SETTERS: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
+/// fmi2SetReal: in Continuous-Time Mode only continuous inputs, which `Instance::set` checks
+/// (the parameters are fixed).
+const SET_REAL: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    StepComplete,
+]);
+/// fmi2SetInteger, fmi2SetBoolean, fmi2SetString: not in Continuous-Time Mode.
+const SETTERS: u16 = mask(&[Instantiated, InitializationMode, EventMode, StepComplete]);
+/// The Model Exchange evaluations of the states (the table's GetContinuousStates,
+/// GetEventIndicators columns).
+const STATE_READ: u16 = mask(&[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+]);
 const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
 /// Every instance function of the FMI 2.0 co-simulation API, with its allowed states.
@@ -53,6 +78,16 @@ pub enum Function {
     SerializeFMUstate,
     DeSerializeFMUstate,
     GetDirectionalDerivative,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
     SetRealInputDerivatives,
     GetRealOutputDerivatives,
     DoStep,
@@ -90,6 +125,16 @@ impl Function {
             SerializeFMUstate => "fmi2SerializeFMUstate",
             DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
             GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            EnterEventMode => "fmi2EnterEventMode",
+            NewDiscreteStates => "fmi2NewDiscreteStates",
+            EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            SetTime => "fmi2SetTime",
+            SetContinuousStates => "fmi2SetContinuousStates",
+            GetDerivatives => "fmi2GetDerivatives",
+            GetEventIndicators => "fmi2GetEventIndicators",
+            GetContinuousStates => "fmi2GetContinuousStates",
+            GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
             SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
             GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
             DoStep => "fmi2DoStep",
@@ -116,9 +161,24 @@ impl Function {
             | DeSerializeFMUstate => LIFECYCLE,
             SetupExperiment | EnterInitializationMode => mask(&[Instantiated]),
             ExitInitializationMode => mask(&[InitializationMode]),
-            Terminate => mask(&[StepComplete, StepFailed]),
+            Terminate => mask(&[EventMode, ContinuousTimeMode, StepComplete, StepFailed]),
             GetReal | GetInteger | GetBoolean | GetString | GetDirectionalDerivative => GETTERS,
-            SetReal | SetInteger | SetBoolean | SetString | SetRealInputDerivatives => SETTERS,
+            SetReal => SET_REAL,
+            SetInteger | SetBoolean | SetString => SETTERS,
+            SetRealInputDerivatives => mask(&[Instantiated, InitializationMode, StepComplete]),
+            EnterEventMode => mask(&[EventMode, ContinuousTimeMode]),
+            NewDiscreteStates | EnterContinuousTimeMode => mask(&[EventMode]),
+            CompletedIntegratorStep | SetContinuousStates => mask(&[ContinuousTimeMode]),
+            SetTime => mask(&[EventMode, ContinuousTimeMode]),
+            GetEventIndicators | GetContinuousStates => STATE_READ,
+            GetDerivatives => mask(&[EventMode, ContinuousTimeMode, Terminated, Error]),
+            GetNominalsOfContinuousStates => mask(&[
+                Instantiated,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ]),
             GetRealOutputDerivatives => {
                 mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error])
             }
@@ -154,5 +214,11 @@ mod tests {
         assert!(!Function::SetDebugLogging.allowed_in(Fatal));
         assert!(Function::Terminate.allowed_in(StepFailed));
         assert!(!Function::Terminate.allowed_in(Instantiated));
+        assert!(Function::SetReal.allowed_in(ContinuousTimeMode));
+        assert!(!Function::SetInteger.allowed_in(ContinuousTimeMode));
+        assert!(Function::SetContinuousStates.allowed_in(ContinuousTimeMode));
+        assert!(!Function::SetContinuousStates.allowed_in(EventMode));
+        assert!(Function::NewDiscreteStates.allowed_in(EventMode));
+        assert!(!Function::DoStep.allowed_in(ContinuousTimeMode));
     }
 }

@@ -1,7 +1,8 @@
 //! The dependencies fmi3GetNumberOfVariableDependencies and fmi3GetVariableDependencies report,
 //! from the declarations `xml.rs` writes into `<ModelStructure>`: after
-//! fmi3ExitInitializationMode an output's `<Output dependencies>` (its table `depends_on`);
-//! before it, the output as an `<InitialUnknown>`, which is written without a `dependencies`
+//! fmi3ExitInitializationMode an output's `<Output dependencies>` or a state derivative's
+//! `<ContinuousStateDerivative dependencies>` (its table `depends_on`); before it, the unknown
+//! as an `<InitialUnknown>`, which is written without a `dependencies`
 //! attribute and so depends on every known of Initialization Mode (FMI 3.0 §2.4.8: inputs,
 //! variables with initial = exact, the independent variable).
 
@@ -13,10 +14,11 @@ use crate::fmi::variables::Causality;
 pub fn of(inst: &Instance, vr: u32) -> Result<Vec<u32>, Fail> {
     let desc = inst.desc;
     let v = match desc.variable(vr) {
-        Some(v) if v.causality == Causality::Output => v,
+        Some(v) if v.is_computed() => v,
         Some(v) => {
             return error(format!(
-                "vr {vr} ({}) is a {} and has no declared dependencies (only outputs do)",
+                "vr {vr} ({}) is a {} and has no declared dependencies (only outputs and state \
+                 derivatives do)",
                 v.name,
                 v.causality.xml_name()
             ));

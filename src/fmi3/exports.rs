@@ -1,4 +1,4 @@
-//! The FMI 3.0 functions (co-simulation; the Model Exchange and Scheduled Execution ones exist
+//! The FMI 3.0 functions (Co-Simulation and Model Exchange; the Scheduled Execution ones exist
 //! and refuse), written once for every model. Each converts its C types and hands over to the
 //! shared driver (`crate::fmi::ffi`) and `crate::fmi::instance::Instance`, exactly as the FMI 2.0
 //! exports do. What this FMU does not implement returns fmi3Error with the reason in the log.
@@ -14,7 +14,7 @@ use crate::fmi::ffi::{self, call, out, slice_mut};
 use crate::fmi::instance::error;
 use crate::fmi::logger::{Logger, Sink};
 use crate::fmi::variables::Access;
-use crate::fmi::{OK, Standard};
+use crate::fmi::{Interface, OK, Standard};
 
 /// `"3.0"`. Safe to call at any time.
 #[unsafe(no_mangle)]
@@ -22,10 +22,11 @@ pub extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
 
-/// Co-simulation only: this instantiate function logs why and returns NULL.
+/// A Model Exchange instance of a model that provides it (the plant), or NULL with the reason.
 ///
 /// # Safety
-/// Arguments as in FMI 3.0.
+/// Arguments as in FMI 3.0: strings NUL-terminated, `logMessage` stays callable for the
+/// instance's lifetime.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceName: fmi3String,
@@ -36,19 +37,23 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    let _ = (instantiationToken, resourcePath, visible, loggingOn);
-    // SAFETY: per the contract.
-    unsafe {
-        refuse_interface(
-            instanceName,
-            instanceEnvironment,
-            logMessage,
-            "Model Exchange",
-        )
-    }
+    let _ = (resourcePath, visible);
+    let request = ffi::Request {
+        function: "fmi3InstantiateModelExchange",
+        token_name: "instantiationToken",
+        instance_name: instanceName,
+        token: instantiationToken,
+        sink: sink(logMessage, instanceEnvironment),
+        logging_on: loggingOn,
+        standard: Standard::Fmi3,
+        interface: Interface::ModelExchange,
+        models: &crate::models::MODELS,
+    };
+    // SAFETY: strings NUL-terminated per FMI.
+    unsafe { ffi::instantiate(request, || Ok(())) }
 }
 
-/// Co-simulation only: this instantiate function logs why and returns NULL.
+/// No Scheduled Execution: this instantiate function logs why and returns NULL.
 ///
 /// # Safety
 /// Arguments as in FMI 3.0.
@@ -95,7 +100,8 @@ unsafe fn refuse_interface(
             true,
         );
         logger.error(&format!(
-            "fmi3Instantiate{}: this FMU provides co-simulation only, not {interface}",
+            "fmi3Instantiate{}: this FMU provides Co-Simulation and Model Exchange, not \
+             {interface}",
             interface.replace(' ', "")
         ));
     });
@@ -135,6 +141,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         sink: sink(logMessage, instanceEnvironment),
         logging_on: loggingOn,
         standard: Standard::Fmi3,
+        interface: Interface::CoSimulation,
         models: &crate::models::MODELS,
     };
     // SAFETY: strings NUL-terminated per FMI.
@@ -214,8 +221,8 @@ pub extern "C" fn fmi3EnterInitializationMode(
     })
 }
 
-/// Builds the model from the parameters, then Step Mode (no event mode). Safety: `instance` is
-/// an instance or NULL.
+/// Builds the model from the parameters, then Step Mode (Co-Simulation, no event mode) or
+/// Event Mode (Model Exchange). Safety: `instance` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
     call(instance, Function::ExitInitializationMode, |i| {
@@ -223,11 +230,18 @@ pub extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Stat
     })
 }
 
+/// Model Exchange: from Continuous-Time Mode into Event Mode. Co-Simulation has no event mode.
 /// Safety: `instance` is an instance or NULL.
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    call(instance, Function::EnterEventMode, |_| {
-        error("this FMU has no event mode (hasEventMode=\"false\", eventModeUsed refused)")
+    call(instance, Function::EnterEventMode, |inst| {
+        if inst.interface == Interface::CoSimulation {
+            return error(
+                "this FMU has no event mode in Co-Simulation (hasEventMode=\"false\", \
+                 eventModeUsed refused)",
+            );
+        }
+        inst.enter_event_mode()
     })
 }
 
@@ -691,7 +705,6 @@ macro_rules! refused {
 }
 
 const NO_CLOCKS: &str = "this FMU has no clocks";
-const NOT_ME: &str = "Model Exchange is not provided (co-simulation only)";
 
 refused!(fmi3GetClock, GetClock, NO_CLOCKS, vr: *const fmi3ValueReference, n: usize, values: *mut fmi3Clock);
 refused!(fmi3SetClock, SetClock, NO_CLOCKS, vr: *const fmi3ValueReference, n: usize, values: *const fmi3Clock);
@@ -738,30 +751,6 @@ refused!(
     EvaluateDiscreteStates,
     "not provided (providesEvaluateDiscreteStates=\"false\")"
 );
-refused!(fmi3UpdateDiscreteStates, UpdateDiscreteStates, "this FMU has no event mode",
-    discreteStatesNeedUpdate: *mut fmi3Boolean, terminateSimulation: *mut fmi3Boolean,
-    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-    valuesOfContinuousStatesChanged: *mut fmi3Boolean, nextEventTimeDefined: *mut fmi3Boolean,
-    nextEventTime: *mut fmi3Float64);
-refused!(fmi3EnterContinuousTimeMode, EnterContinuousTimeMode, NOT_ME);
-refused!(fmi3CompletedIntegratorStep, CompletedIntegratorStep, NOT_ME,
-    noSetFMUStatePriorToCurrentPoint: fmi3Boolean, enterEventMode: *mut fmi3Boolean,
-    terminateSimulation: *mut fmi3Boolean);
-refused!(fmi3SetTime, SetTime, NOT_ME, time: fmi3Float64);
-refused!(fmi3SetContinuousStates, SetContinuousStates, NOT_ME,
-    continuousStates: *const fmi3Float64, nContinuousStates: usize);
-refused!(fmi3GetContinuousStateDerivatives, GetContinuousStateDerivatives, NOT_ME,
-    derivatives: *mut fmi3Float64, nContinuousStates: usize);
-refused!(fmi3GetEventIndicators, GetEventIndicators, NOT_ME,
-    eventIndicators: *mut fmi3Float64, nEventIndicators: usize);
-refused!(fmi3GetContinuousStates, GetContinuousStates, NOT_ME,
-    continuousStates: *mut fmi3Float64, nContinuousStates: usize);
-refused!(fmi3GetNominalsOfContinuousStates, GetNominalsOfContinuousStates, NOT_ME,
-    nominals: *mut fmi3Float64, nContinuousStates: usize);
-refused!(fmi3GetNumberOfEventIndicators, GetNumberOfEventIndicators, NOT_ME,
-    nEventIndicators: *mut usize);
-refused!(fmi3GetNumberOfContinuousStates, GetNumberOfContinuousStates, NOT_ME,
-    nContinuousStates: *mut usize);
 refused!(
     fmi3EnterStepMode,
     EnterStepMode,
@@ -774,6 +763,228 @@ refused!(fmi3GetOutputDerivatives, GetOutputDerivatives,
 refused!(fmi3ActivateModelPartition, ActivateModelPartition,
     "Scheduled Execution is not provided (co-simulation only)",
     clockReference: fmi3ValueReference, activationTime: fmi3Float64);
+
+/// Updates the discrete states at the current time and says when the next time event is.
+///
+/// # Safety
+/// The six out-pointers are writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+    instance: fmi3Instance,
+    discreteStatesNeedUpdate: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+    valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+    nextEventTimeDefined: *mut fmi3Boolean,
+    nextEventTime: *mut fmi3Float64,
+) -> fmi3Status {
+    call(instance, Function::UpdateDiscreteStates, |inst| {
+        // SAFETY: per the contract; checked before the update so a bad pointer changes nothing.
+        let (need, terminate, nominals, values, defined, next) = unsafe {
+            (
+                out(discreteStatesNeedUpdate, "discreteStatesNeedUpdate")?,
+                out(terminateSimulation, "terminateSimulation")?,
+                out(
+                    nominalsOfContinuousStatesChanged,
+                    "nominalsOfContinuousStatesChanged",
+                )?,
+                out(
+                    valuesOfContinuousStatesChanged,
+                    "valuesOfContinuousStatesChanged",
+                )?,
+                out(nextEventTimeDefined, "nextEventTimeDefined")?,
+                out(nextEventTime, "nextEventTime")?,
+            )
+        };
+        let update = inst.update_discrete_states()?;
+        *need = false;
+        *terminate = false;
+        *nominals = false;
+        *values = false;
+        *defined = update.next_event_time.is_some();
+        *next = update.next_event_time.unwrap_or(0.0);
+        Ok(OK)
+    })
+}
+
+/// Safety: `instance` is an instance or NULL.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
+    call(instance, Function::EnterContinuousTimeMode, |i| {
+        i.enter_continuous_time_mode()
+    })
+}
+
+/// Nothing happens at an integrator step (no step events): never asks for Event Mode.
+///
+/// # Safety
+/// `enterEventMode` and `terminateSimulation` are writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    instance: fmi3Instance,
+    noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    enterEventMode: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    call(instance, Function::CompletedIntegratorStep, |_| {
+        // SAFETY: per the contract.
+        let (event, terminate) = unsafe {
+            (
+                out(enterEventMode, "enterEventMode")?,
+                out(terminateSimulation, "terminateSimulation")?,
+            )
+        };
+        *event = false;
+        *terminate = false;
+        Ok(OK)
+    })
+}
+
+/// Safety: `instance` is an instance or NULL.
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
+    call(instance, Function::SetTime, |i| i.set_time(time))
+}
+
+/// # Safety
+/// `continuousStates` points to `nContinuousStates` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *const fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::set_continuous_states(
+            instance,
+            Function::SetContinuousStates,
+            continuousStates,
+            nContinuousStates,
+            "nContinuousStates",
+        )
+    }
+}
+
+/// # Safety
+/// `derivatives` points to `nContinuousStates` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: fmi3Instance,
+    derivatives: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::state_array(
+            instance,
+            Function::GetContinuousStateDerivatives,
+            derivatives,
+            nContinuousStates,
+            "derivatives",
+            "nContinuousStates",
+            |i, dx| i.get_derivatives(dx),
+        )
+    }
+}
+
+/// The models have no event indicators (nothing is discontinuous in the states):
+/// `nEventIndicators` must be 0.
+///
+/// # Safety
+/// `eventIndicators` is not read.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetEventIndicators(
+    instance: fmi3Instance,
+    eventIndicators: *mut fmi3Float64,
+    nEventIndicators: usize,
+) -> fmi3Status {
+    let _ = eventIndicators;
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::event_indicators(
+            instance,
+            Function::GetEventIndicators,
+            nEventIndicators,
+            "nEventIndicators",
+        )
+    }
+}
+
+/// # Safety
+/// `continuousStates` points to `nContinuousStates` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::state_array(
+            instance,
+            Function::GetContinuousStates,
+            continuousStates,
+            nContinuousStates,
+            "continuousStates",
+            "nContinuousStates",
+            |i, x| i.get_continuous_states(x),
+        )
+    }
+}
+
+/// # Safety
+/// `nominals` points to `nContinuousStates` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: fmi3Instance,
+    nominals: *mut fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: per the contract.
+    unsafe {
+        ffi::state_array(
+            instance,
+            Function::GetNominalsOfContinuousStates,
+            nominals,
+            nContinuousStates,
+            "nominals",
+            "nContinuousStates",
+            |i, x| i.get_nominals(x),
+        )
+    }
+}
+
+/// None: nothing is discontinuous in the states.
+///
+/// # Safety
+/// `nEventIndicators` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: fmi3Instance,
+    nEventIndicators: *mut usize,
+) -> fmi3Status {
+    call(instance, Function::GetNumberOfEventIndicators, |_| {
+        // SAFETY: per the contract.
+        *unsafe { out(nEventIndicators, "nEventIndicators")? } = 0;
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// `nContinuousStates` is writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: fmi3Instance,
+    nContinuousStates: *mut usize,
+) -> fmi3Status {
+    call(instance, Function::GetNumberOfContinuousStates, |inst| {
+        // SAFETY: per the contract.
+        *unsafe { out(nContinuousStates, "nContinuousStates")? } = inst.state_count();
+        Ok(OK)
+    })
+}
 
 /// The master's logMessage callback with its instanceEnvironment.
 struct Logger3 {

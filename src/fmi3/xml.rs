@@ -9,14 +9,21 @@ use crate::fmi::Standard;
 use crate::fmi::model::ModelDescription;
 use crate::fmi::variables::Variable;
 use crate::fmi::xml::{
-    dependency_attrs, header, log_categories_and_experiment, type_definitions, unit_definitions,
-    value_attrs, variable_attrs,
+    dependency_attrs, header, log_categories_and_experiment, state_attrs, type_definitions,
+    unit_definitions, value_attrs, variable_attrs,
 };
 
 pub fn model_description(desc: &ModelDescription) -> String {
     let mut x = String::new();
     let w = &mut x;
-    header(w, desc, "3.0", "instantiationToken");
+    header(w, desc, "3.0", "instantiationToken", "");
+    if desc.model_exchange.is_some() {
+        let _ = writeln!(
+            w,
+            r#"  <ModelExchange modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>"#,
+            desc.model_identifier
+        );
+    }
     let _ = writeln!(
         w,
         r#"  <CoSimulation modelIdentifier="{}" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>"#,
@@ -30,10 +37,11 @@ pub fn model_description(desc: &ModelDescription) -> String {
     for v in desc.variables {
         let _ = writeln!(
             w,
-            "    <{} {}{}/>",
+            "    <{} {}{}{}/>",
             v.ty.type_name(Standard::Fmi3),
             variable_attrs(v),
-            value_attrs(v)
+            value_attrs(v),
+            state_attrs(desc, v, |vr| vr)
         );
     }
     // FMI 3.0 requires exactly one independent variable; it is not in the table (FMI 2.0 has
@@ -57,8 +65,22 @@ pub fn model_description(desc: &ModelDescription) -> String {
             dependency_attrs(v, |vr| vr)
         );
     }
-    // Initial outputs depend on the parameters too: no dependencies attribute means "all".
-    for v in &outputs {
+    let derivatives: Vec<&Variable> = desc
+        .states()
+        .iter()
+        .filter_map(|s| desc.variable(s.derivative))
+        .collect();
+    for v in &derivatives {
+        let _ = writeln!(
+            w,
+            r#"    <ContinuousStateDerivative valueReference="{}"{}/>"#,
+            v.vr,
+            dependency_attrs(v, |vr| vr)
+        );
+    }
+    // Initial outputs and derivatives depend on the parameters too: no dependencies attribute
+    // means "all".
+    for v in outputs.iter().chain(&derivatives) {
         let _ = writeln!(w, r#"    <InitialUnknown valueReference="{}"/>"#, v.vr);
     }
     let _ = writeln!(w, "  </ModelStructure>");

@@ -247,6 +247,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
     time_vr: TIME_VR,
     enumerations: &[&ALGORITHM, &PSI_FORM, &BARRIER_FORM],
     terminals: TERMINALS,
+    model_exchange: None,
     default_experiment: (0.0, 60.0, 0.001),
     state_kind: crate::snapshot::kind::FMU_CONTROLLER,
     build,

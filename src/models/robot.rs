@@ -1,18 +1,21 @@
-//! `ContinuumRobot.fmu`: the true plant (docs/model.md, docs/equations.md §1, §10) as a co-simulation slave.
-//! Input: the commanded force u_F. Outputs: the joint state and diagnostics, all evaluated at
-//! the communication point with the force held over the step that ended there, so that no
-//! output depends on the input set for the next step (`dependencies=""`).
+//! `ContinuumRobot.fmu`: the true plant (docs/model.md, docs/equations.md §1, §10) as a
+//! Co-Simulation slave and a Model Exchange model. Input: the commanded force u_F. Outputs: the
+//! joint state and diagnostics. In Co-Simulation they are evaluated at the communication point
+//! with the force held over the step that ended there, so that no output depends on the input
+//! set for the next step. In Model Exchange the four joint states are the continuous states
+//! and the diagnostics follow the input at once: their declared dependencies on u_F are that
+//! instant's, which Co-Simulation's held force never contradicts.
 
 use nalgebra::Vector2;
 
 use super::{Events, bind, joint_name, terminals};
 use crate::enumeration::Enumeration;
-use crate::fmi::model::{BuildError, ModelDescription, Slave};
+use crate::fmi::model::{BuildError, ContinuousState, ModelDescription, ModelExchange, Slave};
 use crate::fmi::terminals::Terminal;
 use crate::fmi::variables::{self, variables};
-use crate::robot::faults::FaultState;
+use crate::robot::faults::{FaultPhase, FaultState};
 use crate::robot::integrator::Integrator;
-use crate::robot::{Plant, PlantParams};
+use crate::robot::{Plant, PlantOutputs, PlantParams};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
 /// The value reference of a variable of [`VARIABLES`]; a name the table lacks does not compile.
@@ -34,13 +37,23 @@ pub const XI1: u32 = vr("xi1");
 pub const XI2: u32 = vr("xi2");
 pub const F_B1: u32 = vr("F_b1");
 pub const F_B2: u32 = vr("F_b2");
+pub const DER_THETA: u32 = vr("der(theta)");
+pub const DER_PHI: u32 = vr("der(phi)");
+pub const DER_THETA_DOT: u32 = vr("der(theta_dot)");
+pub const DER_PHI_DOT: u32 = vr("der(phi_dot)");
 
 // `Slave::update_outputs` writes each diagnostic pair at vr and vr + 1, and
-// `update_requested_outputs` takes U1..=F_B2 to be exactly the diagnostics.
+// `update_requested_outputs` takes THETA..=PHI_DOT to be exactly the joint state.
 const _: () = assert!(U2 == U1 + 1 && D2 == D1 + 1 && XI2 == XI1 + 1 && F_B2 == F_B1 + 1);
 const _: () = assert!(D1 == U2 + 1 && XI1 == D2 + 1 && F_B1 == XI2 + 1);
+const _: () = assert!(PHI == THETA + 1 && THETA_DOT == PHI + 1 && PHI_DOT == THETA_DOT + 1);
 
 const NONE: &[u32] = &[];
+/// What the dynamics of each joint read (Model Exchange): its own command and every state, M,
+/// C and G being functions of both angles and rates for a general gravity direction (M is
+/// diagonal, so a joint never reads the other's command).
+const DYNAMICS1: &[u32] = &[U_F1, THETA, PHI, THETA_DOT, PHI_DOT];
+const DYNAMICS2: &[u32] = &[U_F2, THETA, PHI, THETA_DOT, PHI_DOT];
 
 variables! {
     pub static VARIABLES, const NAMES from PlantParams, const TIME_VR = 78;
@@ -50,14 +63,14 @@ variables! {
     output(phi, "rad", NONE, "Bending-plane angle phi"),
     output(theta_dot, "rad/s", NONE, "Bending angle rate"),
     output(phi_dot, "rad/s", NONE, "Bending-plane angle rate"),
-    output(u1, "N", NONE, "Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6), held over the last step"),
-    output(u2, "N", NONE, "Force applied by actuator 2 after saturation and fault (6), held over the last step"),
+    output(u1, "N", &[U_F1], "Force applied by actuator 1 after saturation and fault, u = rho sat(u_F) + varsigma (6); Co-Simulation: held over the last step"),
+    output(u2, "N", &[U_F2], "Force applied by actuator 2 after saturation and fault (6); Co-Simulation: held over the last step"),
     output(d1, "N", NONE, "External disturbance on theta"),
     output(d2, "N", NONE, "External disturbance on phi"),
-    output(xi1, "N", NONE, "True lumped unknown term Delta xi of (7) on theta, for the force of the last step"),
-    output(xi2, "N", NONE, "True lumped unknown term Delta xi of (7) on phi, for the force of the last step"),
-    output(F_b1, "N", NONE, "Friction on theta"),
-    output(F_b2, "N", NONE, "Friction on phi"),
+    output(xi1, "N", DYNAMICS1, "True lumped unknown term Delta xi of (7) on theta; Co-Simulation: for the force of the last step"),
+    output(xi2, "N", DYNAMICS2, "True lumped unknown term Delta xi of (7) on phi; Co-Simulation: for the force of the last step"),
+    output(F_b1, "N", &[THETA, THETA_DOT], "Friction on theta"),
+    output(F_b2, "N", &[THETA_DOT, PHI_DOT], "Friction on phi"),
     // Robot geometry and materials (docs/model.md §5).
     param(length, robot.length, "m", "Backbone length L (paper)").min(1e-6),
     param(pitch_radius, robot.pitch_radius, "m", "Pitch radius r of the secondary backbones (paper)").min(0.0),
@@ -130,9 +143,39 @@ variables! {
     param(phi_dot0, q_dot0[1], "rad/s", "Initial phi rate"),
     choice(integrator, integrator, &INTEGRATOR, "Integration scheme (the items of Integrator)"),
     param(internal_step, internal_step, "s", "Largest integrator step inside a communication step").min(1e-9),
+    // Model Exchange: the derivatives of the continuous states (θ, φ, θ̇, φ̇).
+    derivative(theta, "rad/s", &[THETA_DOT], "Derivative of theta (Model Exchange)"),
+    derivative(phi, "rad/s", &[PHI_DOT], "Derivative of phi (Model Exchange)"),
+    derivative(theta_dot, "rad/s2", DYNAMICS1, "Bending angle acceleration, (1) solved for theta_ddot"),
+    derivative(phi_dot, "rad/s2", DYNAMICS2, "Bending-plane angle acceleration, (1) solved for phi_ddot"),
 }
 
 pub static INTEGRATOR: Enumeration = Integrator::ENUMERATION;
+
+/// The continuous states of Model Exchange. Nominal 1: the angles are a fraction of a radian to
+/// about one, the rates of the paper scenario well under 10 rad/s.
+static STATES: &[ContinuousState] = &[
+    ContinuousState {
+        state: THETA,
+        derivative: DER_THETA,
+        nominal: 1.0,
+    },
+    ContinuousState {
+        state: PHI,
+        derivative: DER_PHI,
+        nominal: 1.0,
+    },
+    ContinuousState {
+        state: THETA_DOT,
+        derivative: DER_THETA_DOT,
+        nominal: 1.0,
+    },
+    ContinuousState {
+        state: PHI_DOT,
+        derivative: DER_PHI_DOT,
+        nominal: 1.0,
+    },
+];
 
 /// The plant's connectors: its force inputs and its joint-state outputs, the controller's
 /// terminals of the same names (`super::terminals`).
@@ -148,6 +191,7 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
     time_vr: TIME_VR,
     enumerations: &[&INTEGRATOR],
     terminals: TERMINALS,
+    model_exchange: Some(ModelExchange { states: STATES }),
     default_experiment: (0.0, 60.0, 0.001),
     state_kind: crate::snapshot::kind::FMU_ROBOT,
     build,
@@ -177,15 +221,20 @@ struct Robot {
     plant: Plant,
     /// Events of the last step.
     events: RobotEvents,
+    /// Model Exchange's discrete state: the fault phase since the last event. At a switch
+    /// instant the solver sees the phase before it until the event switches it.
+    phase: FaultPhase,
 }
 
 fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
     let params: PlantParams = bind::params(VARIABLES, values)?;
     let mut plant = Plant::new(params).map_err(|e| bind::param_error(VARIABLES, "plant", e))?;
     plant.set_state(start_time, plant.q(), plant.q_dot(), Vector2::zeros());
+    let phase = plant.params().faults.phase_at(start_time, 0.0);
     Ok(Box::new(Robot {
         plant,
         events: RobotEvents::new(),
+        phase,
     }))
 }
 
@@ -197,16 +246,96 @@ impl Robot {
         values[THETA_DOT as usize] = q_dot[0];
         values[PHI_DOT as usize] = q_dot[1];
     }
+
+    fn diagnostics(&self, o: &PlantOutputs, values: &mut [f64]) {
+        for (vr, v) in [(U1, o.u), (D1, o.d), (XI1, o.xi), (F_B1, o.friction)] {
+            values[vr as usize] = v[0];
+            values[vr as usize + 1] = v[1];
+        }
+        let q_dot = self.plant.q_dot();
+        values[DER_THETA as usize] = q_dot[0];
+        values[DER_PHI as usize] = q_dot[1];
+        values[DER_THETA_DOT as usize] = o.q_ddot[0];
+        values[DER_PHI_DOT as usize] = o.q_ddot[1];
+    }
+}
+
+fn command(values: &[f64]) -> Vector2<f64> {
+    Vector2::new(values[U_F1 as usize], values[U_F2 as usize])
 }
 
 impl Slave for Robot {
     fn update_outputs(&mut self, _t: f64, values: &mut [f64]) {
         self.joint_state(values);
         let o = self.plant.outputs();
-        for (vr, v) in [(U1, o.u), (D1, o.d), (XI1, o.xi), (F_B1, o.friction)] {
-            values[vr as usize] = v[0];
-            values[vr as usize + 1] = v[1];
+        self.diagnostics(&o, values);
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
+        x.copy_from_slice(&[q[0], q[1], q_dot[0], q_dot[1]]);
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let p = &mut self.plant;
+        let (t, u_f) = (p.time(), p.held_input());
+        p.set_state(t, Vector2::new(x[0], x[1]), Vector2::new(x[2], x[3]), u_f);
+    }
+
+    fn derivatives(&mut self, t: f64, values: &[f64], dx: &mut [f64]) {
+        let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
+        let a = self
+            .plant
+            .acceleration(t, self.phase, &q, &q_dot, &command(values));
+        dx.copy_from_slice(&[q_dot[0], q_dot[1], a[0], a[1]]);
+    }
+
+    fn model_exchange_outputs(&mut self, t: f64, values: &mut [f64], _event_mode: bool) {
+        let (q, q_dot) = (self.plant.q(), self.plant.q_dot());
+        self.plant.set_state(t, q, q_dot, command(values));
+        self.joint_state(values);
+        let o = self.plant.outputs_in(self.phase);
+        self.diagnostics(&o, values);
+    }
+
+    /// A switch of the fault schedule at t takes effect (the phase after it); the next switch
+    /// is the next time event.
+    fn event_update(&mut self, t: f64, _values: &[f64]) -> Result<Option<f64>, String> {
+        let faults = self.plant.params().faults;
+        let phase = faults.phase_at(t, 0.0);
+        if phase != self.phase {
+            self.events.drain(|_| {});
+            let joint = faults.stuck_joint as usize - 1;
+            let stuck_end = faults.stuck_start + faults.stuck_duration;
+            if phase.faulty && !self.phase.faulty {
+                let state = faults.state(t, phase);
+                self.events.push(Event::FaultOnset(t, state));
+            }
+            if !phase.faulty && self.phase.faulty {
+                self.events.push(Event::FaultEnd(t));
+            }
+            if phase.stuck && !self.phase.stuck {
+                self.events.push(Event::StuckStart(t, joint, stuck_end));
+            }
+            if !phase.stuck && self.phase.stuck {
+                self.events.push(Event::StuckEnd(t, joint));
+            }
+            self.phase = phase;
         }
+        Ok(self.plant.next_switch(t))
+    }
+
+    fn save_event_state(&self, w: &mut Writer) {
+        w.bool(self.phase.faulty);
+        w.bool(self.phase.stuck);
+    }
+
+    fn load_event_state(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
+        self.phase = FaultPhase {
+            faulty: r.bool()?,
+            stuck: r.bool()?,
+        };
+        Ok(())
     }
 
     fn check_step(&self, h: f64) -> Result<(), String> {
@@ -219,7 +348,7 @@ impl Slave for Robot {
     /// disturbance and the dynamics: a master that reads only the state (the closed loop) does
     /// not pay for them.
     fn update_requested_outputs(&mut self, t: f64, values: &mut [f64], vrs: &[u32]) -> bool {
-        if vrs.iter().any(|vr| (U1..=F_B2).contains(vr)) {
+        if vrs.iter().any(|vr| !(THETA..=PHI_DOT).contains(vr)) {
             self.update_outputs(t, values);
             true
         } else {

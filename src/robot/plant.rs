@@ -511,12 +511,37 @@ impl Plant {
         tf_end
     }
 
+    /// q̈ of the true plant at (t, q, q̇) in fault phase `phase` under the command `u_f`: the
+    /// right-hand side `step` integrates, term for term, for a solver of the importer's (Model
+    /// Exchange). The phase is the caller's, so that at a switch instant the left limit (before
+    /// the event) and the right limit (after it) are both available.
+    pub fn acceleration(
+        &self,
+        t: f64,
+        phase: FaultPhase,
+        q: &Vector2<f64>,
+        q_dot: &Vector2<f64>,
+        u_f: &Vector2<f64>,
+    ) -> Vector2<f64> {
+        let tf = self.time_forcing(t, phase);
+        let f = Forcing {
+            u: tf.state.apply(&self.saturate(*u_f)),
+            d: tf.d,
+        };
+        self.stage(&self.truth.terms(q[0], q[1]), &f, q, q_dot)
+    }
+
     /// Applied force, disturbance, friction and the true Δξ at the current time and state.
     pub fn outputs(&self) -> PlantOutputs {
+        self.outputs_in(self.params.faults.phase_at(self.t, 0.0))
+    }
+
+    /// [`Plant::outputs`] in a given fault phase (Model Exchange keeps the phase as a discrete
+    /// state, switched at the events).
+    pub fn outputs_in(&self, phase: FaultPhase) -> PlantOutputs {
         let p = &self.params;
         let t = self.t;
         let (q, q_dot) = (&self.q, &self.q_dot);
-        let phase = p.faults.phase_at(t, 0.0);
         let f = self.forcing(&self.time_forcing_at(t, phase));
         let friction = p.friction.force(q, q_dot);
         let q_ddot = self.accel(&self.truth.terms(q[0], q[1]), &f, &friction, q_dot);
@@ -534,6 +559,17 @@ impl Plant {
             friction,
             q_ddot,
         }
+    }
+
+    /// The first switch of the fault schedule after `t` (onset, end, stuck window): the next
+    /// time event of Model Exchange.
+    pub fn next_switch(&self, t: f64) -> Option<f64> {
+        let (switches, n) = self.params.faults.switches();
+        switches[..n]
+            .iter()
+            .copied()
+            .filter(|s| *s > t)
+            .min_by(f64::total_cmp)
     }
 
     /// ρ and ς at the current time.

@@ -1,11 +1,11 @@
-//! include/crf_fmi2.h: cbindgen's declarations of the 34 FMI 2.0 exports. It fails on drift and
+//! include/crf_fmi2.h: cbindgen's declarations of the 44 FMI 2.0 exports. It fails on drift and
 //! when an export is missing; tests/python/test_c_abi.py compiles it against the official
 //! fmi2Functions.h. `CRF_REGENERATE=1 cargo test -p crf --test capi fmi2_header::` rewrites it.
 
 use std::path::Path;
 
-/// The FMI 2.0 co-simulation API: 25 common functions and 9 of co-simulation.
-const FMI2_CS: [&str; 34] = [
+/// The FMI 2.0 API: 25 common functions, 10 of Model Exchange and 9 of Co-Simulation.
+const FMI2: [&str; 44] = [
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",
     "fmi2SetDebugLogging",
@@ -31,6 +31,16 @@ const FMI2_CS: [&str; 34] = [
     "fmi2SerializeFMUstate",
     "fmi2DeSerializeFMUstate",
     "fmi2GetDirectionalDerivative",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
     "fmi2SetRealInputDerivatives",
     "fmi2GetRealOutputDerivatives",
     "fmi2DoStep",
@@ -62,7 +72,7 @@ fn checked_in_fmi2_header_matches_the_exports() {
 }
 
 #[test]
-fn declares_exactly_the_34_co_simulation_functions() {
+fn declares_exactly_the_44_functions_of_both_interfaces() {
     let h = generated();
     let declared: Vec<&str> = h
         .lines()
@@ -72,7 +82,7 @@ fn declares_exactly_the_34_co_simulation_functions() {
         .collect();
     let mut sorted = declared.clone();
     sorted.sort_unstable();
-    let mut expected = FMI2_CS.to_vec();
+    let mut expected = FMI2.to_vec();
     expected.sort_unstable();
     assert_eq!(sorted, expected);
     assert!(h.contains("#include \"fmi2Functions.h\""));

@@ -85,26 +85,40 @@ fn instantiate_rejects_wrong_or_null_guid_and_null_callbacks() {
             )
             .is_null()
         );
-        assert!(
-            fmi2Instantiate(
-                name.as_ptr(),
-                fmi2ModelExchange,
-                guid.as_ptr(),
-                null(),
-                &*cb,
-                0,
-                0
-            )
-            .is_null()
-        );
+        // An fmuType of neither interface is refused, and so is Model Exchange of a model
+        // without it.
+        assert!(fmi2Instantiate(name.as_ptr(), 2, guid.as_ptr(), null(), &*cb, 0, 0).is_null());
         assert!(
             log.lock()
                 .unwrap()
                 .last()
                 .unwrap()
                 .2
-                .contains("co-simulation")
+                .contains("fmuType = 2 is neither")
         );
+        for m in crf::models::MODELS {
+            let g = CString::new(m.guid()).unwrap();
+            let c = fmi2Instantiate(
+                name.as_ptr(),
+                fmi2ModelExchange,
+                g.as_ptr(),
+                null(),
+                &*cb,
+                0,
+                0,
+            );
+            assert_eq!(
+                c.is_null(),
+                m.model_exchange.is_none(),
+                "{}",
+                m.model_identifier
+            );
+            if c.is_null() {
+                let last = log.lock().unwrap().last().unwrap().2.clone();
+                assert!(last.contains("Co-Simulation only"), "{last}");
+            }
+            fmi2FreeInstance(c);
+        }
         // The same binary serves both models, chosen by GUID.
         for m in crf::models::MODELS {
             let g = CString::new(m.guid()).unwrap();
@@ -468,11 +482,15 @@ fn controller_output_responds_to_inputs_at_the_same_point() {
     let xml = crf::fmi2::xml::model_description(&controller::DESCRIPTION);
     let idx = controller::U_F1 + 1;
     assert!(xml.contains(&format!(r#"<Unknown index="{idx}" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>"#)));
+    // The joint state the controller reads depends on no input, so the loop has no algebraic
+    // part; the diagnostics u and xi follow u_F in Model Exchange, and say so.
     let plant_xml = crf::fmi2::xml::model_description(&robot::DESCRIPTION);
-    assert!(
-        !plant_xml.contains(r#"dependencies="1"#),
-        "plant outputs depend on no input"
-    );
+    for vr in [robot::THETA, robot::PHI, robot::THETA_DOT, robot::PHI_DOT] {
+        let idx = vr + 1;
+        assert!(plant_xml.contains(&format!(r#"<Unknown index="{idx}" dependencies=""/>"#)));
+    }
+    let u1 = robot::U1 + 1;
+    assert!(plant_xml.contains(&format!(r#"<Unknown index="{u1}" dependencies="1" "#)));
 }
 
 #[test]

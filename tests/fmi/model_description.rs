@@ -130,12 +130,14 @@ fn value_references_are_positions_and_names_are_unique() {
                     v.name
                 );
             }
+            // The knowns: inputs, and Model Exchange's continuous states.
             for d in v.depends_on {
-                assert_eq!(
-                    m.variable(*d).unwrap().causality,
-                    Causality::Input,
-                    "{}",
-                    v.name
+                let known = m.variable(*d).unwrap();
+                assert!(
+                    known.causality == Causality::Input || m.state(*d).is_some(),
+                    "{} depends on {}, neither an input nor a continuous state",
+                    v.name,
+                    known.name
                 );
             }
             assert_eq!(
@@ -452,6 +454,18 @@ fn declared(xml: &str, vr: u32, name: &str) -> String {
     attrs.join(" ")
 }
 
+/// The declaration without its `derivative` attribute, and that attribute's number.
+fn without_derivative(attrs: String) -> (String, Option<u32>) {
+    let Some(start) = attrs.find(" derivative=\"") else {
+        return (attrs, None);
+    };
+    let value_start = start + " derivative=\"".len();
+    let len = attrs[value_start..].find('"').unwrap();
+    let number = attrs[value_start..value_start + len].parse().unwrap();
+    let rest = format!("{}{}", &attrs[..start], &attrs[value_start + len + 1..]);
+    (rest, Some(number))
+}
+
 fn xml_escape(s: &str) -> String {
     crf::fmi2::xml::escape(s)
 }
@@ -463,9 +477,17 @@ fn fmi3_declares_the_same_variables_as_fmi2() {
         let three = crf::fmi3::xml::model_description(m);
         assert!(three.contains(&format!("instantiationToken=\"{}\"", m.guid())));
         for v in m.variables {
-            let a = declared(&two, v.vr, v.name);
-            let b = declared(&three, v.vr, v.name);
+            let (a, state2) = without_derivative(declared(&two, v.vr, v.name));
+            let (b, state3) = without_derivative(declared(&three, v.vr, v.name));
             assert_eq!(a, b, "{}: FMI 2.0 and FMI 3.0 declarations differ", v.name);
+            // `derivative` names the same state: FMI 2.0 by 1-based index, FMI 3.0 by vr.
+            let by_index = state2.map(|i| m.variables[i as usize - 1].vr);
+            assert_eq!(
+                by_index, state3,
+                "{}: derivative of different states",
+                v.name
+            );
+            assert_eq!(state3, m.state_of_derivative(v.vr).map(|s| s.state));
             let ty = match v.ty {
                 VarType::Real => "Float64",
                 VarType::Integer => "Int32",
@@ -511,18 +533,17 @@ fn appended_variables_skip_the_value_reference_of_time() {
     assert_eq!(rows.map(|v| v.vr), [0, 1, 3]);
     assert_eq!(position(&["a", "b", "c"], 2, "c"), 3);
 
+    // The table as released, which ended at time, with one output appended.
     let time = robot::DESCRIPTION.time_vr();
-    assert_eq!(
-        time as usize,
-        robot::VARIABLES.len(),
-        "the released tables end at time"
-    );
-    let mut vars = robot::VARIABLES.to_vec();
+    let released = robot::VARIABLES.iter().take_while(|v| v.vr < time);
+    let mut vars: Vec<_> = released.copied().collect();
+    assert_eq!(vars.len(), time as usize);
     let mut appended = output("appended", "N", &[robot::U_F2], "An appended output");
     appended.vr = time + 1;
     vars.push(appended);
     let m = ModelDescription {
         variables: Box::leak(vars.into_boxed_slice()),
+        model_exchange: None,
         ..robot::DESCRIPTION
     };
     assert_eq!(m.variable(time + 1).map(|v| v.name), Some("appended"));
@@ -542,4 +563,10 @@ fn appended_variables_skip_the_value_reference_of_time() {
     let xml3 = crf::fmi3::xml::model_description(&m);
     assert!(xml3.contains(&format!(r#"name="appended" valueReference="{}""#, time + 1)));
     assert!(xml3.contains(&format!(r#"name="time" valueReference="{time}""#)));
+    // The plant's own appended rows (Model Exchange's state derivatives) did the same.
+    assert_eq!(robot::DER_THETA, time + 1);
+    assert_eq!(
+        robot::DESCRIPTION.variable(time + 1).map(|v| v.name),
+        Some("der(theta)")
+    );
 }
