@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{9b2e8d9b-76a5-8004-c8b6-3ff49d5dc8bb}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="2.0" modelName="AftcController" guid="{73feb7b0-3647-967e-7a09-d4cf549c22e1}" description="Adaptive fault-tolerant control with prescribed performance (asymmetric time-varying BLF, Fourier-series approximation, nonlinear disturbance observer) of a continuum robot, with PID and AFFTC baselines, after Xu, Actuators 2024, 13(7), 267" author="crf contributors" version="0.2.0" generationTool="crf 0.2.0 (generated from the variable table)" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="AftcController" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="AftcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1/N"><BaseUnit kg="-1" m="-1" s="2"/></Unit>
@@ -494,6 +495,10 @@
     <!-- index 111 -->
     <ScalarVariable name="u_F_max2" valueReference="110" description="Most positive u_F2 the controller emits (&gt; u_F_min2)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="0.0" start="50.0"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="sample_period" valueReference="112" description="Model Exchange: sample period T, samples at startTime + k T (Co-Simulation samples at every communication point)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-9" start="0.001"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -148,6 +148,11 @@ impl Variable {
         }
     }
 
+    /// A parameter of the FMU itself rather than of the core (declared by `setting`).
+    pub fn is_setting(&self) -> bool {
+        self.causality == Causality::Parameter && self.path.is_empty()
+    }
+
     /// Whether the model computes it (an output or a local), so that reading it needs the
     /// model's current values.
     pub fn is_computed(&self) -> bool {
@@ -186,6 +191,7 @@ pub enum SetPhase {
 ///     input(theta, "rad", "Measured bending angle theta"),
 ///     output(e1_1, "rad", Q1, "Tracking error e1 = theta - theta_d (8)"),
 ///     derivative(theta, "rad/s", &[THETA_DOT], "Derivative of theta"), // named der(theta)
+///     setting(sample_period, 1e-3, "s", "Model Exchange: the sample period"),
 ///     param(K1_1, aftc.k1[0], "1/s", "AFTC: K1 of the virtual control (21), theta").min(0.0),
 ///     flag(pid_saturate, pid.saturate, "PID: clamp |u_F| at pid_limit"),
 ///     integer(nominal_disks, nominal.disks, 1, 32, "Nominal model: moving disks"),
@@ -197,6 +203,8 @@ pub enum SetPhase {
 /// compile time, so the table cannot disagree with the core's `Default` and a misspelt path
 /// does not compile. The constructor's argument types check the field's: `param` takes an
 /// `f64`, `flag` a `bool`, `integer` a `u32`; `choice` takes the enumeration's discriminant.
+/// A `setting` is a parameter of the FMU itself, not of the core (it has no path, so the core's
+/// parameter structs and scenario files never see it): the model reads it from the value store.
 /// `NAMES` lists the names in table order, for [`position`] to derive value references from
 /// (the table's own output dependencies may name them without a cycle); a name declared twice
 /// does not compile. `TIME_VR` is the value reference of FMI 3.0's `time`, which the rows skip:
@@ -222,6 +230,9 @@ macro_rules! variables {
     };
     (@row $d:ident; output $name:ident; $unit:literal, $deps:expr, $desc:literal) => {
         $crate::fmi::variables::output(stringify!($name), $unit, $deps, $desc)
+    };
+    (@row $d:ident; setting $name:ident; $start:literal, $unit:literal, $desc:literal) => {
+        $crate::fmi::variables::param(stringify!($name), "", $start, $unit, $desc)
     };
     (@row $d:ident; derivative $name:ident; $unit:literal, $deps:expr, $desc:literal) => {
         $crate::fmi::variables::derivative(

@@ -63,7 +63,10 @@ pub fn params<T: Serialize + DeserializeOwned + Default>(
     values: &[f64],
 ) -> Result<T, BuildError> {
     let mut root = toml::Value::try_from(T::default()).expect("parameter structs serialise");
-    for v in vars.iter().filter(|v| v.causality == Causality::Parameter) {
+    let core = vars
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && !v.is_setting());
+    for v in core {
         let Some(slot) = slot(&mut root, v.path) else {
             return Err(BuildError {
                 vr: Some(v.vr),

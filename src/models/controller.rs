@@ -1,7 +1,11 @@
-//! `AftcController.fmu`: the paper's AFTC and its PID and AFFTC baselines (docs/equations.md §2-§13) as a
-//! co-simulation slave. Inputs: the measured joint state. The control u_F for the inputs set at a
-//! communication point is available at that same point (direct feedthrough, declared in
-//! `ModelStructure`), and `fmi2DoStep` then advances the adaptive states over the step.
+//! `AftcController.fmu`: the paper's AFTC and its PID and AFFTC baselines (docs/equations.md
+//! §2-§13) as a Co-Simulation slave and a sampled Model Exchange model. Inputs: the measured
+//! joint state. The control u_F for the inputs set at a sample is available at that same
+//! instant (direct feedthrough, declared in `ModelStructure`). In Co-Simulation every
+//! communication point is a sample and `fmi2DoStep` advances the adaptive states over the step.
+//! In Model Exchange the samples are time events at startTime + k T (`sample_period`): an
+//! event commits the previous sample over T and takes the new one, and u_F holds between
+//! events. Both give the same u_F at the same instants.
 
 use nalgebra::Vector2;
 
@@ -10,7 +14,7 @@ use crate::control::afftc::BarrierForm;
 use crate::control::aftc::PsiForm;
 use crate::control::{Algorithm, ControlUnit, ControllerParams};
 use crate::enumeration::Enumeration;
-use crate::fmi::model::{BuildError, ModelDescription, Slave};
+use crate::fmi::model::{BuildError, ModelDescription, ModelExchange, Slave};
 use crate::fmi::terminals::{MatchingRule, Terminal, signal};
 use crate::fmi::variables::{self, VarType, variables};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
@@ -50,6 +54,7 @@ pub const U_F_MIN1: u32 = vr("u_F_min1");
 pub const U_F_MIN2: u32 = vr("u_F_min2");
 pub const U_F_MAX1: u32 = vr("u_F_max1");
 pub const U_F_MAX2: u32 = vr("u_F_max2");
+pub const SAMPLE_PERIOD: u32 = vr("sample_period");
 
 // `Slave::update_outputs` writes each signal pair at vr (the first joint) and vr + 1.
 const _: () = {
@@ -207,6 +212,8 @@ variables! {
     param(u_F_min2, output_limit.min[1], "N", "Most negative u_F2 the controller emits").max(0.0),
     param(u_F_max1, output_limit.max[0], "N", "Most positive u_F1 the controller emits (> u_F_min1)").min(0.0),
     param(u_F_max2, output_limit.max[1], "N", "Most positive u_F2 the controller emits (> u_F_min2)").min(0.0),
+    // Model Exchange: the samples as time events.
+    setting(sample_period, 1e-3, "s", "Model Exchange: sample period T, samples at startTime + k T (Co-Simulation samples at every communication point)").min(1e-9),
 }
 
 /// The controller's connectors: the joint state it feeds back and the force it commands (the
@@ -247,7 +254,8 @@ pub static DESCRIPTION: ModelDescription = ModelDescription {
     time_vr: TIME_VR,
     enumerations: &[&ALGORITHM, &PSI_FORM, &BARRIER_FORM],
     terminals: TERMINALS,
-    model_exchange: None,
+    // No continuous states: a discrete-time model whose samples are time events.
+    model_exchange: Some(ModelExchange { states: &[] }),
     default_experiment: (0.0, 60.0, 0.001),
     state_kind: crate::snapshot::kind::FMU_CONTROLLER,
     build,
@@ -272,30 +280,46 @@ struct Controller {
     unit: ControlUnit,
     /// Events of the last step.
     events: ControllerEvents,
+    /// Model Exchange's sample clock.
+    clock: SampleClock,
 }
 
-fn build(values: &[f64], _start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
+/// Model Exchange's discrete time: sample k is the time event startTime + k T.
+#[derive(Debug, Clone, Copy)]
+struct SampleClock {
+    start: f64,
+    period: f64,
+    /// The index of the next sample.
+    next: u64,
+    /// The sample taken and not yet committed (the next sample commits it over T): its time
+    /// and measurement, so that a restored FMU state can take it again, bit for bit.
+    pending: Option<(f64, [f64; 4])>,
+}
+
+impl SampleClock {
+    fn time(&self, k: u64) -> f64 {
+        self.start + k as f64 * self.period
+    }
+}
+
+fn build(values: &[f64], start_time: f64) -> Result<Box<dyn Slave>, BuildError> {
     let params: ControllerParams = bind::params(VARIABLES, values)?;
     let unit =
         ControlUnit::new(&params).map_err(|e| bind::param_error(VARIABLES, "controller", e))?;
     Ok(Box::new(Controller {
         unit,
         events: ControllerEvents::new(),
+        clock: SampleClock {
+            start: start_time,
+            period: values[SAMPLE_PERIOD as usize],
+            next: 0,
+            pending: None,
+        },
     }))
 }
 
-fn measurement(values: &[f64]) -> (Vector2<f64>, Vector2<f64>) {
-    let v = |vr: u32| values[vr as usize];
-    (
-        Vector2::new(v(THETA), v(PHI)),
-        Vector2::new(v(THETA_DOT), v(PHI_DOT)),
-    )
-}
-
-impl Slave for Controller {
-    fn update_outputs(&mut self, t: f64, values: &mut [f64]) {
-        let (q, q_dot) = measurement(values);
-        self.unit.sample(t, &q, &q_dot);
+impl Controller {
+    fn write_outputs(&self, values: &mut [f64]) {
         let s = *self.unit.signals();
         let c = *self.unit.counters();
         let pairs = [
@@ -324,24 +348,11 @@ impl Slave for Controller {
         values[SAMPLES_LIMITED as usize] = c.output_limited.min(i32::MAX as u64) as f64;
     }
 
-    fn do_step(
-        &mut self,
-        t: f64,
-        h: f64,
-        values: &[f64],
-        outputs_current: bool,
-    ) -> Result<(), String> {
-        self.events.drain(|_| {}); // left by a failed step, never logged
+    /// Commits the sample taken at t over h (the adaptive states and counters advance), with
+    /// the events it raises; a non-finite command fails.
+    fn commit(&mut self, t: f64, h: f64) -> Result<(), String> {
         let before = self.unit.counters().outside_bounds;
         let limited_before = self.unit.at_limit();
-        // The sample behind the outputs the master read is the one to commit; taking it again
-        // for the same t and inputs would give the same bits at twice the cost.
-        let u = if outputs_current {
-            self.unit.signals().u_f
-        } else {
-            let (q, q_dot) = measurement(values);
-            self.unit.sample(t, &q, &q_dot)
-        };
         let s = *self.unit.signals();
         let first_outside = !s.bound_ok && before == 0;
         if first_outside {
@@ -362,12 +373,119 @@ impl Slave for Controller {
             }
         }
         // The raw command too: the output limit would turn an infinite one into the limit.
-        if u.iter().chain(s.u_f_raw.iter()).all(|x| x.is_finite()) {
+        if s.u_f.iter().chain(s.u_f_raw.iter()).all(|x| x.is_finite()) {
             Ok(())
         } else {
             let raw = s.u_f_raw;
             Err(format!("the control became non-finite (u_F = {raw:?})"))
         }
+    }
+
+    /// Takes the sample at t with the measurement in `values` (not committed).
+    fn sample_at(&mut self, t: f64, values: &[f64]) {
+        let (q, q_dot) = measurement(values);
+        self.unit.sample(t, &q, &q_dot);
+        self.clock.pending = Some((t, [q[0], q[1], q_dot[0], q_dot[1]]));
+    }
+}
+
+fn measurement(values: &[f64]) -> (Vector2<f64>, Vector2<f64>) {
+    let v = |vr: u32| values[vr as usize];
+    (
+        Vector2::new(v(THETA), v(PHI)),
+        Vector2::new(v(THETA_DOT), v(PHI_DOT)),
+    )
+}
+
+impl Slave for Controller {
+    fn update_outputs(&mut self, t: f64, values: &mut [f64]) {
+        let (q, q_dot) = measurement(values);
+        self.unit.sample(t, &q, &q_dot);
+        self.write_outputs(values);
+    }
+
+    fn do_step(
+        &mut self,
+        t: f64,
+        h: f64,
+        values: &[f64],
+        outputs_current: bool,
+    ) -> Result<(), String> {
+        self.events.drain(|_| {}); // left by a failed step, never logged
+        // The sample behind the outputs the master read is the one to commit; taking it again
+        // for the same t and inputs would give the same bits at twice the cost.
+        if !outputs_current {
+            let (q, q_dot) = measurement(values);
+            self.unit.sample(t, &q, &q_dot);
+        }
+        self.commit(t, h)
+    }
+
+    /// At a sample instant in Event Mode u_F follows the measurement set now (the event
+    /// iteration); otherwise it holds the last sample's.
+    fn model_exchange_outputs(&mut self, t: f64, values: &mut [f64], event_mode: bool) {
+        match self.clock.pending {
+            Some((ts, _)) if event_mode && ts.to_bits() == t.to_bits() => self.sample_at(t, values),
+            // Before the first event update: the sample it will take, not yet pending.
+            None if event_mode && self.clock.next == 0 => {
+                let (q, q_dot) = measurement(values);
+                self.unit.sample(t, &q, &q_dot);
+            }
+            _ => {}
+        }
+        self.write_outputs(values);
+    }
+
+    /// A sample instant commits the pending sample over T and takes the next one; a second
+    /// update at the same instant (the master set new inputs) takes it again without a commit;
+    /// any other event changes nothing.
+    fn event_update(&mut self, t: f64, values: &[f64]) -> Result<Option<f64>, String> {
+        self.events.drain(|_| {});
+        let due = self.clock.time(self.clock.next);
+        let tol = crate::fmi::instance::time_tolerance(t, self.clock.period);
+        if (t - due).abs() <= tol {
+            if let Some((ts, _)) = self.clock.pending {
+                self.commit(ts, self.clock.period)?;
+            }
+            self.sample_at(t, values);
+            self.clock.next += 1;
+        } else if self
+            .clock
+            .pending
+            .is_some_and(|(ts, _)| ts.to_bits() == t.to_bits())
+        {
+            self.sample_at(t, values);
+        }
+        Ok(Some(self.clock.time(self.clock.next)))
+    }
+
+    fn save_event_state(&self, w: &mut Writer) {
+        w.u64(self.clock.next);
+        w.bool(self.clock.pending.is_some());
+        let (ts, y) = self.clock.pending.unwrap_or_default();
+        w.f64(ts);
+        w.f64s(&y);
+    }
+
+    /// The pending sample is taken again from its saved measurement: the law's state is that
+    /// of before the sample, so the same inputs give the same bits.
+    fn load_event_state(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError> {
+        let next = r.u64()?;
+        let pending = r.bool()?;
+        let ts = r.f64()?;
+        let mut y = [0.0; 4];
+        r.f64s(&mut y)?;
+        if !ts.is_finite() || y.iter().any(|x| !x.is_finite()) {
+            return Err(SnapshotError::Invalid("non-finite pending sample"));
+        }
+        self.clock.next = next;
+        self.clock.pending = None;
+        if pending {
+            let (q, q_dot) = (Vector2::new(y[0], y[1]), Vector2::new(y[2], y[3]));
+            self.unit.sample(ts, &q, &q_dot);
+            self.clock.pending = Some((ts, y));
+        }
+        Ok(())
     }
 
     fn take_event(&mut self, log: &mut dyn FnMut(std::fmt::Arguments<'_>)) {

@@ -129,7 +129,7 @@ pub static KEYS: LazyLock<Vec<Key>> = LazyLock::new(|| {
     });
     let sections = SECTIONS.iter().flat_map(|&(section, vars)| {
         vars.iter()
-            .filter(|v| v.causality == Causality::Parameter)
+            .filter(|v| v.causality == Causality::Parameter && !v.is_setting())
             .map(move |v| Key {
                 path: params::path(section, v.path),
                 ty: KeyType::of(v.ty),

@@ -140,14 +140,16 @@ fn value_references_are_positions_and_names_are_unique() {
                     known.name
                 );
             }
+            // A path exactly for the core's parameters; the FMU's own settings have none.
             assert_eq!(
-                v.causality == Causality::Parameter,
+                v.causality == Causality::Parameter && !v.is_setting(),
                 !v.path.is_empty(),
                 "{}",
                 v.name
             );
         }
     }
+    assert!(controller::VARIABLES.iter().any(|v| v.is_setting()));
 }
 
 /// Every leaf of a serialised parameter struct, as `a.b[0].c` paths.
@@ -185,7 +187,7 @@ fn covers_every_core_parameter_with_its_default_as_start(
     for v in m
         .variables
         .iter()
-        .filter(|v| v.causality == Causality::Parameter)
+        .filter(|v| v.causality == Causality::Parameter && !v.is_setting())
     {
         assert!(bound.insert(v.path.to_string()), "{} bound twice", v.path);
         let value = bind::slot(&mut root, v.path).unwrap_or_else(|| panic!("no {}", v.path));
