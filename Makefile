@@ -177,6 +177,13 @@ record-platforms: fmu venv sysdeps ## Run the qemu and wine tests and record the
 	    > target/figures-platforms.txt; s=$$?; cat target/figures-platforms.txt; exit $$s
 	$(FIGURES) record platforms target/figures-platforms.txt
 
+# Model Exchange against Co-Simulation and the native runner (docs/model-exchange.md).
+.PHONY: record-model-exchange
+record-model-exchange: fmu venv ## Run the Model Exchange tests and record their differences and times into docs/figures.json
+	$(PY) -m pytest -q -s tests/python/test_model_exchange.py > target/figures-me.txt; \
+	    s=$$?; cat target/figures-me.txt; exit $$s
+	$(FIGURES) record model-exchange target/figures-me.txt
+
 MASTER_TESTS := test_masters_fmpy.py test_masters_libcosim.py test_masters_ecos.py \
     test_masters_fmi3.py test_masters_fmi_sim.py test_fmi3.py test_closed_loop_fmu.py
 record-masters: fmu venv interop ## Run the master tests and record their results and times into docs/figures.json

@@ -281,6 +281,16 @@ def t_platforms(f):
     return lines + f.footer("platforms")
 
 
+def t_model_exchange(f):
+    rows = []
+    for key in f.keys("model-exchange"):
+        r = f.get("model-exchange", key)
+        diff = "—" if r["against"] == "—" else f"{rad(r['max_diff'])} rad"
+        rows.append([key, r["against"], diff, seconds(r["seconds"])])
+    lines = table(["run", "compared with", "largest difference", "wall time"], rows)
+    return lines + f.footer("model-exchange")
+
+
 def t_sizes(f):
     rows = [[f"`{k}`", grouped(f.get("sizes", k))] for k in f.keys("sizes")]
     return table(["file", "bytes"], rows) + f.footer("sizes")
@@ -337,6 +347,7 @@ TABLES = {
     "closed-loop": t_closed_loop,
     "masters": t_masters,
     "platforms": t_platforms,
+    "model-exchange": t_model_exchange,
     "sizes": t_sizes,
     "build-times": t_build_times,
 }
@@ -483,6 +494,16 @@ def parse_platforms(text):
     return out
 
 
+def parse_model_exchange(text):
+    """pytest -s tests/python/test_model_exchange.py: `[model-exchange] run | against | diff |
+    seconds` lines."""
+    out = {}
+    for m in re.finditer(r"^\[model-exchange\] (.+?) \| (.+?) \| (\S+) \| (\S+)$", text, re.M):
+        out[m.group(1)] = {"against": m.group(2), "max_diff": float(m.group(3)),
+                           "seconds": float(m.group(4))}
+    return out
+
+
 def parse_masters(text):
     """pytest -s of the master tests: {label: (max |Δe₁| θ, φ or None, seconds or None)}."""
     out = {}
@@ -625,6 +646,7 @@ COMMANDS = {
     "sizes": "make fmu RECORD=1",
     "platforms": "make record-platforms",
     "masters": "make record-masters",
+    "model-exchange": "make record-model-exchange",
     "campaign-throughput": "make bench-campaign RECORD=1",
 }
 
@@ -647,6 +669,11 @@ def record(root, group, source):
     elif group == "campaign-throughput":
         figures, extra = parse_campaign_throughput(text)
         store(root, group, figures, COMMANDS[group], extra=extra)
+        return
+    elif group == "model-exchange":
+        figures = parse_model_exchange(text)
+        store(root, group, figures, COMMANDS[group],
+              extra={"time": "wall time of the run, on one core beside the test's others"})
         return
     elif group == "platforms":
         figures = parse_platforms(text)
