@@ -96,6 +96,39 @@ impl Host3 {
         Self { c, desc, log }
     }
 
+    /// fmi3InstantiateModelExchange with a given name and token (None: NULL).
+    pub fn instantiate_me(
+        desc: &'static ModelDescription,
+        name: Option<&str>,
+        token: Option<&str>,
+        logging_on: bool,
+    ) -> Self {
+        let log: Box<Log> = Box::default();
+        let cname = name.map(|n| CString::new(n).expect("no NUL in the name"));
+        let ctoken = token.map(|t| CString::new(t).expect("no NUL in the token"));
+        // SAFETY: valid strings (the FMU copies them), a log that outlives the instance.
+        let c = unsafe {
+            fmi3InstantiateModelExchange(
+                cname.as_ref().map_or(null(), |n| n.as_ptr()),
+                ctoken.as_ref().map_or(null(), |t| t.as_ptr()),
+                c"/tmp/crf resources/".as_ptr(),
+                false,
+                logging_on,
+                &*log as *const Log as *mut c_void,
+                Some(log_message),
+            )
+        };
+        drop((cname, ctoken));
+        Self { c, desc, log }
+    }
+
+    /// A Model Exchange instance of `desc`.
+    pub fn new_me(desc: &'static ModelDescription, name: &str) -> Self {
+        let h = Self::instantiate_me(desc, Some(name), Some(&desc.guid()), false);
+        assert!(!h.c.is_null(), "instantiate failed: {:?}", h.records());
+        h
+    }
+
     pub fn new(desc: &'static ModelDescription, name: &str) -> Self {
         let h = Self::instantiate(desc, Some(name), Some(&desc.guid()), &Options::default());
         assert!(!h.c.is_null(), "instantiate failed: {:?}", h.records());

@@ -238,6 +238,84 @@ pub enum Op {
     /// input derivatives, output derivatives, cancel step; FMI 3.0: eight of its refusals).
     Unsupported(usize, u8),
     Free(usize),
+    /// Instantiate the plant for Model Exchange, initialise, take the first event update and
+    /// enter Continuous-Time Mode: gets Model Exchange runs going.
+    BootMe(usize),
+    /// One Model Exchange call (on any instance: a Co-Simulation one must refuse it).
+    Me(usize, Me),
+    /// A serialised state of a fresh, initialised instance of the slot's model under the other
+    /// interface type, into the slot: refused, with a message naming both interfaces.
+    ForeignBlob(usize),
+}
+
+/// The Model Exchange calls, with hostile arguments: `null` passes NULL for the array or the
+/// out-pointers, `n` is the array length the call is told (the plant has 4 continuous states
+/// and no event indicators).
+#[derive(Debug, Clone)]
+pub enum Me {
+    SetTime(f64),
+    SetContinuousStates {
+        x: Vec<f64>,
+        null: bool,
+    },
+    GetDerivatives {
+        n: usize,
+        null: bool,
+    },
+    GetContinuousStates {
+        n: usize,
+        null: bool,
+    },
+    GetNominals {
+        n: usize,
+        null: bool,
+    },
+    GetEventIndicators {
+        n: usize,
+        null: bool,
+    },
+    /// fmi2NewDiscreteStates, fmi3UpdateDiscreteStates.
+    UpdateDiscreteStates {
+        null: bool,
+    },
+    EnterEventMode,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep {
+        null: bool,
+    },
+    /// fmi3GetNumberOfContinuousStates (true) or ...EventIndicators (FMI 3.0 only; FMI 2.0
+    /// calls fmi2GetEventIndicators with 0 instead).
+    GetNumberOf {
+        states: bool,
+        null: bool,
+    },
+    /// n explicit Euler steps of h from the shadow's time, through SetTime, GetDerivatives,
+    /// SetContinuousStates and CompletedIntegratorStep.
+    Integrate {
+        n: usize,
+        h: f64,
+    },
+}
+
+pub fn me() -> impl Strategy<Value = Me> {
+    let null = || prop::bool::weighted(0.1);
+    let n = || prop_oneof![6 => Just(4usize), 1 => 0..8usize, 1 => Just(usize::MAX)];
+    prop_oneof![
+        2 => prop_oneof![3 => 0.0..3.0f64, 1 => special_f64()].prop_map(Me::SetTime),
+        2 => (prop::collection::vec(real(), 0..6), null())
+            .prop_map(|(x, null)| Me::SetContinuousStates { x, null }),
+        2 => (n(), null()).prop_map(|(n, null)| Me::GetDerivatives { n, null }),
+        1 => (n(), null()).prop_map(|(n, null)| Me::GetContinuousStates { n, null }),
+        1 => (n(), null()).prop_map(|(n, null)| Me::GetNominals { n, null }),
+        1 => (prop_oneof![3 => Just(0usize), 1 => 1..5usize], null())
+            .prop_map(|(n, null)| Me::GetEventIndicators { n, null }),
+        2 => null().prop_map(|null| Me::UpdateDiscreteStates { null }),
+        2 => Just(Me::EnterEventMode),
+        2 => Just(Me::EnterContinuousTimeMode),
+        1 => null().prop_map(|null| Me::CompletedIntegratorStep { null }),
+        1 => (any::<bool>(), null()).prop_map(|(states, null)| Me::GetNumberOf { states, null }),
+        3 => (1..40usize, step_size()).prop_map(|(n, h)| Me::Integrate { n, h }),
+    ]
 }
 
 pub fn op() -> impl Strategy<Value = Op> {
@@ -272,5 +350,8 @@ pub fn op() -> impl Strategy<Value = Op> {
         1 => (s(), 0..5u8, -1..5i32).prop_map(|(i, f, k)| Op::Status(i, f, k)),
         1 => (s(), 0..8u8).prop_map(|(i, f)| Op::Unsupported(i, f)),
         2 => s().prop_map(Op::Free),
+        3 => s().prop_map(Op::BootMe),
+        8 => (s(), me()).prop_map(|(i, m)| Op::Me(i, m)),
+        1 => s().prop_map(Op::ForeignBlob),
     ]
 }

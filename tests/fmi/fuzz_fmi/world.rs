@@ -13,7 +13,7 @@ use crf::fmi2::state::{Function, State};
 use crf::fmi2::types::*;
 use crf::models::{controller, robot};
 
-use super::generate::{Guid, Mutation, Op};
+use super::generate::{Guid, Me, Mutation, Op};
 use super::pool::Pool;
 use crate::support;
 use crate::support::host::Host;
@@ -50,7 +50,17 @@ pub struct Slot {
     id: u64,
     host: Host,
     model: usize,
+    /// A Model Exchange instance (else Co-Simulation).
+    me: bool,
+    /// The time the last fmi2SetTime set (None: not known).
+    me_time: Option<f64>,
     state: Option<State>,
+}
+
+/// The key the FMU-state pool files a state under: the model and the interface, so a blob is
+/// "of the same FMU" only for an instance of the same model and interface type.
+pub fn pool_key(model: usize, me: bool) -> usize {
+    model + MODELS.len() * usize::from(me)
 }
 
 pub struct World {
@@ -77,11 +87,15 @@ pub fn count(status: fmi2Status) -> Result<(), TestCaseError> {
 }
 
 /// The state an allowed call leads to when it succeeds, in either standard (`function` is the
-/// exported name; the lifecycle functions are named alike after the `fmi2`/`fmi3` prefix).
-pub fn after_ok(function: &str, before: Option<State>) -> Option<State> {
+/// exported name; the lifecycle functions are named alike after the `fmi2`/`fmi3` prefix), for
+/// a Model Exchange instance (`me`) or a Co-Simulation one.
+pub fn after_ok(function: &str, before: Option<State>, me: bool) -> Option<State> {
     match &function[4..] {
         "EnterInitializationMode" => Some(State::InitializationMode),
+        "ExitInitializationMode" if me => Some(State::EventMode),
         "ExitInitializationMode" | "DoStep" => Some(State::StepComplete),
+        "EnterEventMode" => Some(State::EventMode),
+        "EnterContinuousTimeMode" => Some(State::ContinuousTimeMode),
         "Terminate" => Some(State::Terminated),
         "Reset" => Some(State::Instantiated),
         _ => before,
@@ -191,9 +205,9 @@ impl World {
         s.state = if illegal {
             Some(State::Error)
         } else if status == fmi2OK {
-            after_ok(f.name(), s.state)
-        } else if f == Function::DoStep {
-            None // a rejected argument keeps the state, a failed step enters Error
+            after_ok(f.name(), s.state, s.me)
+        } else if f == Function::DoStep || f == Function::NewDiscreteStates {
+            None // a rejected argument keeps the state, a failed step or event enters Error
         } else {
             s.state // a rejected call changes nothing
         };
@@ -255,7 +269,10 @@ impl World {
             }
         };
         bump(&CALLS);
-        let expected = model.is_some() && fmu_type == fmi2CoSimulation;
+        let expected = model.is_some_and(|m| {
+            fmu_type == fmi2CoSimulation
+                || (fmu_type == fmi2ModelExchange && MODELS[m].model_exchange.is_some())
+        });
         check!(
             host.c.is_null() != expected,
             "fmi2Instantiate(guid {guid:?}, type {fmu_type}) gave {:?}",
@@ -275,6 +292,8 @@ impl World {
                 id: self.next_id,
                 host,
                 model: model.unwrap(),
+                me: fmu_type == fmi2ModelExchange,
+                me_time: Some(0.0),
                 state: Some(State::Instantiated),
             });
         }
@@ -452,7 +471,7 @@ impl World {
                 })?;
                 if status == fmi2OK {
                     let s = self.slots[*i].as_ref().unwrap();
-                    let (model, id, state) = (s.model, s.id, s.state);
+                    let (model, id, state) = (pool_key(s.model, s.me), s.id, s.state);
                     self.pool.got(*j, ptr, (model, id), state)?;
                 }
             }
@@ -470,7 +489,9 @@ impl World {
                         owner == self.owner(*i),
                         "fmi2SetFMUstate accepted a state of instance {owner:?}"
                     );
-                    self.slots[*i].as_mut().unwrap().state = state;
+                    let s = self.slots[*i].as_mut().unwrap();
+                    s.state = state;
+                    s.me_time = None;
                 }
             }
             Op::FreeState(i, j) => {
@@ -547,8 +568,353 @@ impl World {
                 check!(s != fmi2OK, "{} succeeded but is not provided", f.name());
             }
             Op::Free(i) => self.free(*i),
+            Op::BootMe(slot) => {
+                let slot = *slot;
+                self.instantiate(slot, Some("me"), &Guid::Model(0), fmi2ModelExchange, false)?;
+                self.call(slot, Function::SetupExperiment, |c| {
+                    fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+                })?;
+                self.call(slot, Function::EnterInitializationMode, |c| {
+                    fmi2EnterInitializationMode(c)
+                })?;
+                let s = self.call(slot, Function::ExitInitializationMode, |c| {
+                    fmi2ExitInitializationMode(c)
+                })?;
+                check!(s == fmi2OK, "default parameters rejected (Model Exchange)");
+                self.me(slot, &Me::UpdateDiscreteStates { null: false })?;
+                self.me(slot, &Me::EnterContinuousTimeMode)?;
+            }
+            Op::Me(slot, call) => self.me(*slot, call)?,
+            Op::ForeignBlob(slot) => self.foreign_blob(*slot)?,
         }
         Ok(())
+    }
+
+    /// A blob of the slot's model saved by an instance of the other interface type: refused
+    /// with "saved by a <other> instance; this is a <own> instance" (or as an illegal call).
+    fn foreign_blob(&mut self, slot: usize) -> Result<(), TestCaseError> {
+        let Some((me, model, state, _)) = self.me_view(slot) else {
+            return Ok(());
+        };
+        let desc = MODELS[model];
+        if desc.model_exchange.is_none() {
+            return Ok(());
+        }
+        let other = if me {
+            fmi2CoSimulation
+        } else {
+            fmi2ModelExchange
+        };
+        let guid = desc.guid();
+        let helper = Host::instantiate(desc, "foreign", Some(&guid), other, false);
+        check!(
+            !helper.c.is_null(),
+            "helper refused: {:?}",
+            helper.records()
+        );
+        let booted = [
+            fmi2SetupExperiment(helper.c, 0, 0.0, 0.0, 0, 0.0),
+            fmi2EnterInitializationMode(helper.c),
+            fmi2ExitInitializationMode(helper.c),
+        ];
+        check!(booted == [fmi2OK; 3], "helper: {booted:?}");
+        let bytes = helper.serialize();
+        check!(bytes.is_ok(), "helper's state: {bytes:?}");
+        let bytes = bytes.unwrap();
+        let mut ptr: fmi2FMUstate = std::ptr::null_mut();
+        let s = self.call(slot, Function::DeSerializeFMUstate, |c| unsafe {
+            fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut ptr)
+        })?;
+        check!(
+            s == fmi2Error && ptr.is_null(),
+            "a blob of the other interface gave {s}"
+        );
+        let names = ["Co-Simulation", "Model Exchange"];
+        let want = format!(
+            "rejected FMU state: saved by a {} instance; this is a {} instance",
+            names[usize::from(!me)],
+            names[usize::from(me)]
+        );
+        let r = self.slots[slot].as_ref().unwrap().host.records();
+        let text = r.last().map_or("", |r| r.text.as_str());
+        let allowed = state.map(|st| Function::DeSerializeFMUstate.allowed_in(st));
+        // Where the shadow does not know the state, either refusal will do.
+        let legal = text.contains(&want);
+        let illegal = text.contains("illegal call sequence");
+        check!(
+            match allowed {
+                Some(true) => legal,
+                Some(false) => illegal,
+                None => legal || illegal,
+            },
+            "a blob of the other interface: {text:?}, not {want:?}"
+        );
+        Ok(())
+    }
+
+    /// The slot's interface, model and shadow state (None: an empty slot).
+    fn me_view(&self, slot: usize) -> Option<(bool, usize, Option<State>, Option<f64>)> {
+        self.slots[slot]
+            .as_ref()
+            .map(|s| (s.me, s.model, s.state, s.me_time))
+    }
+
+    /// One Model Exchange call with its argument checks: a wrong length or a NULL array is
+    /// refused, NaN states are refused, what an fmi2OK hands out is finite (nominals as
+    /// declared, the next event after the current time).
+    pub fn me(&mut self, slot: usize, call: &Me) -> Result<(), TestCaseError> {
+        let view = self.me_view(slot);
+        // Known to be legal here: a state the table allows (the shadow's state is known).
+        let legal = |f: Function| view.is_some_and(|v| v.2.is_some_and(|st| f.allowed_in(st)));
+        let n_states = view.map_or(0, |v| MODELS[v.1].states().len());
+        match call {
+            Me::SetTime(t) => {
+                let f = Function::SetTime;
+                let s = self.call(slot, f, |c| fmi2SetTime(c, *t))?;
+                if legal(f) {
+                    check!((s == fmi2OK) == t.is_finite(), "fmi2SetTime({t}) gave {s}");
+                }
+                if s == fmi2OK {
+                    self.slots[slot].as_mut().unwrap().me_time = Some(*t);
+                }
+            }
+            Me::SetContinuousStates { x, null } => {
+                let f = Function::SetContinuousStates;
+                let p = if *null { std::ptr::null() } else { x.as_ptr() };
+                let s = self.call(slot, f, |c| unsafe {
+                    fmi2SetContinuousStates(c, p, x.len())
+                })?;
+                let valid = x.len() == n_states
+                    && (!*null || x.is_empty())
+                    && x.iter().all(|v| v.is_finite());
+                check!(
+                    s != fmi2OK || valid,
+                    "fmi2SetContinuousStates accepted {x:?} (NULL: {null})"
+                );
+                if legal(f) && valid && view.is_some_and(|v| v.0) {
+                    check!(s == fmi2OK, "fmi2SetContinuousStates refused {x:?}");
+                }
+            }
+            Me::GetDerivatives { n, null } => {
+                self.me_array(
+                    slot,
+                    Function::GetDerivatives,
+                    *n,
+                    *null,
+                    n_states,
+                    |c, p, n| unsafe { fmi2GetDerivatives(c, p, n) },
+                )?;
+            }
+            Me::GetContinuousStates { n, null } => {
+                self.me_array(
+                    slot,
+                    Function::GetContinuousStates,
+                    *n,
+                    *null,
+                    n_states,
+                    |c, p, n| unsafe { fmi2GetContinuousStates(c, p, n) },
+                )?;
+            }
+            Me::GetNominals { n, null } => {
+                let got = self.me_array(
+                    slot,
+                    Function::GetNominalsOfContinuousStates,
+                    *n,
+                    *null,
+                    n_states,
+                    |c, p, n| unsafe { fmi2GetNominalsOfContinuousStates(c, p, n) },
+                )?;
+                if let (Some(x), Some(v)) = (got, view) {
+                    let declared: Vec<f64> =
+                        MODELS[v.1].states().iter().map(|s| s.nominal).collect();
+                    check!(x == declared, "nominals {x:?}, declared {declared:?}");
+                }
+            }
+            Me::GetEventIndicators { n, null } => {
+                self.me_array(
+                    slot,
+                    Function::GetEventIndicators,
+                    *n,
+                    *null,
+                    0,
+                    |c, p, n| unsafe { fmi2GetEventIndicators(c, p, n) },
+                )?;
+            }
+            Me::GetNumberOf { null, .. } => {
+                // FMI 2.0 has no count queries (the counts are in the model description): an
+                // empty fmi2GetEventIndicators instead.
+                self.me_array(
+                    slot,
+                    Function::GetEventIndicators,
+                    0,
+                    *null,
+                    0,
+                    |c, p, n| unsafe { fmi2GetEventIndicators(c, p, n) },
+                )?;
+            }
+            Me::UpdateDiscreteStates { null } => {
+                let mut info = fmi2EventInfo {
+                    newDiscreteStatesNeeded: 7,
+                    terminateSimulation: 7,
+                    nominalsOfContinuousStatesChanged: 7,
+                    valuesOfContinuousStatesChanged: 7,
+                    nextEventTimeDefined: 7,
+                    nextEventTime: f64::NAN,
+                };
+                let p: *mut fmi2EventInfo = if *null {
+                    std::ptr::null_mut()
+                } else {
+                    &mut info
+                };
+                let f = Function::NewDiscreteStates;
+                let s = self.call(slot, f, |c| unsafe { fmi2NewDiscreteStates(c, p) })?;
+                check!(s != fmi2OK || !*null, "fmi2NewDiscreteStates accepted NULL");
+                if s == fmi2OK {
+                    let flags = [
+                        info.newDiscreteStatesNeeded,
+                        info.terminateSimulation,
+                        info.nominalsOfContinuousStatesChanged,
+                        info.valuesOfContinuousStatesChanged,
+                        info.nextEventTimeDefined,
+                    ];
+                    check!(
+                        flags.iter().all(|b| *b == fmi2True || *b == fmi2False),
+                        "fmi2NewDiscreteStates left flags {flags:?}"
+                    );
+                    if info.nextEventTimeDefined == fmi2True {
+                        let t = view.and_then(|v| v.3);
+                        check!(
+                            info.nextEventTime.is_finite()
+                                && t.is_none_or(|t| info.nextEventTime > t),
+                            "next event at {} from t = {t:?}",
+                            info.nextEventTime
+                        );
+                    }
+                } else if legal(f) && !*null {
+                    // A failed event update, like a failed step, enters Error.
+                    let st = self.slots[slot].as_ref().and_then(|s| s.state);
+                    check!(st.is_none(), "shadow kept a state after a failed event");
+                }
+            }
+            Me::EnterEventMode => {
+                let f = Function::EnterEventMode;
+                let s = self.call(slot, f, |c| fmi2EnterEventMode(c))?;
+                check!(!legal(f) || s == fmi2OK, "fmi2EnterEventMode gave {s}");
+            }
+            Me::EnterContinuousTimeMode => {
+                let f = Function::EnterContinuousTimeMode;
+                let s = self.call(slot, f, |c| fmi2EnterContinuousTimeMode(c))?;
+                check!(
+                    !legal(f) || s == fmi2OK,
+                    "fmi2EnterContinuousTimeMode gave {s}"
+                );
+            }
+            Me::CompletedIntegratorStep { null } => {
+                let (mut event, mut terminate) = (7, 7);
+                let (pe, pt): (*mut fmi2Boolean, *mut fmi2Boolean) = if *null {
+                    (std::ptr::null_mut(), &mut terminate)
+                } else {
+                    (&mut event, &mut terminate)
+                };
+                let f = Function::CompletedIntegratorStep;
+                let s = self.call(slot, f, |c| unsafe {
+                    fmi2CompletedIntegratorStep(c, fmi2True, pe, pt)
+                })?;
+                check!(
+                    s != fmi2OK || !*null,
+                    "fmi2CompletedIntegratorStep accepted NULL"
+                );
+                check!(
+                    !legal(f) || *null || s == fmi2OK,
+                    "fmi2CompletedIntegratorStep gave {s}"
+                );
+                if s == fmi2OK {
+                    check!(
+                        [event, terminate]
+                            .iter()
+                            .all(|b| *b == fmi2True || *b == fmi2False),
+                        "fmi2CompletedIntegratorStep left ({event}, {terminate})"
+                    );
+                }
+            }
+            Me::Integrate { n, h } => {
+                let Some(t0) = view.and_then(|v| v.3) else {
+                    return Ok(());
+                };
+                let mut x = [0.0; 4];
+                let f = Function::GetContinuousStates;
+                if self.call(slot, f, |c| unsafe {
+                    fmi2GetContinuousStates(c, x.as_mut_ptr(), 4)
+                })? != fmi2OK
+                {
+                    return Ok(());
+                }
+                let mut t = t0;
+                for _ in 0..*n {
+                    let mut dx = [0.0; 4];
+                    let f = Function::GetDerivatives;
+                    if self.call(slot, f, |c| unsafe {
+                        fmi2GetDerivatives(c, dx.as_mut_ptr(), 4)
+                    })? != fmi2OK
+                    {
+                        break;
+                    }
+                    for (xi, di) in x.iter_mut().zip(dx) {
+                        *xi += h * di;
+                    }
+                    t += h;
+                    self.me(slot, &Me::SetTime(t))?;
+                    let f = Function::SetContinuousStates;
+                    if self.call(slot, f, |c| unsafe {
+                        fmi2SetContinuousStates(c, x.as_ptr(), 4)
+                    })? != fmi2OK
+                    {
+                        break;
+                    }
+                    self.me(slot, &Me::CompletedIntegratorStep { null: false })?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A call that fills an array of `n` values told `expected` (with NULL for `null`): a wrong
+    /// length or NULL (with n > 0) is refused; what an fmi2OK writes is finite. Returns the
+    /// values an fmi2OK wrote.
+    fn me_array(
+        &mut self,
+        slot: usize,
+        f: Function,
+        n: usize,
+        null: bool,
+        expected: usize,
+        body: impl FnOnce(fmi2Component, *mut f64, usize) -> fmi2Status,
+    ) -> Result<Option<Vec<f64>>, TestCaseError> {
+        // Room for any length but the impossible one, so a missing length check cannot write
+        // past the buffer unnoticed.
+        let mut buf = vec![f64::NAN; n.clamp(4, 16)];
+        let p = if null {
+            std::ptr::null_mut()
+        } else {
+            buf.as_mut_ptr()
+        };
+        let s = self.call(slot, f, |c| body(c, p, n))?;
+        let valid = n == expected && (!null || n == 0);
+        check!(
+            s != fmi2OK || valid,
+            "{} accepted n = {n} (expected {expected}), NULL: {null}",
+            f.name()
+        );
+        if s != fmi2OK {
+            return Ok(None);
+        }
+        let got = buf[..n].to_vec();
+        check!(
+            got.iter().all(|v| v.is_finite()),
+            "{} gave {got:?} with fmi2OK",
+            f.name()
+        );
+        Ok(Some(got))
     }
 
     /// fmi2SetReal; when it fails, the values it named read back unchanged.
@@ -682,9 +1048,26 @@ impl World {
         let s = self.call(slot, Function::DeSerializeFMUstate, |c| unsafe {
             fmi2DeSerializeFMUstate(c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut ptr)
         })?;
-        let Some(target) = self.model(slot).zip(self.owner(slot)) else {
+        let Some((me, model, _, _)) = self.me_view(slot) else {
             return Ok(());
         };
+        // An intact blob of the same model saved by the other interface: refused, saying why.
+        if picked.1
+            && picked.0.model % MODELS.len() == model
+            && picked.0.model != pool_key(model, me)
+        {
+            let text = self.slots[slot].as_ref().unwrap().host.records();
+            check!(
+                s == fmi2Error
+                    && text.last().is_some_and(|r| {
+                        r.text.contains("rejected FMU state: saved by a")
+                            || r.text.contains("illegal call sequence")
+                    }),
+                "a blob of the other interface gave {s}: {:?}",
+                text.last()
+            );
+        }
+        let target = (pool_key(model, me), self.owner(slot).unwrap());
         self.pool
             .deserialized(j, s == fmi2OK, ptr, picked, target, allowed)
     }

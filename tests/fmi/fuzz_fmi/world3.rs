@@ -7,7 +7,7 @@
 //! reports no event, no termination request, no early return and the time it reached; a state
 //! deserialised from a blob serialises back to the same bytes.
 
-use std::ptr::{null, null_mut};
+use std::ptr::null_mut;
 
 use proptest::test_runner::TestCaseError;
 
@@ -18,10 +18,11 @@ use crf::fmi3::state::Function;
 use crf::fmi3::types::*;
 use crf::models::controller;
 
-use super::generate::{Guid, Mutation, Op};
+use super::generate::{Guid, Me, Mutation, Op};
 use super::pool::Pool;
 use super::world::{
     CALLS, MODELS, Messages, SLOTS, STEPS_OK, after_ok, bump, check_messages, check_verdict, count,
+    pool_key,
 };
 use crate::support::fmi3::{Host3, Options};
 
@@ -30,8 +31,11 @@ struct Slot {
     id: u64,
     host: Host3,
     model: usize,
+    /// A Model Exchange instance (else Co-Simulation).
+    me: bool,
     state: State,
-    /// The FMU's time as the test knows it (`lastSuccessfulTime`, the start time).
+    /// The FMU's time as the test knows it (`lastSuccessfulTime`, the start time, the time
+    /// fmi3SetTime set).
     time: f64,
 }
 
@@ -115,7 +119,9 @@ impl World3 {
         let allowed = f.allowed_in(s.state);
         check_verdict(f.name(), Some(s.state), allowed, status, illegal, &messages)?;
         s.state = if status == fmi3OK {
-            restored.or(after_ok(f.name(), Some(s.state))).unwrap()
+            restored
+                .or(after_ok(f.name(), Some(s.state), s.me))
+                .unwrap()
         } else {
             State::Terminated
         };
@@ -156,20 +162,32 @@ impl World3 {
         let desc = MODELS[model.unwrap_or(0)];
         bump(&CALLS);
         if kind == 0 {
-            let n = name.map(|n| std::ffi::CString::new(n).unwrap());
-            // SAFETY: valid strings or NULL; no logger.
-            let c = unsafe {
-                fmi3InstantiateModelExchange(
-                    n.as_ref().map_or(null(), |n| n.as_ptr()),
-                    c"token".as_ptr(),
-                    null(),
-                    false,
-                    false,
-                    null_mut(),
-                    None,
-                )
-            };
-            check!(c.is_null(), "Model Exchange was instantiated");
+            let host = Host3::instantiate_me(desc, name, token.as_deref(), logging);
+            let expected =
+                model.is_some_and(|m| MODELS[m].model_exchange.is_some()) && name.is_some();
+            check!(
+                host.c.is_null() != expected,
+                "fmi3InstantiateModelExchange(token {guid:?}, name {name:?}) gave {:?}",
+                host.c
+            );
+            if host.c.is_null() {
+                let r = host.records();
+                check!(
+                    r.iter().any(|r| r.status == fmi3Error
+                        && r.text.starts_with("fmi3InstantiateModelExchange: ")),
+                    "refused instantiation without a message: {r:?}"
+                );
+            } else {
+                self.next_id += 1;
+                self.slots[slot] = Some(Slot {
+                    id: self.next_id,
+                    host,
+                    model: model.unwrap(),
+                    me: true,
+                    state: State::Instantiated,
+                    time: 0.0,
+                });
+            }
             return Ok(());
         }
         let o = Options {
@@ -202,6 +220,7 @@ impl World3 {
                 id: self.next_id,
                 host,
                 model: model.unwrap(),
+                me: false,
                 state: State::Instantiated,
                 time: 0.0,
             });
@@ -403,9 +422,26 @@ impl World3 {
         let s = self.call(slot, Function::DeserializeFMUState, |c| unsafe {
             fmi3DeserializeFMUState(c, bytes.as_ptr(), bytes.len(), &mut ptr)
         })?;
-        let Some(target) = self.model(slot).zip(self.owner(slot)) else {
+        let Some((me, model)) = self.slots[slot].as_ref().map(|s| (s.me, s.model)) else {
             return Ok(());
         };
+        // An intact blob of the same model saved by the other interface: refused, saying why.
+        if picked.1
+            && picked.0.model % MODELS.len() == model
+            && picked.0.model != pool_key(model, me)
+        {
+            let r = self.slots[slot].as_ref().unwrap().host.records();
+            check!(
+                s == fmi3Error
+                    && r.last().is_some_and(|r| {
+                        r.text.contains("rejected FMU state: saved by a")
+                            || r.text.contains("illegal call sequence")
+                    }),
+                "a blob of the other interface gave {s}: {:?}",
+                r.last()
+            );
+        }
+        let target = (pool_key(model, me), self.owner(slot).unwrap());
         self.pool
             .deserialized(j, s == fmi3OK, ptr, picked, target, allowed)
     }
@@ -467,10 +503,7 @@ impl World3 {
                 Function::EnterConfigurationMode,
                 Box::new(|c| unsafe { fmi3EnterConfigurationMode(c) }),
             ),
-            4 => (
-                Function::SetTime,
-                Box::new(|c| unsafe { fmi3SetTime(c, 0.0) }),
-            ),
+            4 => (Function::SetTime, Box::new(|c| fmi3SetTime(c, 0.0))),
             5 => (
                 Function::UpdateDiscreteStates,
                 Box::new(|c| unsafe {
@@ -490,8 +523,15 @@ impl World3 {
                 }),
             ),
         };
+        let me = self.slots[slot].as_ref().is_some_and(|s| s.me);
         let s = self.call(slot, f, body)?;
-        check!(s != fmi3OK, "{} succeeded but is not provided", f.name());
+        // Event Mode, SetTime and the event update are Model Exchange's own.
+        let provided = me && matches!(which, 2 | 4 | 5);
+        check!(
+            s != fmi3OK || provided,
+            "{} succeeded but is not provided",
+            f.name()
+        );
         Ok(())
     }
 
@@ -610,7 +650,7 @@ impl World3 {
                 })?;
                 if status == fmi3OK {
                     let s = self.slots[*i].as_ref().unwrap();
-                    let (model, id, held) = (s.model, s.id, (s.state, s.time));
+                    let (model, id, held) = (pool_key(s.model, s.me), s.id, (s.state, s.time));
                     self.pool.got(*j, ptr, (model, id), held)?;
                 }
             }
@@ -657,8 +697,297 @@ impl World3 {
             Op::Status(i, family, kind) => self.dependencies(*i, *family, *kind)?,
             Op::Unsupported(i, which) => self.unsupported(*i, *which)?,
             Op::Free(i) => self.free(*i),
+            Op::BootMe(slot) => {
+                let slot = *slot;
+                self.instantiate(slot, Some("me"), &Guid::Model(0), 0, false)?;
+                self.enter(slot, None, 0.0, None)?;
+                let s = self.call(slot, Function::ExitInitializationMode, |c| {
+                    fmi3ExitInitializationMode(c)
+                })?;
+                check!(s == fmi3OK, "default parameters refused (Model Exchange)");
+                self.me(slot, &Me::UpdateDiscreteStates { null: false })?;
+                self.me(slot, &Me::EnterContinuousTimeMode)?;
+            }
+            Op::Me(slot, call) => self.me(*slot, call)?,
+            Op::ForeignBlob(slot) => self.foreign_blob(*slot)?,
         }
         Ok(())
+    }
+
+    /// As the FMI 2.0 world's: a blob of the other interface type is refused with a message.
+    fn foreign_blob(&mut self, slot: usize) -> Result<(), TestCaseError> {
+        let Some((me, model, state)) = self.slots[slot].as_ref().map(|s| (s.me, s.model, s.state))
+        else {
+            return Ok(());
+        };
+        let desc = MODELS[model];
+        if desc.model_exchange.is_none() {
+            return Ok(());
+        }
+        let guid = desc.guid();
+        let mut helper = if me {
+            Host3::instantiate(desc, Some("foreign"), Some(&guid), &Options::default())
+        } else {
+            Host3::instantiate_me(desc, Some("foreign"), Some(&guid), false)
+        };
+        check!(
+            !helper.c.is_null(),
+            "helper refused: {:?}",
+            helper.records()
+        );
+        helper.init();
+        let bytes = helper.serialize();
+        helper.free();
+        check!(bytes.is_ok(), "helper's state: {bytes:?}");
+        let bytes = bytes.unwrap();
+        let mut ptr: fmi3FMUState = null_mut();
+        let s = self.call(slot, Function::DeserializeFMUState, |c| unsafe {
+            fmi3DeserializeFMUState(c, bytes.as_ptr(), bytes.len(), &mut ptr)
+        })?;
+        check!(
+            s == fmi3Error && ptr.is_null(),
+            "a blob of the other interface gave {s}"
+        );
+        let names = ["Co-Simulation", "Model Exchange"];
+        let want = format!(
+            "rejected FMU state: saved by a {} instance; this is a {} instance",
+            names[usize::from(!me)],
+            names[usize::from(me)]
+        );
+        let r = self.slots[slot].as_ref().unwrap().host.records();
+        let text = r.last().map_or("", |r| r.text.as_str());
+        let allowed = Some(Function::DeserializeFMUState.allowed_in(state));
+        // Where the shadow does not know the state, either refusal will do.
+        let legal = text.contains(&want);
+        let illegal = text.contains("illegal call sequence");
+        check!(
+            match allowed {
+                Some(true) => legal,
+                Some(false) => illegal,
+                None => legal || illegal,
+            },
+            "a blob of the other interface: {text:?}, not {want:?}"
+        );
+        Ok(())
+    }
+
+    /// One Model Exchange call with its argument checks, as the FMI 2.0 world's.
+    fn me(&mut self, slot: usize, call: &Me) -> Result<(), TestCaseError> {
+        let view = self.slots[slot]
+            .as_ref()
+            .map(|s| (s.me, s.model, s.state, s.time));
+        let legal = |f: Function| view.is_some_and(|v| f.allowed_in(v.2));
+        let is_me = view.is_some_and(|v| v.0);
+        let n_states = view.map_or(0, |v| MODELS[v.1].states().len());
+        match call {
+            Me::SetTime(t) => {
+                let f = Function::SetTime;
+                let s = self.call(slot, f, |c| fmi3SetTime(c, *t))?;
+                if legal(f) {
+                    check!((s == fmi3OK) == t.is_finite(), "fmi3SetTime({t}) gave {s}");
+                }
+                if s == fmi3OK {
+                    self.slots[slot].as_mut().unwrap().time = *t;
+                }
+            }
+            Me::SetContinuousStates { x, null } => {
+                let f = Function::SetContinuousStates;
+                let p = if *null { std::ptr::null() } else { x.as_ptr() };
+                let s = self.call(slot, f, |c| unsafe {
+                    fmi3SetContinuousStates(c, p, x.len())
+                })?;
+                let valid = x.len() == n_states
+                    && (!*null || x.is_empty())
+                    && x.iter().all(|v| v.is_finite());
+                check!(
+                    s != fmi3OK || valid,
+                    "fmi3SetContinuousStates accepted {x:?} (NULL: {null})"
+                );
+                if legal(f) && valid && is_me {
+                    check!(s == fmi3OK, "fmi3SetContinuousStates refused {x:?}");
+                }
+            }
+            Me::GetDerivatives { n, null } => {
+                let f = Function::GetContinuousStateDerivatives;
+                self.me_array(slot, f, *n, *null, n_states, |c, p, n| unsafe {
+                    fmi3GetContinuousStateDerivatives(c, p, n)
+                })?;
+            }
+            Me::GetContinuousStates { n, null } => {
+                let f = Function::GetContinuousStates;
+                self.me_array(slot, f, *n, *null, n_states, |c, p, n| unsafe {
+                    fmi3GetContinuousStates(c, p, n)
+                })?;
+            }
+            Me::GetNominals { n, null } => {
+                let f = Function::GetNominalsOfContinuousStates;
+                let got = self.me_array(slot, f, *n, *null, n_states, |c, p, n| unsafe {
+                    fmi3GetNominalsOfContinuousStates(c, p, n)
+                })?;
+                if let (Some(x), Some(v)) = (got, view) {
+                    let declared: Vec<f64> =
+                        MODELS[v.1].states().iter().map(|s| s.nominal).collect();
+                    check!(x == declared, "nominals {x:?}, declared {declared:?}");
+                }
+            }
+            Me::GetEventIndicators { n, null } => {
+                let f = Function::GetEventIndicators;
+                self.me_array(slot, f, *n, *null, 0, |c, p, n| unsafe {
+                    fmi3GetEventIndicators(c, p, n)
+                })?;
+            }
+            Me::GetNumberOf { states, null } => {
+                let mut n = usize::MAX;
+                let p: *mut usize = if *null { null_mut() } else { &mut n };
+                let (f, s) = if *states {
+                    let f = Function::GetNumberOfContinuousStates;
+                    (
+                        f,
+                        self.call(slot, f, |c| unsafe {
+                            fmi3GetNumberOfContinuousStates(c, p)
+                        })?,
+                    )
+                } else {
+                    let f = Function::GetNumberOfEventIndicators;
+                    (
+                        f,
+                        self.call(slot, f, |c| unsafe { fmi3GetNumberOfEventIndicators(c, p) })?,
+                    )
+                };
+                check!(s != fmi3OK || !*null, "{} accepted NULL", f.name());
+                if s == fmi3OK {
+                    let want = if *states { n_states } else { 0 };
+                    check!(
+                        n == want,
+                        "{} = {n}, the model description says {want}",
+                        f.name()
+                    );
+                }
+            }
+            Me::UpdateDiscreteStates { null } => {
+                let mut b = [true; 5];
+                let mut next = f64::NAN;
+                let f = Function::UpdateDiscreteStates;
+                let [b0, b1, b2, b3, b4] = &mut b;
+                let p0: *mut bool = if *null { null_mut() } else { b0 };
+                let s = self.call(slot, f, |c| unsafe {
+                    fmi3UpdateDiscreteStates(c, p0, b1, b2, b3, b4, &mut next)
+                })?;
+                check!(
+                    s != fmi3OK || !*null,
+                    "fmi3UpdateDiscreteStates accepted NULL"
+                );
+                if s == fmi3OK && b[4] {
+                    let t = view.map(|v| v.3);
+                    check!(
+                        next.is_finite() && t.is_none_or(|t| next > t),
+                        "next event at {next} from t = {t:?}"
+                    );
+                }
+            }
+            Me::EnterEventMode => {
+                let f = Function::EnterEventMode;
+                let s = self.call(slot, f, |c| fmi3EnterEventMode(c))?;
+                check!(
+                    !legal(f) || !is_me || s == fmi3OK,
+                    "fmi3EnterEventMode gave {s}"
+                );
+            }
+            Me::EnterContinuousTimeMode => {
+                let f = Function::EnterContinuousTimeMode;
+                let s = self.call(slot, f, |c| fmi3EnterContinuousTimeMode(c))?;
+                check!(
+                    !legal(f) || s == fmi3OK,
+                    "fmi3EnterContinuousTimeMode gave {s}"
+                );
+            }
+            Me::CompletedIntegratorStep { null } => {
+                let (mut event, mut terminate) = (true, true);
+                let pe: *mut bool = if *null { null_mut() } else { &mut event };
+                let f = Function::CompletedIntegratorStep;
+                let s = self.call(slot, f, |c| unsafe {
+                    fmi3CompletedIntegratorStep(c, true, pe, &mut terminate)
+                })?;
+                check!(
+                    s != fmi3OK || !*null,
+                    "fmi3CompletedIntegratorStep accepted NULL"
+                );
+                check!(
+                    !legal(f) || *null || s == fmi3OK,
+                    "fmi3CompletedIntegratorStep gave {s}"
+                );
+            }
+            Me::Integrate { n, h } => {
+                let Some(t0) = view.map(|v| v.3) else {
+                    return Ok(());
+                };
+                let mut x = [0.0; 4];
+                let f = Function::GetContinuousStates;
+                if self.call(slot, f, |c| unsafe {
+                    fmi3GetContinuousStates(c, x.as_mut_ptr(), 4)
+                })? != fmi3OK
+                {
+                    return Ok(());
+                }
+                let mut t = t0;
+                for _ in 0..*n {
+                    let mut dx = [0.0; 4];
+                    let f = Function::GetContinuousStateDerivatives;
+                    if self.call(slot, f, |c| unsafe {
+                        fmi3GetContinuousStateDerivatives(c, dx.as_mut_ptr(), 4)
+                    })? != fmi3OK
+                    {
+                        break;
+                    }
+                    for (xi, di) in x.iter_mut().zip(dx) {
+                        *xi += h * di;
+                    }
+                    t += h;
+                    self.me(slot, &Me::SetTime(t))?;
+                    let f = Function::SetContinuousStates;
+                    if self.call(slot, f, |c| unsafe {
+                        fmi3SetContinuousStates(c, x.as_ptr(), 4)
+                    })? != fmi3OK
+                    {
+                        break;
+                    }
+                    self.me(slot, &Me::CompletedIntegratorStep { null: false })?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A call that fills an array of `n` values, `expected` being right (see the FMI 2.0
+    /// world's `me_array`).
+    fn me_array(
+        &mut self,
+        slot: usize,
+        f: Function,
+        n: usize,
+        null: bool,
+        expected: usize,
+        body: impl FnOnce(fmi3Instance, *mut f64, usize) -> fmi3Status,
+    ) -> Result<Option<Vec<f64>>, TestCaseError> {
+        let mut buf = vec![f64::NAN; n.clamp(4, 16)];
+        let p = if null { null_mut() } else { buf.as_mut_ptr() };
+        let s = self.call(slot, f, |c| body(c, p, n))?;
+        let valid = n == expected && (!null || n == 0);
+        check!(
+            s != fmi3OK || valid,
+            "{} accepted n = {n} (expected {expected}), NULL: {null}",
+            f.name()
+        );
+        if s != fmi3OK {
+            return Ok(None);
+        }
+        let got = buf[..n].to_vec();
+        check!(
+            got.iter().all(|v| v.is_finite()),
+            "{} gave {got:?} with fmi3OK",
+            f.name()
+        );
+        Ok(Some(got))
     }
 
     /// A free always works, in whatever state the case left an instance.
