@@ -28,6 +28,14 @@ impl StateArgs {
         Self { helper, bytes }
     }
 
+    /// A Model Exchange state of the model in Event Mode at t = 0 (just initialised).
+    pub fn new_me(desc: &'static ModelDescription) -> Self {
+        let helper = Host3::new_me(desc, "helper");
+        helper.init();
+        let bytes = helper.serialize().unwrap();
+        Self { helper, bytes }
+    }
+
     /// A new state object holding the helper's state, for a call on `c` in `state`. An FMU state
     /// is valid only in the instance that made it, so it is deserialised into `c` wherever the
     /// FMU-state functions are legal (super state FMU State Settable, FMI 3.0 §2.3: every state
@@ -83,10 +91,8 @@ pub fn first(desc: &ModelDescription, ty: VarType, causality: Causality) -> u32 
 /// without the attribute, every known of Initialization Mode (inputs, initial = exact, time).
 pub fn dependency_count(desc: &ModelDescription, output: u32, state: State) -> usize {
     if matches!(state, State::Instantiated | State::InitializationMode) {
-        let knowns = desc
-            .variables
-            .iter()
-            .filter(|v| v.causality != Causality::Output);
+        // The computed variables (outputs, the derivatives) are unknowns, not knowns.
+        let knowns = desc.variables.iter().filter(|v| !v.is_computed());
         knowns.count() + 1
     } else {
         desc.variable(output).unwrap().depends_on.len()
@@ -117,7 +123,10 @@ pub unsafe fn call_valid(
         .find(|v| matches!(v.ty, VarType::Enumeration(_)))
         .map(|v| v.vr);
     let vr = [output];
+    // The model's own counts: a legal call is a valid one (no event indicators).
+    let nx = desc.states().len();
     let (mut x, mut xs) = (0.0f64, [0.0f64; 4]);
+    let states = [0.3, 0.2, 0.0, 0.0];
     let (mut n, mut ns) = (0usize, [0usize; 4]);
     let (mut b, mut b2, mut b3, mut b4, mut b5) = (false, false, false, false, false);
     let (mut u, mut u2) = (0u64, 0u64);
@@ -231,14 +240,14 @@ pub unsafe fn call_valid(
             "fmi3EnterContinuousTimeMode" => fmi3EnterContinuousTimeMode(c),
             "fmi3CompletedIntegratorStep" => fmi3CompletedIntegratorStep(c, false, &mut b, &mut b2),
             "fmi3SetTime" => fmi3SetTime(c, t),
-            "fmi3SetContinuousStates" => fmi3SetContinuousStates(c, xs.as_ptr(), 4),
+            "fmi3SetContinuousStates" => fmi3SetContinuousStates(c, states.as_ptr(), nx),
             "fmi3GetContinuousStateDerivatives" => {
-                fmi3GetContinuousStateDerivatives(c, xs.as_mut_ptr(), 4)
+                fmi3GetContinuousStateDerivatives(c, xs.as_mut_ptr(), nx)
             }
-            "fmi3GetEventIndicators" => fmi3GetEventIndicators(c, xs.as_mut_ptr(), 4),
-            "fmi3GetContinuousStates" => fmi3GetContinuousStates(c, xs.as_mut_ptr(), 4),
+            "fmi3GetEventIndicators" => fmi3GetEventIndicators(c, xs.as_mut_ptr(), 0),
+            "fmi3GetContinuousStates" => fmi3GetContinuousStates(c, xs.as_mut_ptr(), nx),
             "fmi3GetNominalsOfContinuousStates" => {
-                fmi3GetNominalsOfContinuousStates(c, xs.as_mut_ptr(), 4)
+                fmi3GetNominalsOfContinuousStates(c, xs.as_mut_ptr(), nx)
             }
             "fmi3GetNumberOfEventIndicators" => fmi3GetNumberOfEventIndicators(c, &mut ns[0]),
             "fmi3GetNumberOfContinuousStates" => fmi3GetNumberOfContinuousStates(c, &mut ns[1]),
