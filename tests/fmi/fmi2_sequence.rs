@@ -266,3 +266,115 @@ fn a_state_saved_before_an_error_restores_the_run() {
         }
     }
 }
+
+/// Where `src/fmi2/state.rs` (one table for both interface types) differs from the standard's
+/// two tables (§3.2.3 Model Exchange, §4.2.4 Co-Simulation): (Model Exchange instance?,
+/// function, state). Reported for the lead to decide and pinned: a new difference fails, and so
+/// does a fixed one until it leaves the list. Co-Simulation instances accept the Model Exchange
+/// evaluations (§4.2.4 has no row for them); Model Exchange instances accept the Co-Simulation
+/// input and output derivatives and the status queries (§3.2.3 has no row for them).
+#[rustfmt::skip]
+const DEVIATIONS: &[(bool, &str, State)] = &[
+    (false, "fmi2GetEventIndicators", State::InitializationMode),
+    (false, "fmi2GetEventIndicators", State::Terminated),
+    (false, "fmi2GetEventIndicators", State::Error),
+    (false, "fmi2GetContinuousStates", State::InitializationMode),
+    (false, "fmi2GetContinuousStates", State::Terminated),
+    (false, "fmi2GetContinuousStates", State::Error),
+    (false, "fmi2GetDerivatives", State::Terminated),
+    (false, "fmi2GetDerivatives", State::Error),
+    (false, "fmi2GetNominalsOfContinuousStates", State::Instantiated),
+    (false, "fmi2GetNominalsOfContinuousStates", State::Terminated),
+    (false, "fmi2GetNominalsOfContinuousStates", State::Error),
+    (true, "fmi2SetRealInputDerivatives", State::Instantiated),
+    (true, "fmi2SetRealInputDerivatives", State::InitializationMode),
+    (true, "fmi2GetRealOutputDerivatives", State::Terminated),
+    (true, "fmi2GetRealOutputDerivatives", State::Error),
+    (true, "fmi2GetStatus", State::Terminated),
+    (true, "fmi2GetRealStatus", State::Terminated),
+    (true, "fmi2GetIntegerStatus", State::Terminated),
+    (true, "fmi2GetBooleanStatus", State::Terminated),
+    (true, "fmi2GetStringStatus", State::Terminated),
+];
+
+/// Both interface types' tables against `src/fmi2/state.rs`, every function of the FMI 2.0 API.
+#[test]
+fn every_function_is_allowed_exactly_where_the_standard_allows_it() {
+    let functions: Vec<&str> = TABLE.iter().chain(ME_TABLE).map(|(f, _)| *f).collect();
+    let mut wrong = Vec::new();
+    for name in &functions {
+        let f = ALL_FUNCTIONS
+            .iter()
+            .find(|f| f.name() == *name)
+            .unwrap_or_else(|| panic!("{name} is not a Function"));
+        for (me, columns) in [(false, &COLUMNS[..]), (true, &ME_COLUMNS[..])] {
+            for state in columns {
+                let want = standard_allows(me, name, *state);
+                let deviation = DEVIATIONS.contains(&(me, *name, *state));
+                if (f.allowed_in(*state) != want) != deviation {
+                    let kind = if deviation {
+                        "listed deviation is gone"
+                    } else {
+                        "standard says"
+                    };
+                    wrong.push(format!(
+                        "{name} in {state:?} (Model Exchange: {me}): {kind} {want}"
+                    ));
+                }
+            }
+        }
+    }
+    // Every Function has a row in one of the tables.
+    for f in ALL_FUNCTIONS {
+        assert!(functions.contains(&f.name()), "{} has no row", f.name());
+    }
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}
+
+/// Every `crf::fmi2::state::Function` (the enum has no list of its own).
+const ALL_FUNCTIONS: &[crf::fmi2::state::Function] = {
+    use crf::fmi2::state::Function::*;
+    &[
+        SetDebugLogging,
+        FreeInstance,
+        SetupExperiment,
+        EnterInitializationMode,
+        ExitInitializationMode,
+        Terminate,
+        Reset,
+        GetReal,
+        GetInteger,
+        GetBoolean,
+        GetString,
+        SetReal,
+        SetInteger,
+        SetBoolean,
+        SetString,
+        GetFMUstate,
+        SetFMUstate,
+        FreeFMUstate,
+        SerializedFMUstateSize,
+        SerializeFMUstate,
+        DeSerializeFMUstate,
+        GetDirectionalDerivative,
+        EnterEventMode,
+        NewDiscreteStates,
+        EnterContinuousTimeMode,
+        CompletedIntegratorStep,
+        SetTime,
+        SetContinuousStates,
+        GetDerivatives,
+        GetEventIndicators,
+        GetContinuousStates,
+        GetNominalsOfContinuousStates,
+        SetRealInputDerivatives,
+        GetRealOutputDerivatives,
+        DoStep,
+        CancelStep,
+        GetStatus,
+        GetRealStatus,
+        GetIntegerStatus,
+        GetBooleanStatus,
+        GetStringStatus,
+    ]
+};

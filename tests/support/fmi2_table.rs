@@ -323,3 +323,71 @@ pub fn next_state(function: &str, from: State) -> State {
         _ => from,
     }
 }
+
+/// The Model Exchange calling-sequence table (FMI 2.0.x §3.2.3, "State Machine of Calling
+/// Sequence"), transcribed from the standard like [`TABLE`], footnoted cells counted as
+/// allowed. Columns: instantiated, Initialization Mode, Event Mode, Continuous-Time Mode,
+/// terminated, error, fatal. The Co-Simulation functions have no row there: never allowed.
+pub const ME_COLUMNS: [State; 7] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::EventMode,
+    State::ContinuousTimeMode,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
+
+#[rustfmt::skip]
+pub const ME_TABLE: &[(&str, &str)] = &[
+    //                                    Ins Ini Evt CT  Ter Err Fat
+    ("fmi2SetDebugLogging",             "x   x   x   x   x   x   ."),
+    ("fmi2FreeInstance",                "x   x   x   x   x   x   ."),
+    ("fmi2SetupExperiment",             "x   .   .   .   .   .   ."),
+    ("fmi2EnterInitializationMode",     "x   .   .   .   .   .   ."),
+    ("fmi2ExitInitializationMode",      ".   x   .   .   .   .   ."),
+    ("fmi2Terminate",                   ".   .   x   x   .   .   ."),
+    ("fmi2Reset",                       "x   x   x   x   x   x   ."),
+    ("fmi2GetReal",                     ".   x   x   x   x   x   ."),
+    ("fmi2GetInteger",                  ".   x   x   x   x   x   ."),
+    ("fmi2GetBoolean",                  ".   x   x   x   x   x   ."),
+    ("fmi2GetString",                   ".   x   x   x   x   x   ."),
+    ("fmi2SetReal",                     "x   x   x   x   .   .   ."),
+    ("fmi2SetInteger",                  "x   x   x   .   .   .   ."),
+    ("fmi2SetBoolean",                  "x   x   x   .   .   .   ."),
+    ("fmi2SetString",                   "x   x   x   .   .   .   ."),
+    ("fmi2GetFMUstate",                 "x   x   x   x   x   x   ."),
+    ("fmi2SetFMUstate",                 "x   x   x   x   x   x   ."),
+    ("fmi2FreeFMUstate",                "x   x   x   x   x   x   ."),
+    ("fmi2SerializedFMUstateSize",      "x   x   x   x   x   x   ."),
+    ("fmi2SerializeFMUstate",           "x   x   x   x   x   x   ."),
+    ("fmi2DeSerializeFMUstate",         "x   x   x   x   x   x   ."),
+    ("fmi2GetDirectionalDerivative",    ".   x   x   x   x   x   ."),
+    ("fmi2EnterEventMode",              ".   .   x   x   .   .   ."),
+    ("fmi2NewDiscreteStates",           ".   .   x   .   .   .   ."),
+    ("fmi2EnterContinuousTimeMode",     ".   .   x   .   .   .   ."),
+    ("fmi2CompletedIntegratorStep",     ".   .   .   x   .   .   ."),
+    ("fmi2SetTime",                     ".   .   x   x   .   .   ."),
+    ("fmi2SetContinuousStates",         ".   .   .   x   .   .   ."),
+    ("fmi2GetEventIndicators",          ".   x   x   x   x   x   ."),
+    ("fmi2GetContinuousStates",         ".   x   x   x   x   x   ."),
+    ("fmi2GetDerivatives",              ".   .   x   x   x   x   ."),
+    ("fmi2GetNominalsOfContinuousStates", "x   .   x   x   x   x   ."),
+];
+
+/// The standard's verdict for a Model Exchange (`me`) or Co-Simulation instance in `state`:
+/// a function without a row in its interface's table is never allowed.
+pub fn standard_allows(me: bool, function: &str, state: State) -> bool {
+    let (table, columns): (&[(&str, &str)], &[State]) = if me {
+        (ME_TABLE, &ME_COLUMNS)
+    } else {
+        (TABLE, &COLUMNS)
+    };
+    let Some((_, row)) = table.iter().find(|(f, _)| *f == function) else {
+        return false;
+    };
+    let cells: Vec<&str> = row.split_whitespace().collect();
+    assert_eq!(cells.len(), columns.len(), "row of {function}");
+    let col = columns.iter().position(|s| *s == state).unwrap();
+    cells[col] == "x"
+}
