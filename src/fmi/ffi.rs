@@ -37,12 +37,19 @@ pub(crate) fn call<F: Api>(
     let Some(inst) = (unsafe { instance(c) }) else {
         return ERROR; // nothing to log through
     };
-    if !f.allowed_in(inst.state) {
-        inst.logger.error(&format!(
-            "{}: illegal call sequence (the instance is in state {:?})",
-            f.name(),
-            inst.state
-        ));
+    let foreign = f.interface().is_some_and(|i| i != inst.interface);
+    if foreign || !f.allowed_in(inst.state) {
+        let why = if foreign {
+            format!(
+                "a {} function, and this is a {} instance",
+                f.interface().map_or("", |i| i.name()),
+                inst.interface.name()
+            )
+        } else {
+            format!("the instance is in state {:?}", inst.state)
+        };
+        inst.logger
+            .error(&format!("{}: illegal call sequence ({why})", f.name()));
         // FMI 2.0 §4.2.4: a function that returns an error puts the instance into Error, where
         // only Reset, FreeInstance, the FMU-state functions and (for debugging) the getters
         // remain; FMI 3.0 calls that state Terminated.

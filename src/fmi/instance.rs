@@ -483,14 +483,14 @@ impl Instance {
     }
 
     /// `fmi2NewDiscreteStates`, `fmi3UpdateDiscreteStates`: the model's discrete states at
-    /// this instant, and when the next time event is. The continuous states never jump and
-    /// their nominals never change; one update settles the event.
+    /// this instant, when the next time event is, and whether the integrator must restart.
+    /// The nominals never change; one update settles the event.
     pub fn update_discrete_states(&mut self) -> Result<EventUpdate, Fail> {
         let t = self.time;
         let slave = self.slave.as_mut().expect("Event Mode has a model");
         fault_site!(Step);
-        let next = match slave.event_update(t, &self.values) {
-            Ok(next) => next,
+        let result = match slave.event_update(t, &self.values) {
+            Ok(result) => result,
             Err(e) => {
                 self.state = self.error_state();
                 self.outputs_stale = true;
@@ -501,7 +501,8 @@ impl Instance {
         slave.take_event(&mut |event| logger.log_args(OK, Category::Events, event));
         self.outputs_stale = true;
         Ok(EventUpdate {
-            next_event_time: next,
+            next_event_time: result.next_event_time,
+            restart: result.restart,
         })
     }
 
@@ -661,6 +662,9 @@ impl Instance {
 pub struct EventUpdate {
     /// The next time event, if any.
     pub next_event_time: Option<f64>,
+    /// `valuesOfContinuousStatesChanged`: the integrator must restart
+    /// ([`crate::fmi::model::EventResult::restart`]).
+    pub restart: bool,
 }
 
 /// A checked FMU state, ready to be committed.

@@ -65,10 +65,10 @@ pub trait Slave: Send {
     }
     /// Model Exchange: an event at `t` (Event Mode, `fmi2NewDiscreteStates`,
     /// `fmi3UpdateDiscreteStates`): updates the discrete states with the inputs in `values`
-    /// and returns the next time event, if any.
-    fn event_update(&mut self, t: f64, values: &[f64]) -> Result<Option<f64>, String> {
+    /// and says when the next time event is and whether the dynamics jumped.
+    fn event_update(&mut self, t: f64, values: &[f64]) -> Result<EventResult, String> {
         let _ = (t, values);
-        Ok(None)
+        Ok(EventResult::default())
     }
     /// Model Exchange's discrete states beyond [`Slave::save`] (saved with an FMU state of a
     /// Model Exchange instance only, so Co-Simulation states keep their layout).
@@ -83,6 +83,19 @@ pub trait Slave: Send {
     fn save(&self, w: &mut Writer);
     fn load(&mut self, r: &mut Reader<'_>) -> Result<(), SnapshotError>;
     fn clone_box(&self) -> Box<dyn Slave>;
+}
+
+/// What a Model Exchange event update found.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventResult {
+    /// The next time event, if any.
+    pub next_event_time: Option<f64>,
+    /// The right-hand side of the states jumped here (a fault switch). The states themselves
+    /// are continuous, but the importer is told they changed, so that an integrator that keeps
+    /// its history across events (a multistep method such as CVode's BDF) restarts rather
+    /// than steps across the jump (FMI 2.0 §3.2.2, FMI 3.0 §3.2.1:
+    /// valuesOfContinuousStatesChanged makes the importer re-read the states and restart).
+    pub restart: bool,
 }
 
 /// Why a slave could not be built: the variable (by vr) and the reason.

@@ -65,10 +65,15 @@ pub const fn mask(states: &[State]) -> u16 {
     m
 }
 
-/// One standard's instance functions: their names and allowed states.
+/// One standard's instance functions: their names, allowed states and interface type.
 pub trait Api: Copy {
     fn name(self) -> &'static str;
     fn allowed_in(self, state: State) -> bool;
+    /// The interface type the function belongs to, or None for the functions both have: a
+    /// Model Exchange function on a Co-Simulation instance (or the reverse) is an illegal call
+    /// in every state, since the standard's table of the instance's interface has no row for
+    /// it.
+    fn interface(self) -> Option<super::Interface>;
 }
 
 /// Implements [`Api`] for an adapter's `Function` from its inherent `name` and `allowed_in`
@@ -81,6 +86,9 @@ macro_rules! impl_api {
             }
             fn allowed_in(self, state: $crate::fmi::state::State) -> bool {
                 <$f>::allowed_in(self, state)
+            }
+            fn interface(self) -> Option<$crate::fmi::Interface> {
+                <$f>::interface(self)
             }
         }
     };

@@ -494,7 +494,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(
             newDiscreteStatesNeeded: fmi2False,
             terminateSimulation: fmi2False,
             nominalsOfContinuousStatesChanged: fmi2False,
-            valuesOfContinuousStatesChanged: fmi2False,
+            valuesOfContinuousStatesChanged: fmi2Boolean::from(update.restart),
             nextEventTimeDefined: fmi2Boolean::from(update.next_event_time.is_some()),
             nextEventTime: update.next_event_time.unwrap_or(0.0),
         };

@@ -3,6 +3,7 @@
 //! sequence. A Model Exchange instance never enters a step state and a Co-Simulation instance
 //! never Event or Continuous-Time Mode, so one table serves both.
 
+use crate::fmi::Interface;
 pub use crate::fmi::state::State;
 use crate::fmi::state::mask;
 
@@ -192,6 +193,34 @@ impl Function {
 
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed_mask() & state.bit() != 0
+    }
+
+    /// Model Exchange's functions (FMI 2.0 §3.2.2) and Co-Simulation's (§4.2.2); None for the
+    /// common ones (§2.1).
+    pub fn interface(self) -> Option<Interface> {
+        use Function::*;
+        match self {
+            EnterEventMode
+            | NewDiscreteStates
+            | EnterContinuousTimeMode
+            | CompletedIntegratorStep
+            | SetTime
+            | SetContinuousStates
+            | GetDerivatives
+            | GetEventIndicators
+            | GetContinuousStates
+            | GetNominalsOfContinuousStates => Some(Interface::ModelExchange),
+            SetRealInputDerivatives
+            | GetRealOutputDerivatives
+            | DoStep
+            | CancelStep
+            | GetStatus
+            | GetRealStatus
+            | GetIntegerStatus
+            | GetBooleanStatus
+            | GetStringStatus => Some(Interface::CoSimulation),
+            _ => None,
+        }
     }
 }
 

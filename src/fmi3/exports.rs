@@ -800,7 +800,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
         *need = false;
         *terminate = false;
         *nominals = false;
-        *values = false;
+        *values = update.restart;
         *defined = update.next_event_time.is_some();
         *next = update.next_event_time.unwrap_or(0.0);
         Ok(OK)

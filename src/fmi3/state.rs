@@ -8,6 +8,7 @@
 //! Intermediate Update Mode, Scheduled Execution) are therefore never legal, and a call is an
 //! illegal call sequence with a message.
 
+use crate::fmi::Interface;
 pub use crate::fmi::state::State;
 use crate::fmi::state::mask;
 
@@ -51,8 +52,8 @@ const EVALUATIONS: u16 = mask(&[
     ContinuousTimeMode,
     Terminated,
 ]);
-/// Clock intervals and shifts: Initialization Mode (and Event Mode, never entered).
-const CLOCK_TIMING: u16 = mask(&[InitializationMode]);
+/// Clock intervals and shifts: Initialization and Event Mode (refused there: no clocks).
+const CLOCK_TIMING: u16 = mask(&[InitializationMode, EventMode]);
 /// Functions whose only states this FMU never enters (Event, Configuration, Reconfiguration
 /// Mode, or another interface type's).
 const NEVER: u16 = 0;
@@ -89,12 +90,12 @@ functions! {
     GetInt16 = GETTERS, GetUInt16 = GETTERS, GetInt32 = GETTERS, GetUInt32 = GETTERS,
     GetInt64 = GETTERS, GetUInt64 = GETTERS, GetBoolean = GETTERS, GetString = GETTERS,
     GetBinary = GETTERS,
-    GetClock = NEVER,
+    GetClock = mask(&[EventMode]),
     SetFloat32 = SETTERS, SetFloat64 = SET_FLOAT64, SetInt8 = SETTERS, SetUInt8 = SETTERS,
     SetInt16 = SETTERS, SetUInt16 = SETTERS, SetInt32 = SETTERS, SetUInt32 = SETTERS,
     SetInt64 = SETTERS, SetUInt64 = SETTERS, SetBoolean = SETTERS, SetString = SETTERS,
     SetBinary = SETTERS,
-    SetClock = NEVER,
+    SetClock = mask(&[EventMode]),
     GetNumberOfVariableDependencies = DEPENDENCIES,
     GetVariableDependencies = DEPENDENCIES,
     GetFMUState = SETTABLE,
@@ -132,6 +133,27 @@ functions! {
 impl Function {
     pub fn allowed_in(self, state: State) -> bool {
         self.allowed_mask() & state.bit() != 0
+    }
+
+    /// The functions of Model Exchange only (FMI 3.0 §3.2) and of Co-Simulation only (§4.2);
+    /// None for the common ones and those both share (the event functions) or neither uses
+    /// here (Scheduled Execution's, refused in every state).
+    pub fn interface(self) -> Option<Interface> {
+        use Function::*;
+        match self {
+            EnterContinuousTimeMode
+            | CompletedIntegratorStep
+            | SetTime
+            | SetContinuousStates
+            | GetContinuousStateDerivatives
+            | GetEventIndicators
+            | GetContinuousStates
+            | GetNominalsOfContinuousStates
+            | GetNumberOfEventIndicators
+            | GetNumberOfContinuousStates => Some(Interface::ModelExchange),
+            EnterStepMode | GetOutputDerivatives | DoStep => Some(Interface::CoSimulation),
+            _ => None,
+        }
     }
 }
 

@@ -14,7 +14,7 @@ use crate::control::afftc::BarrierForm;
 use crate::control::aftc::PsiForm;
 use crate::control::{Algorithm, ControlUnit, ControllerParams};
 use crate::enumeration::Enumeration;
-use crate::fmi::model::{BuildError, ModelDescription, ModelExchange, Slave};
+use crate::fmi::model::{BuildError, EventResult, ModelDescription, ModelExchange, Slave};
 use crate::fmi::terminals::{MatchingRule, Terminal, signal};
 use crate::fmi::variables::{self, VarType, variables};
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
@@ -439,7 +439,7 @@ impl Slave for Controller {
     /// A sample instant commits the pending sample over T and takes the next one; a second
     /// update at the same instant (the master set new inputs) takes it again without a commit;
     /// any other event changes nothing.
-    fn event_update(&mut self, t: f64, values: &[f64]) -> Result<Option<f64>, String> {
+    fn event_update(&mut self, t: f64, values: &[f64]) -> Result<EventResult, String> {
         self.events.drain(|_| {});
         let due = self.clock.time(self.clock.next);
         let tol = crate::fmi::instance::time_tolerance(t, self.clock.period);
@@ -456,7 +456,10 @@ impl Slave for Controller {
         {
             self.sample_at(t, values);
         }
-        Ok(Some(self.clock.time(self.clock.next)))
+        Ok(EventResult {
+            next_event_time: Some(self.clock.time(self.clock.next)),
+            restart: false,
+        })
     }
 
     fn save_event_state(&self, w: &mut Writer) {

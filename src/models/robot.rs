@@ -10,7 +10,9 @@ use nalgebra::Vector2;
 
 use super::{Events, bind, joint_name, terminals};
 use crate::enumeration::Enumeration;
-use crate::fmi::model::{BuildError, ContinuousState, ModelDescription, ModelExchange, Slave};
+use crate::fmi::model::{
+    BuildError, ContinuousState, EventResult, ModelDescription, ModelExchange, Slave,
+};
 use crate::fmi::terminals::Terminal;
 use crate::fmi::variables::{self, variables};
 use crate::robot::faults::{FaultPhase, FaultState};
@@ -298,12 +300,14 @@ impl Slave for Robot {
         self.diagnostics(&o, values);
     }
 
-    /// A switch of the fault schedule at t takes effect (the phase after it); the next switch
-    /// is the next time event.
-    fn event_update(&mut self, t: f64, _values: &[f64]) -> Result<Option<f64>, String> {
+    /// A switch of the fault schedule at t takes effect (the phase after it), which makes the
+    /// right-hand side jump: the importer's integrator is told to restart. The next switch is
+    /// the next time event.
+    fn event_update(&mut self, t: f64, _values: &[f64]) -> Result<EventResult, String> {
         let faults = self.plant.params().faults;
         let phase = faults.phase_at(t, 0.0);
-        if phase != self.phase {
+        let switched = phase != self.phase;
+        if switched {
             self.events.drain(|_| {});
             let joint = faults.stuck_joint as usize - 1;
             let stuck_end = faults.stuck_start + faults.stuck_duration;
@@ -322,7 +326,10 @@ impl Slave for Robot {
             }
             self.phase = phase;
         }
-        Ok(self.plant.next_switch(t))
+        Ok(EventResult {
+            next_event_time: self.plant.next_switch(t),
+            restart: switched,
+        })
     }
 
     fn save_event_state(&self, w: &mut Writer) {

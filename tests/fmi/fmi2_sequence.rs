@@ -10,9 +10,10 @@ use crate::support;
 
 use std::ptr::null_mut;
 
+use crf::fmi::Interface;
 use crf::fmi::model::ModelDescription;
 use crf::fmi2::exports::*;
-use crf::fmi2::state::State;
+use crf::fmi2::state::{Function, State};
 use crf::fmi2::types::*;
 use crf::models::{controller, robot};
 use support::fmi::Fmu;
@@ -267,35 +268,22 @@ fn a_state_saved_before_an_error_restores_the_run() {
     }
 }
 
-/// Where `src/fmi2/state.rs` (one table for both interface types) differs from the standard's
-/// two tables (§3.2.3 Model Exchange, §4.2.4 Co-Simulation): (Model Exchange instance?,
-/// function, state). Reported for the lead to decide and pinned: a new difference fails, and so
-/// does a fixed one until it leaves the list. Co-Simulation instances accept the Model Exchange
-/// evaluations (§4.2.4 has no row for them); Model Exchange instances accept the Co-Simulation
-/// input and output derivatives and the status queries (§3.2.3 has no row for them).
-#[rustfmt::skip]
-const DEVIATIONS: &[(bool, &str, State)] = &[
-    (false, "fmi2GetEventIndicators", State::InitializationMode),
-    (false, "fmi2GetEventIndicators", State::Terminated),
-    (false, "fmi2GetEventIndicators", State::Error),
-    (false, "fmi2GetContinuousStates", State::InitializationMode),
-    (false, "fmi2GetContinuousStates", State::Terminated),
-    (false, "fmi2GetContinuousStates", State::Error),
-    (false, "fmi2GetDerivatives", State::Terminated),
-    (false, "fmi2GetDerivatives", State::Error),
-    (false, "fmi2GetNominalsOfContinuousStates", State::Instantiated),
-    (false, "fmi2GetNominalsOfContinuousStates", State::Terminated),
-    (false, "fmi2GetNominalsOfContinuousStates", State::Error),
-    (true, "fmi2SetRealInputDerivatives", State::Instantiated),
-    (true, "fmi2SetRealInputDerivatives", State::InitializationMode),
-    (true, "fmi2GetRealOutputDerivatives", State::Terminated),
-    (true, "fmi2GetRealOutputDerivatives", State::Error),
-    (true, "fmi2GetStatus", State::Terminated),
-    (true, "fmi2GetRealStatus", State::Terminated),
-    (true, "fmi2GetIntegerStatus", State::Terminated),
-    (true, "fmi2GetBooleanStatus", State::Terminated),
-    (true, "fmi2GetStringStatus", State::Terminated),
-];
+/// Where `src` differs from the standard's two tables (§3.2.3 Model Exchange, §4.2.4
+/// Co-Simulation): (Model Exchange instance?, function, state). None: a difference found later
+/// is listed here with its reason, and the test fails when a listed one is fixed until it
+/// leaves the list.
+const DEVIATIONS: &[(bool, &str, State)] = &[];
+
+/// What `src` allows an instance of the interface type `me` in `state`: the function's states
+/// and its interface type (`ffi::call` refuses the other interface type's functions).
+fn src_allows(f: Function, me: bool, state: State) -> bool {
+    let interface = if me {
+        Interface::ModelExchange
+    } else {
+        Interface::CoSimulation
+    };
+    f.allowed_in(state) && f.interface().is_none_or(|i| i == interface)
+}
 
 /// Both interface types' tables against `src/fmi2/state.rs`, every function of the FMI 2.0 API.
 #[test]
@@ -311,7 +299,7 @@ fn every_function_is_allowed_exactly_where_the_standard_allows_it() {
             for state in columns {
                 let want = standard_allows(me, name, *state);
                 let deviation = DEVIATIONS.contains(&(me, *name, *state));
-                if (f.allowed_in(*state) != want) != deviation {
+                if (src_allows(*f, me, *state) != want) != deviation {
                     let kind = if deviation {
                         "listed deviation is gone"
                     } else {

@@ -15,13 +15,15 @@
 //!
 //! The same for Model Exchange (FMI 3.0 §3.2: Event and Continuous-Time Mode) on instances of
 //! the models that provide it, against its own table. `src/fmi3/state.rs` serves both
-//! interface types with one table; where that differs from the standard's two, the pair is in
-//! `DEVIATIONS` (reported, pinned here).
+//! interface types with one table of states and refuses the other interface type's functions
+//! (`Function::interface`); where that differs from the standard's two, the pair would be in
+//! `DEVIATIONS`.
 
 #![cfg(all(target_arch = "x86_64", target_os = "linux"))]
 
 use std::ptr::null_mut;
 
+use crf::fmi::Interface;
 use crf::fmi::model::ModelDescription;
 use crf::fmi::variables::{Causality, VarType};
 use crf::fmi3::exports::*;
@@ -152,43 +154,21 @@ const ME_TABLE: &[(&str, &str)] = &[
     ("fmi3ActivateModelPartition",          ". . . . ."),
 ];
 
-/// Where `src/fmi3/state.rs` (one table for both interface types) differs from the standard's
-/// tables above: (Model Exchange instance?, function, state). Each is reported to be decided;
-/// the test pins them, so a new difference fails, and so does a fixed one until it leaves the
-/// list. Co-Simulation: the Model Exchange evaluations and counts are accepted (FMI 3.0 §4.2
-/// lists none of them). Model Exchange: fmi3GetOutputDerivatives in Terminated is accepted
-/// (a Co-Simulation function, §4.2.1), and the clock functions in Event Mode are called
-/// illegal, where §3.2 and §5 make them legal (this FMU has no clocks to give).
-#[rustfmt::skip]
-const DEVIATIONS: &[(bool, &str, State)] = &[
-    (false, "fmi3GetContinuousStateDerivatives", State::InitializationMode),
-    (false, "fmi3GetContinuousStateDerivatives", State::Terminated),
-    (false, "fmi3GetEventIndicators", State::InitializationMode),
-    (false, "fmi3GetEventIndicators", State::Terminated),
-    (false, "fmi3GetContinuousStates", State::InitializationMode),
-    (false, "fmi3GetContinuousStates", State::Terminated),
-    (false, "fmi3GetNominalsOfContinuousStates", State::InitializationMode),
-    (false, "fmi3GetNominalsOfContinuousStates", State::Terminated),
-    (false, "fmi3GetNumberOfEventIndicators", State::Instantiated),
-    (false, "fmi3GetNumberOfEventIndicators", State::InitializationMode),
-    (false, "fmi3GetNumberOfEventIndicators", State::StepComplete),
-    (false, "fmi3GetNumberOfEventIndicators", State::Terminated),
-    (false, "fmi3GetNumberOfContinuousStates", State::Instantiated),
-    (false, "fmi3GetNumberOfContinuousStates", State::InitializationMode),
-    (false, "fmi3GetNumberOfContinuousStates", State::StepComplete),
-    (false, "fmi3GetNumberOfContinuousStates", State::Terminated),
-    (true, "fmi3GetOutputDerivatives", State::Terminated),
-    (true, "fmi3GetClock", State::EventMode),
-    (true, "fmi3SetClock", State::EventMode),
-    (true, "fmi3GetIntervalDecimal", State::EventMode),
-    (true, "fmi3GetIntervalFraction", State::EventMode),
-    (true, "fmi3GetShiftDecimal", State::EventMode),
-    (true, "fmi3GetShiftFraction", State::EventMode),
-    (true, "fmi3SetIntervalDecimal", State::EventMode),
-    (true, "fmi3SetIntervalFraction", State::EventMode),
-    (true, "fmi3SetShiftDecimal", State::EventMode),
-    (true, "fmi3SetShiftFraction", State::EventMode),
-];
+/// Where `src` differs from the standard's tables above: (Model Exchange instance?, function,
+/// state). None: a difference found later is listed here with its reason, and the test fails
+/// when a listed one is fixed until it leaves the list.
+const DEVIATIONS: &[(bool, &str, State)] = &[];
+
+/// What `src` allows an instance of the interface type `me` in `state`: the function's states
+/// and its interface type (`ffi::call` refuses the other interface type's functions).
+fn allowed(f: Function, me: bool, state: State) -> bool {
+    let interface = if me {
+        Interface::ModelExchange
+    } else {
+        Interface::CoSimulation
+    };
+    f.allowed_in(state) && f.interface().is_none_or(|i| i == interface)
+}
 
 /// fmi3Get{VariableType} (start values in Instantiated) and fmi3Set{VariableType}.
 const GETTERS: &str = "x x x x";
@@ -264,7 +244,7 @@ fn every_function_is_allowed_exactly_where_the_standard_allows_it() {
             for state in columns {
                 let want = standard_allows(me, f.name(), *state);
                 let deviation = deviates(me, f.name(), *state);
-                if (f.allowed_in(*state) != want) != deviation {
+                if (allowed(*f, me, *state) != want) != deviation {
                     let kind = if deviation {
                         "listed deviation is gone"
                     } else {
@@ -448,22 +428,18 @@ fn drive(h: &Host3, reach: Reach) -> (State, f64) {
 
 /// The status of a legal call with valid arguments, and the text its message must hold when
 /// that is not fmi3OK: what this FMU declares absent is refused with the declaration's name.
-fn documented(function: &str, reach: Reach, has_states: bool) -> (fmi3Status, &'static str) {
+fn documented(function: &str, reach: Reach) -> (fmi3Status, &'static str) {
     match function {
         // After a failed step the outputs are not finite: said, not handed out.
         "fmi3GetFloat64" if reach == Reach::TerminatedByFailedStep => (fmi3Error, "not finite"),
-        // A listed deviation (Co-Simulation answers it): the derivative there is NaN, refused.
-        "fmi3GetContinuousStateDerivatives"
-            if reach == Reach::TerminatedByFailedStep && has_states =>
-        {
-            (fmi3Error, "cannot go on")
-        }
         "fmi3EnterEventMode" if !reach.me() => (fmi3Error, "hasEventMode"),
         "fmi3EnterConfigurationMode" => (fmi3Error, "structural parameters"),
         "fmi3GetDirectionalDerivative" => (fmi3Error, "providesDirectionalDerivatives"),
         "fmi3GetAdjointDerivative" => (fmi3Error, "providesAdjointDerivatives"),
         "fmi3GetOutputDerivatives" => (fmi3Error, "maxOutputDerivativeOrder"),
-        f if f.contains("Interval") || f.contains("Shift") => (fmi3Error, "no clocks"),
+        f if f.contains("Interval") || f.contains("Shift") || f.ends_with("Clock") => {
+            (fmi3Error, "no clocks")
+        }
         _ => (fmi3OK, ""),
     }
 }
@@ -516,7 +492,7 @@ fn check_pair(desc: &'static ModelDescription, reach: Reach, function: &str) {
     let new: Vec<_> = h.records()[before..].to_vec();
     let after = h.state();
     if fmu_allows(me, function, state) {
-        let (want, text) = documented(function, reach, !desc.states().is_empty());
+        let (want, text) = documented(function, reach);
         assert_eq!(status, Some(want), "{at}: {new:?}");
         if want == fmi3OK {
             assert!(new.is_empty(), "{at}: {new:?}");

@@ -6,6 +6,7 @@ use std::cell::Cell;
 
 use proptest::test_runner::TestCaseError;
 
+use crf::fmi::Interface;
 use crf::fmi::model::ModelDescription;
 use crf::fmi::variables::VarType;
 use crf::fmi2::exports::*;
@@ -200,7 +201,10 @@ impl World {
             .map(|r| (r.status, r.category.as_str(), r.text.as_str()))
             .collect();
         let illegal = check_messages(f.name(), status, &messages)?;
-        let allowed = s.state.is_none_or(|st| f.allowed_in(st));
+        let own = f
+            .interface()
+            .is_none_or(|i| (i == Interface::ModelExchange) == s.me);
+        let allowed = s.state.is_none_or(|st| own && f.allowed_in(st));
         check_verdict(f.name(), s.state, allowed, status, illegal, &messages)?;
         s.state = if illegal {
             Some(State::Error)

@@ -11,6 +11,7 @@ use std::ptr::null_mut;
 
 use proptest::test_runner::TestCaseError;
 
+use crf::fmi::Interface;
 use crf::fmi::state::State;
 use crf::fmi::variables::{Causality, VarType};
 use crf::fmi3::exports::*;
@@ -116,7 +117,10 @@ impl World3 {
             .map(|r| (r.status, r.category.as_str(), r.text.as_str()))
             .collect();
         let illegal = check_messages(f.name(), status, &messages)?;
-        let allowed = f.allowed_in(s.state);
+        let own = f
+            .interface()
+            .is_none_or(|i| (i == Interface::ModelExchange) == s.me);
+        let allowed = own && f.allowed_in(s.state);
         check_verdict(f.name(), Some(s.state), allowed, status, illegal, &messages)?;
         s.state = if status == fmi3OK {
             restored
