@@ -5,7 +5,9 @@
 
 Rows are matched by their sample index round(time / H) (default H = 0.001 s), so a file that
 covers only part of the other's time range (a run restarted from a saved state) compares over
-the samples both have. Columns: the given ones, or every column both files have except time.
+the samples both have. A Model Exchange run has two rows at an event instant, the values before
+and after the event; in each file the last row of a sample index stands for it (the values
+after the event, which hold from that instant on, as a Co-Simulation run's row does). Columns: the given ones, or every column both files have except time.
 Prints one line: the samples compared, the largest |A - B| and where, and the verdict
 (exit 0 when it is at most TOL, 1 when larger or a value is not a number, 2 when a file or a
 column is missing or no sample is shared). Standard library only: the CSVs are fmusim's
@@ -26,6 +28,14 @@ def read(path):
     if "time" not in header:
         raise ValueError(f"{path} has no time column")
     return header, rows[1:]
+
+
+def last_rows(rows, it, step):
+    """{sample index: the last row with that index}, in the file's order."""
+    by_index = {}
+    for r in rows:
+        by_index[round(float(r[it]) / step)] = r
+    return by_index
 
 
 def main():
@@ -49,14 +59,12 @@ def main():
         return 2
     ia, ib = ha.index("time"), hb.index("time")
     pairs = [(c, ha.index(c), hb.index(c)) for c in cols]
-    by_index = {}
-    for r in rb:
-        by_index[round(float(r[ib]) / args.step)] = r
+    by_a = last_rows(ra, ia, args.step)
+    by_b = last_rows(rb, ib, args.step)
     worst = (0.0, None, None)
     n = 0
-    for r in ra:
-        k = round(float(r[ia]) / args.step)
-        other = by_index.get(k)
+    for k, r in by_a.items():
+        other = by_b.get(k)
         if other is None:
             continue
         n += 1

@@ -21,7 +21,17 @@
 #             (TOL_STATE). fmusim passes the state itself where fmi2FreeFMUstate and
 #             fmi3FreeFMUState take its address: an FMU that refuses it ends both runs with
 #             Error, which is reported as "refused" (the master's bug), a crash as CRASH;
-#   fmil_run  FMI Library's import of all five FMUs, 60 s at 1 ms (tests/c/fmil_run.c).
+#   fmusim me the four plain FMUs as Model Exchange with fmusim's CVode (--solver cvode,
+#             --tolerance ME_RTOL), 10 s: the plants under the constant input u_F = (1, 0.5) N
+#             at 1 ms output points, the controllers under a constant measurement at T/4
+#             (T = sample_period, 1 ms); each again as Co-Simulation with the same inputs;
+#   compare   each plant's ME states with its CS run at every 1 ms sample (TOL_ME_PLANT), the
+#             FMI 3.0 plant's ME trajectory with the FMI 2.0 plant's (every output, TOL_PLANT),
+#             each controller's u_F after every sample event with its CS run (TOL_ME_CTRL);
+#   samples   each controller's ME outputs change only at events, which are all at k T, and
+#             every k T is one (scripts/reference-tools-samples.py);
+#   fmil_run  FMI Library's import of all five FMUs, 60 s at 1 ms (tests/c/fmil_run.c), with
+#             the continuous states it parses from a model description's Model Exchange part.
 # A failing run is re-run with --log-fmi-calls to name the first FMI call that did not return
 # OK. Each run is stopped after TIMEOUT seconds (default 600). Exit status 0 when every run
 # passed ("refused" counts as passed), 1 otherwise, 2 on a usage error.
@@ -46,6 +56,17 @@ TOL_PLANT=1e-12
 TOL_E1=1e-9
 # A restart from the saved state at t = 1 s steps by (1 + k h) - (1 + (k-1) h), not k h - (k-1) h.
 TOL_STATE=1e-10
+# fmusim's CVode: BDF, relative tolerance ME_RTOL, absolute tolerance ME_RTOL x each state's
+# nominal (1 rad, 1 rad/s); without --tolerance fmusim takes 1e-4.
+ME_RTOL=1e-10
+# The plant's states in ME (CVode at ME_RTOL) against CS (RK6 at 1 ms): measured 5.9e-9 rad
+# and 5.9e-8 rad/s at ME_RTOL = 1e-10; the bound leaves a factor of about 2 on the rates.
+TOL_ME_PLANT=1e-7
+# The controller's u_F after a sample event against CS at the same communication point: the
+# ME samples are at 0 + k T, fmusim's CS steps by (k + 1) h - k h, which differs from T in the
+# last bits (u_F is at most 50 N).
+TOL_ME_CTRL=1e-9
+SAMPLES=$HERE/reference-tools-samples.py
 
 for f in "$FMUSIM" "$FMIL_RUN" "$CRF"; do
     [ -x "$f" ] || {
@@ -186,6 +207,79 @@ else
     line compare "ClosedLoop vs crf e1" FAIL "$(elapsed "$t0" "$(now)"); $res"
 fi
 
+# --- Model Exchange ----------------------------------------------------------------------------
+# fmusim's CSV has two rows at an event instant (before and after it); the comparison takes the
+# one after, which holds from that instant on, as a CS row does. The plant's u1, u2, xi1, xi2
+# are not compared with CS: in CS they are the force of the last step (0 at the start), in ME
+# the force at the instant.
+PLANT_U=(--start-value u_F1 1 --start-value u_F2 0.5)
+CTRL_Y=(--start-value theta 0.1 --start-value phi -0.1 --start-value theta_dot 0
+    --start-value phi_dot 0)
+STATES=theta,phi,theta_dot,phi_dot
+
+# me_run FMU INTERVAL INPUT_ARGS...: fmusim as ME and as CS over 10 s; sets ME_CSV and CS_CSV
+# (empty for a run that failed).
+me_run() {
+    local f=$1 dt=$2 s
+    shift 2
+    s=$(slug "$f")
+    ME_CSV=$OUT/csv/me-$s.csv
+    run_fmusim "$OUT/logs/fmusim-me-$s.log" --interface-type me --solver cvode \
+        --tolerance "$ME_RTOL" --stop-time 10 --output-interval "$dt" "$@" \
+        --output-file "$ME_CSV" "$FMU_DIR/$f"
+    if [ "$RC" -eq 0 ]; then
+        line "fmusim me" "$f" ok "$WALL; cvode, rtol $ME_RTOL, 10 s, output every $dt s"
+    else
+        failures=$((failures + 1))
+        line "fmusim me" "$f" FAIL "$WALL; $(describe_exit "$RC" fmusim); $DIAG"
+        ME_CSV=""
+    fi
+    CS_CSV=$OUT/csv/me-cs-$s.csv
+    run_fmusim "$OUT/logs/fmusim-me-cs-$s.log" --interface-type cs --stop-time 10 \
+        --output-interval 0.001 "$@" --output-file "$CS_CSV" "$FMU_DIR/$f"
+    if [ "$RC" -ne 0 ]; then
+        failures=$((failures + 1))
+        line fmusim "$f" FAIL "$WALL; CS with the same inputs: $(describe_exit "$RC" fmusim); $DIAG"
+        CS_CSV=""
+    fi
+}
+
+# A short label: fmi3/AftcController.fmu -> fmi3 controller.
+me_label() {
+    local v=""
+    case $1 in fmi3/*) v="fmi3 " ;; esac
+    case $1 in *ContinuumRobot.fmu) echo "${v}plant" ;; *) echo "${v}controller" ;; esac
+}
+
+# check LABEL WHAT COMMAND...: one line for a comparison or check script's verdict.
+check() {
+    local label=$1 what=$2 t0 res
+    shift 2
+    t0=$(now)
+    if res=$("$@"); then
+        line "$label" "$what" ok "$(elapsed "$t0" "$(now)"); $res"
+    else
+        failures=$((failures + 1))
+        line "$label" "$what" FAIL "$(elapsed "$t0" "$(now)"); $res"
+    fi
+}
+
+for f in ContinuumRobot.fmu fmi3/ContinuumRobot.fmu; do
+    me_run "$f" 0.001 "${PLANT_U[@]}"
+    [ -z "$ME_CSV" ] || [ -z "$CS_CSV" ] || check compare "$(me_label "$f") ME vs CS" \
+        python3 "$COMPARE" "$ME_CSV" "$CS_CSV" --columns "$STATES" --tol "$TOL_ME_PLANT"
+done
+if [ -s "$OUT/csv/me-fmi3-ContinuumRobot.csv" ] && [ -s "$OUT/csv/me-ContinuumRobot.csv" ]; then
+    check compare "fmi3 vs fmi2 plant ME" python3 "$COMPARE" \
+        "$OUT/csv/me-fmi3-ContinuumRobot.csv" "$OUT/csv/me-ContinuumRobot.csv" --tol "$TOL_PLANT"
+fi
+for f in AftcController.fmu fmi3/AftcController.fmu; do
+    me_run "$f" 0.00025 "${CTRL_Y[@]}"
+    [ -z "$ME_CSV" ] || check samples "$f" python3 "$SAMPLES" "$ME_CSV" --period 0.001
+    [ -z "$ME_CSV" ] || [ -z "$CS_CSV" ] || check compare "$(me_label "$f") ME vs CS" \
+        python3 "$COMPARE" "$ME_CSV" "$CS_CSV" --columns u_F1,u_F2 --tol "$TOL_ME_CTRL"
+done
+
 # --- FMU state files --------------------------------------------------------------------------
 # A state run passes when it exits 0, or when the only call that failed is fmusim's free of the
 # state with the wrong pointer (refused): no crash, no other error.
@@ -243,10 +337,11 @@ for f in "${FMUS[@]}"; do
     if [ "$RC" -eq 0 ]; then
         finals=$(grep -E '^fmil_run: [A-Za-z_][A-Za-z_0-9]* = ' "$log" | head -3 \
             | sed 's/^fmil_run: //' | paste -sd ';' | sed 's/;/, /g')
-        line fmil_run "$f" ok "$WALL; at 60 s: $finals"
+        me=$(grep -m1 '^fmil_run: Model Exchange: ' "$log" | sed 's/^fmil_run: //; s/:$//')
+        line fmil_run "$f" ok "$WALL; ${me:-no Model Exchange}; at 60 s: $finals"
     else
         failures=$((failures + 1))
-        why=$(grep -v -E '^fmil_run: (FMI [23]|[0-9]+ steps|FAILED|[a-zA-Z_0-9]+ = )' "$log" | head -3 \
+        why=$(grep -v -E '^fmil_run: (FMI [23]|[0-9]+ steps|FAILED|interfaces |Model Exchange: |[a-zA-Z_0-9]+ = )' "$log" | head -3 \
             | sed 's/^fmil_run: //' | tr '\n' ' ')
         line fmil_run "$f" FAIL "$WALL; $(describe_exit "$RC" | sed 's/ (.*)//'); ${why:0:400}"
     fi

@@ -5,8 +5,9 @@
  *
  *   fmil_run FMU [--outputs N]
  *
- * Prints the experiment, the number of steps and the final values of the first N (default 6) Float64
- * outputs. Exit status: 0 when every call returned OK and FMI Library logged no warning or error
+ * Prints the interfaces the model description declares and, when it declares Model Exchange, the
+ * continuous states FMI Library found (the variables its derivatives are of); then the experiment,
+ * the number of steps and the final values of the first N (default 6) Float64 outputs. Exit status: 0 when every call returned OK and FMI Library logged no warning or error
  * (from the parse, the binary's loading or the FMU's own log); 1 otherwise, with the reason on
  * stderr; 2 on a usage error. Built by scripts/reference-tools.sh against the library it builds.
  */
@@ -81,10 +82,28 @@ static int run_fmi2(fmi_import_context_t *ctx, const char *dir, int n_print)
         fprintf(stderr, "fmil_run: fmi2_import_parse_xml failed\n");
         return 1;
     }
-    if (!(fmi2_import_get_fmu_kind(fmu) & fmi2_fmu_kind_cs)) {
+    fmi2_fmu_kind_enu_t kind = fmi2_import_get_fmu_kind(fmu);
+    if (!(kind & fmi2_fmu_kind_cs)) {
         fprintf(stderr, "fmil_run: not a co-simulation FMU\n");
         fmi2_import_free(fmu);
         return 1;
+    }
+    printf("fmil_run: interfaces %s\n", fmi2_fmu_kind_to_string(kind));
+    if (kind & fmi2_fmu_kind_me) {
+        fmi2_import_variable_list_t *ders = fmi2_import_get_derivatives_list(fmu);
+        size_t n_der = ders ? fmi2_import_get_variable_list_size(ders) : 0;
+        printf("fmil_run: Model Exchange: %zu continuous state(s), %zu event indicator(s):", n_der,
+               fmi2_import_get_number_of_event_indicators(fmu));
+        for (size_t i = 0; i < n_der; i++) {
+            fmi2_import_real_variable_t *d =
+                fmi2_import_get_variable_as_real(fmi2_import_get_variable(ders, i));
+            fmi2_import_real_variable_t *x = d ? fmi2_import_get_real_variable_derivative_of(d) : NULL;
+            printf(" %s", x ? fmi2_import_get_variable_name((fmi2_import_variable_t *)x) : "(none)");
+        }
+        printf("\n");
+        if (ders) {
+            fmi2_import_free_variable_list(ders);
+        }
     }
     struct experiment e;
     pick_experiment(&e, fmi2_import_get_default_experiment_has_start(fmu),
@@ -181,10 +200,27 @@ static int run_fmi3(fmi_import_context_t *ctx, const char *dir, int n_print)
         fprintf(stderr, "fmil_run: fmi3_import_parse_xml failed\n");
         return 1;
     }
-    if (!(fmi3_import_get_fmu_kind(fmu) & fmi3_fmu_kind_cs)) {
+    fmi3_fmu_kind_enu_t kind = fmi3_import_get_fmu_kind(fmu);
+    if (!(kind & fmi3_fmu_kind_cs)) {
         fprintf(stderr, "fmil_run: not a co-simulation FMU\n");
         fmi3_import_free(fmu);
         return 1;
+    }
+    printf("fmil_run: interfaces %s\n", fmi3_fmu_kind_to_string(kind));
+    if (kind & fmi3_fmu_kind_me) {
+        fmi3_import_variable_list_t *ders = fmi3_import_get_continuous_state_derivatives_list(fmu);
+        size_t n_der = ders ? fmi3_import_get_variable_list_size(ders) : 0;
+        printf("fmil_run: Model Exchange: %zu continuous state(s):", n_der);
+        for (size_t i = 0; i < n_der; i++) {
+            fmi3_import_float64_variable_t *d =
+                fmi3_import_get_variable_as_float64(fmi3_import_get_variable(ders, i));
+            fmi3_import_float64_variable_t *x = d ? fmi3_import_get_float64_variable_derivative_of(d) : NULL;
+            printf(" %s", x ? fmi3_import_get_variable_name((fmi3_import_variable_t *)x) : "(none)");
+        }
+        printf("\n");
+        if (ders) {
+            fmi3_import_free_variable_list(ders);
+        }
     }
     struct experiment e;
     pick_experiment(&e, fmi3_import_get_default_experiment_has_start(fmu),
