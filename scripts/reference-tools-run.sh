@@ -217,25 +217,26 @@ CTRL_Y=(--start-value theta 0.1 --start-value phi -0.1 --start-value theta_dot 0
     --start-value phi_dot 0)
 STATES=theta,phi,theta_dot,phi_dot
 
-# me_run FMU INTERVAL INPUT_ARGS...: fmusim as ME and as CS over 10 s; sets ME_CSV and CS_CSV
-# (empty for a run that failed).
+# me_run FMU INTERVAL STOP INPUT_ARGS...: fmusim as ME and as CS from 0 to STOP s; sets ME_CSV
+# and CS_CSV (empty for a run that failed). The plant runs 15 s, across its fault onset at 10 s
+# (a time event after which the importer must restart its integrator).
 me_run() {
-    local f=$1 dt=$2 s
-    shift 2
+    local f=$1 dt=$2 stop=$3 s
+    shift 3
     s=$(slug "$f")
     ME_CSV=$OUT/csv/me-$s.csv
     run_fmusim "$OUT/logs/fmusim-me-$s.log" --interface-type me --solver cvode \
-        --tolerance "$ME_RTOL" --stop-time 10 --output-interval "$dt" "$@" \
+        --tolerance "$ME_RTOL" --stop-time "$stop" --output-interval "$dt" "$@" \
         --output-file "$ME_CSV" "$FMU_DIR/$f"
     if [ "$RC" -eq 0 ]; then
-        line "fmusim me" "$f" ok "$WALL; cvode, rtol $ME_RTOL, 10 s, output every $dt s"
+        line "fmusim me" "$f" ok "$WALL; cvode, rtol $ME_RTOL, $stop s, output every $dt s"
     else
         failures=$((failures + 1))
         line "fmusim me" "$f" FAIL "$WALL; $(describe_exit "$RC" fmusim); $DIAG"
         ME_CSV=""
     fi
     CS_CSV=$OUT/csv/me-cs-$s.csv
-    run_fmusim "$OUT/logs/fmusim-me-cs-$s.log" --interface-type cs --stop-time 10 \
+    run_fmusim "$OUT/logs/fmusim-me-cs-$s.log" --interface-type cs --stop-time "$stop" \
         --output-interval 0.001 "$@" --output-file "$CS_CSV" "$FMU_DIR/$f"
     if [ "$RC" -ne 0 ]; then
         failures=$((failures + 1))
@@ -265,7 +266,7 @@ check() {
 }
 
 for f in ContinuumRobot.fmu fmi3/ContinuumRobot.fmu; do
-    me_run "$f" 0.001 "${PLANT_U[@]}"
+    me_run "$f" 0.001 15 "${PLANT_U[@]}"
     [ -z "$ME_CSV" ] || [ -z "$CS_CSV" ] || check compare "$(me_label "$f") ME vs CS" \
         python3 "$COMPARE" "$ME_CSV" "$CS_CSV" --columns "$STATES" --tol "$TOL_ME_PLANT"
 done
@@ -274,7 +275,7 @@ if [ -s "$OUT/csv/me-fmi3-ContinuumRobot.csv" ] && [ -s "$OUT/csv/me-ContinuumRo
         "$OUT/csv/me-fmi3-ContinuumRobot.csv" "$OUT/csv/me-ContinuumRobot.csv" --tol "$TOL_PLANT"
 fi
 for f in AftcController.fmu fmi3/AftcController.fmu; do
-    me_run "$f" 0.00025 "${CTRL_Y[@]}"
+    me_run "$f" 0.00025 10 "${CTRL_Y[@]}"
     [ -z "$ME_CSV" ] || check samples "$f" python3 "$SAMPLES" "$ME_CSV" --period 0.001
     [ -z "$ME_CSV" ] || [ -z "$CS_CSV" ] || check compare "$(me_label "$f") ME vs CS" \
         python3 "$COMPARE" "$ME_CSV" "$CS_CSV" --columns u_F1,u_F2 --tol "$TOL_ME_CTRL"
