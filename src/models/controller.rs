@@ -438,11 +438,18 @@ impl Slave for Controller {
 
     /// A sample instant commits the pending sample over T and takes the next one; a second
     /// update at the same instant (the master set new inputs) takes it again without a commit;
-    /// any other event changes nothing.
+    /// any other event before the next sample changes nothing, and one after it is refused:
+    /// the sample was skipped.
     fn event_update(&mut self, t: f64, values: &[f64]) -> Result<EventResult, String> {
         self.events.drain(|_| {});
         let due = self.clock.time(self.clock.next);
         let tol = crate::fmi::instance::time_tolerance(t, self.clock.period);
+        if t > due + tol {
+            return Err(format!(
+                "the sample at t = {due} (the next event time given) was missed: this event is at \
+                 t = {t}"
+            ));
+        }
         if (t - due).abs() <= tol {
             if let Some((ts, _)) = self.clock.pending {
                 self.commit(ts, self.clock.period)?;

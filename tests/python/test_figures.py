@@ -231,6 +231,12 @@ def test_the_recording_machine_becomes_the_file_s_machine_once_everything_is_fro
     path = copy / "docs" / "figures.json"
     data = json.loads(path.read_text(encoding="utf-8"))
     data["machine"] = {"cores": 64, "cpu": "another CPU", "os": "another OS"}
+    # Every figure from that other machine, also those the file records as from this one.
+    for g in data["groups"].values():
+        g.pop("machine", None)
+        for e in g["figures"].values():
+            if isinstance(e, dict):
+                e.pop("machine", None)
     path.write_text(json.dumps(data), encoding="utf-8")
     here = figures.machine()
     groups = [name for name, g in data["groups"].items() if not g["command"].startswith("computed")]
