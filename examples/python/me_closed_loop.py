@@ -25,15 +25,11 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Model
 from fmpy.fmi3 import FMU3Model
 
+from crf_master import enumeration
+
 JOINT = ("theta", "phi", "theta_dot", "phi_dot")
 FORCE = ("u_F1", "u_F2")
 RECORDED = ("u_F1", "u_F2", "theta_d", "phi_d", "e1_1", "e1_2", "k_b1", "k_b2", "k_c1", "k_c2")
-
-
-def enumeration(md, type_name):
-    """{lower-cased item name: value} of an Enumeration type of the model description."""
-    t = next(t for t in md.typeDefinitions if t.name == type_name)
-    return {item.name.lower(): int(item.value) for item in t.items}
 
 
 class Model:
@@ -55,19 +51,17 @@ class Model:
     def start(self, t0, parameters):
         f = self.fmu
         f.instantiate()
+        # Enumerations and integers: FMI 3.0's Int64, FMI 2.0's Integer.
+        set_int = f.setInt64 if self.fmi3 else f.setInteger
+        set_real = f.setFloat64 if self.fmi3 else f.setReal
+        for name, value in parameters.items():
+            if isinstance(value, int) and not isinstance(value, bool):
+                set_int([self.vr[name]], [value])
+            else:
+                set_real([self.vr[name]], [float(value)])
         if self.fmi3:
-            for name, value in parameters.items():
-                if isinstance(value, int) and not isinstance(value, bool):
-                    f.setInt64([self.vr[name]], [value])
-                else:
-                    f.setFloat64([self.vr[name]], [float(value)])
             f.enterInitializationMode(startTime=t0)
         else:
-            for name, value in parameters.items():
-                if isinstance(value, int) and not isinstance(value, bool):
-                    f.setInteger([self.vr[name]], [value])
-                else:
-                    f.setReal([self.vr[name]], [float(value)])
             f.setupExperiment(startTime=t0)
             f.enterInitializationMode()
         f.exitInitializationMode()  # Event Mode at t0
@@ -82,12 +76,8 @@ class Model:
 
     def update(self):
         """The event update; returns the next time event (or inf)."""
-        if self.fmi3:
-            r = self.fmu.updateDiscreteStates()
-            need, defined, next_time = r[0], r[4], r[5]
-        else:
-            r = self.fmu.newDiscreteStates()
-            need, defined, next_time = r[0], r[4], r[5]
+        r = self.fmu.updateDiscreteStates() if self.fmi3 else self.fmu.newDiscreteStates()
+        need, defined, next_time = r[0], r[4], r[5]
         assert not need, "one update settles an event of these models"
         return next_time if defined else np.inf
 

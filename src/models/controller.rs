@@ -382,9 +382,15 @@ impl Controller {
     }
 
     /// Takes the sample at t with the measurement in `values` (not committed).
-    fn sample_at(&mut self, t: f64, values: &[f64]) {
+    fn sample(&mut self, t: f64, values: &[f64]) {
         let (q, q_dot) = measurement(values);
         self.unit.sample(t, &q, &q_dot);
+    }
+
+    /// [`Controller::sample`] as Model Exchange's pending sample, kept for an FMU state.
+    fn sample_at(&mut self, t: f64, values: &[f64]) {
+        self.sample(t, values);
+        let (q, q_dot) = measurement(values);
         self.clock.pending = Some((t, [q[0], q[1], q_dot[0], q_dot[1]]));
     }
 }
@@ -399,8 +405,7 @@ fn measurement(values: &[f64]) -> (Vector2<f64>, Vector2<f64>) {
 
 impl Slave for Controller {
     fn update_outputs(&mut self, t: f64, values: &mut [f64]) {
-        let (q, q_dot) = measurement(values);
-        self.unit.sample(t, &q, &q_dot);
+        self.sample(t, values);
         self.write_outputs(values);
     }
 
@@ -415,8 +420,7 @@ impl Slave for Controller {
         // The sample behind the outputs the master read is the one to commit; taking it again
         // for the same t and inputs would give the same bits at twice the cost.
         if !outputs_current {
-            let (q, q_dot) = measurement(values);
-            self.unit.sample(t, &q, &q_dot);
+            self.sample(t, values);
         }
         self.commit(t, h)
     }
@@ -427,10 +431,7 @@ impl Slave for Controller {
         match self.clock.pending {
             Some((ts, _)) if event_mode && ts.to_bits() == t.to_bits() => self.sample_at(t, values),
             // Before the first event update: the sample it will take, not yet pending.
-            None if event_mode && self.clock.next == 0 => {
-                let (q, q_dot) = measurement(values);
-                self.unit.sample(t, &q, &q_dot);
-            }
+            None if event_mode && self.clock.next == 0 => self.sample(t, values),
             _ => {}
         }
         self.write_outputs(values);
