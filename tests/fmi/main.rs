@@ -17,6 +17,7 @@ mod support {
 
 mod fmi2;
 mod fmi2_lazy_outputs;
+mod fmi2_me_rhs;
 mod fmi2_no_alloc;
 mod fmi2_safe_output;
 mod fmi2_sequence;

@@ -84,11 +84,27 @@ impl Fmu {
         Self::with_callbacks(desc, log, callbacks(log))
     }
 
+    /// A Model Exchange instance.
+    pub fn new_me(desc: &'static ModelDescription) -> Self {
+        let log: &'static Log = Box::leak(Box::new(Mutex::new(Vec::new())));
+        Self::of_type(desc, log, callbacks(log), fmi2ModelExchange)
+    }
+
     /// An instance whose messages go to the master's own callbacks (`log` then stays empty).
     pub fn with_callbacks(
         desc: &'static ModelDescription,
         log: &'static Log,
         cb: Box<fmi2CallbackFunctions>,
+    ) -> Self {
+        Self::of_type(desc, log, cb, fmi2CoSimulation)
+    }
+
+    /// An instance of the interface type `fmu_type` (fmi2ModelExchange or fmi2CoSimulation).
+    pub fn of_type(
+        desc: &'static ModelDescription,
+        log: &'static Log,
+        cb: Box<fmi2CallbackFunctions>,
+        fmu_type: fmi2Type,
     ) -> Self {
         let name = CString::new("test").unwrap();
         let guid = CString::new(desc.guid()).unwrap();
@@ -96,7 +112,7 @@ impl Fmu {
         let c = unsafe {
             fmi2Instantiate(
                 name.as_ptr(),
-                fmi2CoSimulation,
+                fmu_type,
                 guid.as_ptr(),
                 std::ptr::null(),
                 &*cb,
@@ -190,6 +206,44 @@ impl Fmu {
 
     pub fn step(&self, t: f64, h: f64) -> fmi2Status {
         fmi2DoStep(self.c, t, h, 1)
+    }
+
+    /// Model Exchange in Event Mode: fmi2NewDiscreteStates until no new discrete states are
+    /// needed; the last event info.
+    pub fn settle_event(&self) -> fmi2EventInfo {
+        let mut info = fmi2EventInfo {
+            newDiscreteStatesNeeded: fmi2True,
+            terminateSimulation: fmi2False,
+            nominalsOfContinuousStatesChanged: fmi2False,
+            valuesOfContinuousStatesChanged: fmi2False,
+            nextEventTimeDefined: fmi2False,
+            nextEventTime: f64::NAN,
+        };
+        loop {
+            // SAFETY: a writable struct.
+            let status = unsafe { fmi2NewDiscreteStates(self.c, &mut info) };
+            assert_eq!(status, fmi2OK, "{:?}", self.messages());
+            if info.newDiscreteStatesNeeded == fmi2False {
+                return info;
+            }
+        }
+    }
+
+    /// Model Exchange: sets the time and the continuous states, returns the derivatives.
+    pub fn derivatives_at(&self, t: f64, x: &[f64; 4]) -> [f64; 4] {
+        let mut dx = [f64::NAN; 4];
+        assert_eq!(fmi2SetTime(self.c, t), fmi2OK, "{:?}", self.messages());
+        // SAFETY: arrays of four.
+        unsafe {
+            assert_eq!(fmi2SetContinuousStates(self.c, x.as_ptr(), 4), fmi2OK);
+            assert_eq!(
+                fmi2GetDerivatives(self.c, dx.as_mut_ptr(), 4),
+                fmi2OK,
+                "{:?}",
+                self.messages()
+            );
+        }
+        dx
     }
 
     pub fn messages(&self) -> Vec<(fmi2Status, String, String)> {
