@@ -4,6 +4,10 @@
 //! sequence", puts the instance into Error, and the instance (and the process) goes on: Reset
 //! recovers it, or fmi2SetFMUstate does. The expected table is `support::fmi2_table`, written from
 //! the standard, not from `src/fmi2/state.rs`.
+//!
+//! The same for instances of fmi2ModelExchange (§3.2.3: Event and Continuous-Time Mode) against
+//! `ME_TABLE`, every function of the API in every state, the Co-Simulation ones included (an
+//! illegal call there).
 #![cfg(all(target_arch = "x86_64", target_os = "linux"))]
 
 use crate::support;
@@ -366,3 +370,203 @@ const ALL_FUNCTIONS: &[crf::fmi2::state::Function] = {
         GetStringStatus,
     ]
 };
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange: every (state × function) pair on an instance of fmi2ModelExchange
+// ---------------------------------------------------------------------------------------------
+
+/// The ways into the states of a Model Exchange instance. Error is entered by an illegal call
+/// only: FMI 2.0 lets a refused argument keep the state (docs/reliability.md §1), and neither
+/// model's event update fails. Fatal needs a panic (`tests/panic/fmi2_panic.rs`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum MeReach {
+    Instantiated,
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    /// An illegal call before any model is built.
+    ErrorFromInstantiated,
+    /// An illegal call on a running model.
+    ErrorFromContinuousTimeMode,
+}
+
+const ME_REACHES: [MeReach; 7] = [
+    MeReach::Instantiated,
+    MeReach::InitializationMode,
+    MeReach::EventMode,
+    MeReach::ContinuousTimeMode,
+    MeReach::Terminated,
+    MeReach::ErrorFromInstantiated,
+    MeReach::ErrorFromContinuousTimeMode,
+];
+
+/// Drives a fresh Model Exchange instance into `reach`; returns the state and the FMU's time.
+fn drive_me(f: &Fmu, reach: MeReach) -> (State, f64) {
+    match reach {
+        MeReach::Instantiated => (State::Instantiated, 0.0),
+        MeReach::InitializationMode => {
+            assert_eq!(fmi2SetupExperiment(f.c, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(f.c), fmi2OK);
+            (State::InitializationMode, 0.0)
+        }
+        MeReach::ErrorFromInstantiated => {
+            assert_eq!(fmi2EnterContinuousTimeMode(f.c), fmi2Error);
+            (State::Error, 0.0)
+        }
+        MeReach::EventMode => {
+            f.init(None);
+            f.settle_event();
+            (State::EventMode, 0.0)
+        }
+        MeReach::ContinuousTimeMode
+        | MeReach::Terminated
+        | MeReach::ErrorFromContinuousTimeMode => {
+            f.init(None);
+            f.settle_event();
+            assert_eq!(fmi2EnterContinuousTimeMode(f.c), fmi2OK);
+            assert_eq!(fmi2SetTime(f.c, 1e-3), fmi2OK);
+            match reach {
+                MeReach::ContinuousTimeMode => return (State::ContinuousTimeMode, 1e-3),
+                MeReach::Terminated => {
+                    assert_eq!(fmi2Terminate(f.c), fmi2OK);
+                    (State::Terminated, 1e-3)
+                }
+                _ => {
+                    assert_eq!(fmi2EnterContinuousTimeMode(f.c), fmi2Error);
+                    (State::Error, 1e-3)
+                }
+            }
+        }
+    }
+}
+
+/// An FMU state of a Model Exchange instance taken in Event Mode after initialisation, and its
+/// bytes.
+fn me_state_args(helper: &Fmu) -> StateArgs {
+    helper.init(None);
+    let mut s: fmi2FMUstate = null_mut();
+    let mut n = 0usize;
+    // SAFETY: a live instance, sized buffers.
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(helper.c, &mut s), fmi2OK);
+        assert_eq!(fmi2SerializedFMUstateSize(helper.c, s, &mut n), fmi2OK);
+        let mut bytes = vec![0u8; n];
+        assert_eq!(
+            fmi2SerializeFMUstate(helper.c, s, bytes.as_mut_ptr() as *mut fmi2Byte, n),
+            fmi2OK
+        );
+        assert_eq!(fmi2FreeFMUstate(helper.c, &mut s), fmi2OK);
+        StateArgs {
+            helper: helper.c,
+            bytes,
+        }
+    }
+}
+
+/// The state a legal call leads to on a Model Exchange instance (FMI 2.0 §3.2.3 transitions);
+/// fmi2SetFMUstate: the state the restored FMU state was taken in (Event Mode, see
+/// [`me_state_args`]).
+fn next_state_me(function: &str, from: State) -> State {
+    match function {
+        "fmi2EnterInitializationMode" => State::InitializationMode,
+        "fmi2ExitInitializationMode" | "fmi2EnterEventMode" | "fmi2SetFMUstate" => State::EventMode,
+        "fmi2EnterContinuousTimeMode" => State::ContinuousTimeMode,
+        "fmi2Terminate" => State::Terminated,
+        "fmi2Reset" => State::Instantiated,
+        _ => from,
+    }
+}
+
+fn check_me_pair(desc: &'static ModelDescription, reach: MeReach, function: &str) {
+    let helper = Fmu::new_me(desc);
+    let args = me_state_args(&helper);
+    let f = Fmu::new_me(desc);
+    let (state, t) = drive_me(&f, reach);
+    let at = format!(
+        "{} (Model Exchange) in {reach:?}: {function}",
+        desc.model_name
+    );
+    // SAFETY: a live instance.
+    assert_eq!(unsafe { state_of(f.c) }, state, "{at}: driver");
+    let before = f.messages().len();
+    // SAFETY: a live instance; FreeInstance frees it, after which it is not touched again.
+    let called = unsafe { call_valid(function, f.c, desc, t, &args) };
+    let free_created = |created: Option<Created>| {
+        if let Some(s) = created {
+            // SAFETY: the owner, `f` or the helper, is live.
+            assert_eq!(unsafe { s.free() }, fmi2OK, "{at}");
+        }
+    };
+    if function == "fmi2FreeInstance" {
+        // Freed: what is left to check is that the process survived and that the helper,
+        // another instance, still works.
+        std::mem::forget(f);
+        free_created(called.created);
+        helper.settle_event();
+        assert_eq!(fmi2EnterContinuousTimeMode(helper.c), fmi2OK, "{at}");
+        return;
+    }
+    let new: Vec<_> = f.messages()[before..].to_vec();
+    // SAFETY: a live instance.
+    let after = unsafe { state_of(f.c) };
+    if standard_allows(true, function, state) {
+        let (status, text) = documented(function);
+        assert_eq!(called.status, Some(status), "{at}: {new:?}");
+        if status == fmi2OK {
+            assert!(new.is_empty(), "{at}: {new:?}");
+        } else {
+            assert_eq!(new.len(), 1, "{at}: {new:?}");
+            assert!(
+                new[0].2.starts_with(function)
+                    && new[0].2.contains(text)
+                    && !new[0].2.contains("illegal call sequence"),
+                "{at}: {new:?}"
+            );
+        }
+        assert_eq!(after, next_state_me(function, state), "{at}: transition");
+    } else {
+        assert_eq!(called.status, Some(fmi2Error), "{at}: an illegal call");
+        assert_eq!(new.len(), 1, "{at}: {new:?}");
+        let (status, category, text) = &new[0];
+        assert_eq!((*status, category.as_str()), (fmi2Error, "logStatusError"));
+        assert!(
+            text.starts_with(&format!("{function}: illegal call sequence")),
+            "{at}: {text}"
+        );
+        assert_eq!(after, State::Error, "{at}: an illegal call leads to Error");
+    }
+    free_created(called.created);
+
+    // The instance goes on: Reset is legal in every state reached here and gives a working
+    // instance again.
+    assert_eq!(fmi2Reset(f.c), fmi2OK, "{at}: {:?}", f.messages());
+    f.init(None);
+    f.settle_event();
+    assert_eq!(fmi2EnterContinuousTimeMode(f.c), fmi2OK, "{at}");
+}
+
+/// Every function of the FMI 2.0 API, both interface types' (a Co-Simulation function on a
+/// Model Exchange instance is an illegal call).
+fn every_me_pair(desc: &'static ModelDescription) {
+    let mut n = 0;
+    for reach in ME_REACHES {
+        for function in ALL_FUNCTIONS {
+            check_me_pair(desc, reach, function.name());
+            n += 1;
+        }
+    }
+    let functions: std::collections::HashSet<_> =
+        TABLE.iter().chain(ME_TABLE).map(|(f, _)| *f).collect();
+    assert_eq!(n, ME_REACHES.len() * functions.len());
+}
+
+#[test]
+fn every_model_exchange_state_and_function_of_the_plant() {
+    every_me_pair(&robot::DESCRIPTION);
+}
+
+#[test]
+fn every_model_exchange_state_and_function_of_the_controller() {
+    every_me_pair(&controller::DESCRIPTION);
+}

@@ -85,6 +85,13 @@ pub fn allowed(function: &str, state: State) -> bool {
     }
 }
 
+/// The standard's verdict in `state` by the Co-Simulation table where it has that state, else
+/// by the Model Exchange one (the tables agree on the states they share for the functions
+/// both interface types have).
+pub fn allowed_in_either(function: &str, state: State) -> bool {
+    standard_allows(!COLUMNS.contains(&state), function, state)
+}
+
 /// The instance's state, read through the rlib (tests only: the C API has no such query).
 ///
 /// # Safety
@@ -160,7 +167,7 @@ pub unsafe fn call_valid(
         let mut s: fmi2FMUstate = null_mut();
         // SAFETY: `c` and the helper are live; the bytes are the helper's state.
         unsafe {
-            if allowed("fmi2DeSerializeFMUstate", state_of(c)) {
+            if allowed_in_either("fmi2DeSerializeFMUstate", state_of(c)) {
                 let bytes = args.bytes.as_ptr() as *const fmi2Byte;
                 let st = fmi2DeSerializeFMUstate(c, bytes, args.bytes.len(), &mut s);
                 assert_eq!(st, fmi2OK);
@@ -174,6 +181,9 @@ pub unsafe fn call_valid(
             }
         }
     };
+    // The continuous states (none in the controller), and room for them.
+    let nx = desc.states().len();
+    let mut xs = vec![0.0; nx];
     let mut created = None;
     // SAFETY: every pointer below points to live, sized, aligned local data.
     let status = unsafe {
@@ -290,6 +300,36 @@ pub unsafe fn call_valid(
             "fmi2GetStringStatus" => {
                 let mut s: fmi2String = null();
                 Some(fmi2GetStringStatus(c, fmi2PendingStatus, &mut s))
+            }
+            "fmi2EnterEventMode" => Some(fmi2EnterEventMode(c)),
+            "fmi2NewDiscreteStates" => {
+                let mut info = fmi2EventInfo {
+                    newDiscreteStatesNeeded: fmi2False,
+                    terminateSimulation: fmi2False,
+                    nominalsOfContinuousStatesChanged: fmi2False,
+                    valuesOfContinuousStatesChanged: fmi2False,
+                    nextEventTimeDefined: fmi2False,
+                    nextEventTime: 0.0,
+                };
+                Some(fmi2NewDiscreteStates(c, &mut info))
+            }
+            "fmi2EnterContinuousTimeMode" => Some(fmi2EnterContinuousTimeMode(c)),
+            "fmi2CompletedIntegratorStep" => {
+                let (mut event, mut terminate) = (fmi2False, fmi2False);
+                Some(fmi2CompletedIntegratorStep(
+                    c,
+                    fmi2True,
+                    &mut event,
+                    &mut terminate,
+                ))
+            }
+            "fmi2SetTime" => Some(fmi2SetTime(c, t)),
+            "fmi2SetContinuousStates" => Some(fmi2SetContinuousStates(c, xs.as_ptr(), nx)),
+            "fmi2GetEventIndicators" => Some(fmi2GetEventIndicators(c, null_mut(), 0)),
+            "fmi2GetContinuousStates" => Some(fmi2GetContinuousStates(c, xs.as_mut_ptr(), nx)),
+            "fmi2GetDerivatives" => Some(fmi2GetDerivatives(c, xs.as_mut_ptr(), nx)),
+            "fmi2GetNominalsOfContinuousStates" => {
+                Some(fmi2GetNominalsOfContinuousStates(c, xs.as_mut_ptr(), nx))
             }
             other => panic!("no call for {other}"),
         }
