@@ -28,5 +28,6 @@ mod fmi3_no_alloc;
 mod fmi3_sequence;
 mod fuzz_fmi;
 mod fuzz_regressions;
+mod me_no_alloc;
 mod model_description;
 mod released_vrs;
