@@ -16,7 +16,7 @@ use crf::fmi2::exports::*;
 use crf::fmi2::state::State;
 use crf::fmi2::types::*;
 use crf::models::{controller, robot};
-use panic::{Message, PanicHost, panics_become_fatal};
+use panic::{MePanicHost, Message, PanicHost, me_panics_become_fatal, panics_become_fatal};
 use support::fmi::Fmu;
 use support::fmi2_table::*;
 
@@ -106,12 +106,20 @@ impl PanicHost for Fmu {
         unsafe { state_of(self.c) }
     }
 
+    /// Both interface types' functions: a Fatal instance refuses the other type's too.
     fn functions() -> Vec<&'static str> {
-        TABLE
-            .iter()
-            .map(|(f, _)| *f)
+        let mut all: Vec<&'static str> = TABLE.iter().chain(ME_TABLE).map(|(f, _)| *f).collect();
+        all.sort_unstable();
+        all.dedup();
+        all.into_iter()
             .filter(|f| *f != "fmi2FreeInstance")
-            .inspect(|f| assert!(!allowed(f, State::Fatal), "{f} in Fatal"))
+            .inspect(|f| {
+                let allowed = standard_allows(false, f, State::Fatal);
+                assert!(
+                    !allowed && !standard_allows(true, f, State::Fatal),
+                    "{f} in Fatal"
+                );
+            })
             .collect()
     }
 
@@ -129,6 +137,70 @@ impl PanicHost for Fmu {
         // SAFETY: our instance, freed once: the guard's drop then frees NULL, a no-op.
         unsafe { fmi2FreeInstance(self.c) };
         self.c = null_mut();
+    }
+}
+
+impl MePanicHost for Fmu {
+    fn new_me(desc: &'static ModelDescription) -> Self {
+        Fmu::new_me(desc)
+    }
+
+    fn me_args(desc: &'static ModelDescription) -> Args {
+        let helper = Fmu::new_me(desc);
+        helper.init(None);
+        let state = StateArgs {
+            helper: helper.c,
+            bytes: serialised(&helper),
+        };
+        Args {
+            _helper: helper,
+            state,
+        }
+    }
+
+    fn run_me(&self) {
+        Fmu::init(self, None);
+        self.settle_event();
+        assert_eq!(fmi2EnterContinuousTimeMode(self.c), fmi2OK);
+    }
+
+    fn me_panic_at(&self, site: Site) -> (&'static str, c_int) {
+        let mut dx = vec![0.0; self.desc.states().len()];
+        match site {
+            Site::Outputs => {
+                fault::arm(site);
+                // SAFETY: a sized buffer.
+                let status = unsafe { fmi2GetDerivatives(self.c, dx.as_mut_ptr(), dx.len()) };
+                ("fmi2GetDerivatives", status)
+            }
+            Site::Step => {
+                assert_eq!(fmi2EnterEventMode(self.c), fmi2OK);
+                fault::arm(site);
+                let mut info = fmi2EventInfo {
+                    newDiscreteStatesNeeded: fmi2False,
+                    terminateSimulation: fmi2False,
+                    nominalsOfContinuousStatesChanged: fmi2False,
+                    valuesOfContinuousStatesChanged: fmi2False,
+                    nextEventTimeDefined: fmi2False,
+                    nextEventTime: 0.0,
+                };
+                // SAFETY: a writable struct.
+                let status = unsafe { fmi2NewDiscreteStates(self.c, &mut info) };
+                ("fmi2NewDiscreteStates", status)
+            }
+            other => panic!("no Model Exchange call for {other:?}"),
+        }
+    }
+
+    fn me_output(&self, t: f64) -> Vec<u64> {
+        assert_eq!(fmi2SetTime(self.c, t), fmi2OK);
+        let mut dx = vec![0.0; self.desc.states().len()];
+        // SAFETY: a sized buffer.
+        let status = unsafe { fmi2GetDerivatives(self.c, dx.as_mut_ptr(), dx.len()) };
+        assert_eq!(status, fmi2OK, "{:?}", self.messages());
+        let out = first(self.desc, Access::Real, Causality::Output);
+        dx.push(self.get(self.desc.variable(out).unwrap().name));
+        dx.into_iter().map(f64::to_bits).collect()
     }
 }
 
@@ -157,6 +229,16 @@ fn a_panic_in_the_plant_is_fatal_for_its_instance_only() {
 #[test]
 fn a_panic_in_the_controller_is_fatal_for_its_instance_only() {
     panics_become_fatal::<Fmu>(&controller::DESCRIPTION);
+}
+
+#[test]
+fn a_panic_in_the_model_exchange_plant_is_fatal_for_its_instance_only() {
+    me_panics_become_fatal::<Fmu>(&robot::DESCRIPTION);
+}
+
+#[test]
+fn a_panic_in_the_model_exchange_controller_is_fatal_for_its_instance_only() {
+    me_panics_become_fatal::<Fmu>(&controller::DESCRIPTION);
 }
 
 /// Arming is per thread and once: an armed site that is never reached leaves other threads'

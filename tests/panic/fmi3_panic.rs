@@ -24,7 +24,7 @@ use crf::fmi3::state::Function;
 use crf::fmi3::types::*;
 use crf::models::{controller, robot};
 use host3::Host3;
-use panic::{Message, PanicHost, panics_become_fatal};
+use panic::{MePanicHost, Message, PanicHost, me_panics_become_fatal, panics_become_fatal};
 
 fn output(desc: &ModelDescription) -> u32 {
     first(desc, VarType::Real, Causality::Output)
@@ -132,6 +132,83 @@ impl PanicHost for Host3 {
     fn free(&mut self) {
         Host3::free(self);
     }
+}
+
+impl MePanicHost for Host3 {
+    fn new_me(desc: &'static ModelDescription) -> Self {
+        Host3::new_me(desc, "panic")
+    }
+
+    fn me_args(desc: &'static ModelDescription) -> StateArgs {
+        StateArgs::new_me(desc)
+    }
+
+    fn run_me(&self) {
+        Host3::init(self);
+        assert_eq!(update(self), fmi3OK, "{:?}", self.records());
+        assert_eq!(fmi3EnterContinuousTimeMode(self.c), fmi3OK);
+    }
+
+    fn me_panic_at(&self, site: Site) -> (&'static str, c_int) {
+        let mut dx = vec![0.0; self.desc.states().len()];
+        match site {
+            Site::Outputs => {
+                fault::arm(site);
+                // SAFETY: a sized buffer.
+                let status =
+                    unsafe { fmi3GetContinuousStateDerivatives(self.c, dx.as_mut_ptr(), dx.len()) };
+                ("fmi3GetContinuousStateDerivatives", status)
+            }
+            Site::Step => {
+                assert_eq!(fmi3EnterEventMode(self.c), fmi3OK);
+                fault::arm(site);
+                ("fmi3UpdateDiscreteStates", update(self))
+            }
+            other => panic!("no Model Exchange call for {other:?}"),
+        }
+    }
+
+    fn me_output(&self, t: f64) -> Vec<u64> {
+        assert_eq!(fmi3SetTime(self.c, t), fmi3OK);
+        let mut dx = vec![0.0; self.desc.states().len()];
+        // SAFETY: a sized buffer.
+        let status =
+            unsafe { fmi3GetContinuousStateDerivatives(self.c, dx.as_mut_ptr(), dx.len()) };
+        assert_eq!(status, fmi3OK, "{:?}", self.records());
+        let mut x = [f64::NAN];
+        assert_eq!(self.get_float64(&[output(self.desc)], &mut x), fmi3OK);
+        dx.push(x[0]);
+        dx.into_iter().map(f64::to_bits).collect()
+    }
+}
+
+/// One fmi3UpdateDiscreteStates; what it leaves in its out-arguments is not looked at (a Fatal
+/// call leaves them undefined).
+fn update(h: &Host3) -> fmi3Status {
+    let (mut need, mut terminate, mut nominals, mut values) = (false, false, false, false);
+    let (mut defined, mut next) = (false, 0.0);
+    // SAFETY: six writable out-arguments.
+    unsafe {
+        fmi3UpdateDiscreteStates(
+            h.c,
+            &mut need,
+            &mut terminate,
+            &mut nominals,
+            &mut values,
+            &mut defined,
+            &mut next,
+        )
+    }
+}
+
+#[test]
+fn a_panic_in_the_model_exchange_plant_is_fatal_for_its_instance_only() {
+    me_panics_become_fatal::<Host3>(&robot::DESCRIPTION);
+}
+
+#[test]
+fn a_panic_in_the_model_exchange_controller_is_fatal_for_its_instance_only() {
+    me_panics_become_fatal::<Host3>(&controller::DESCRIPTION);
 }
 
 #[test]

@@ -3,7 +3,9 @@
 //! the model at each place the FMI layer enters it comes back as the standard's Fatal with a log
 //! message; the process goes on, the instance is Fatal and refuses every function but
 //! FreeInstance, FreeInstance still releases it, and another instance of the model is untouched.
-//! A standard's test implements [`PanicHost`] over its exports; the binary mounts
+//! The same for a Model Exchange instance ([`me_panics_become_fatal`]): a panic inside
+//! GetDerivatives or the discrete-state update.
+//! A standard's test implements [`PanicHost`] (and [`MePanicHost`]) over its exports; the binary mounts
 //! `support/counting_alloc.rs` beside this module, which installs the allocator that sees a free.
 
 use std::ffi::c_int;
@@ -67,46 +69,98 @@ pub fn panics_become_fatal<H: PanicHost>(desc: &'static ModelDescription) {
         let mut f = H::new(desc);
         let (function, status) = f.panic_at(site);
         let at = format!("{} {site:?}", desc.model_name);
-        assert_eq!(status, H::FATAL, "{at}: {:?}", f.messages());
-        let (st, category, text) = f.messages().last().cloned().unwrap();
-        assert_eq!(
-            (st, category.as_str()),
-            (H::FATAL, "logStatusError"),
-            "{at}"
-        );
-        assert!(
-            text.starts_with(&format!("{function}: internal error, instance unusable"))
-                && text.contains(MARKER),
-            "{at}: {text}"
-        );
-        assert_eq!(f.state(), State::Fatal, "{at}");
-
-        // Every function is refused in Fatal, and the instance stays Fatal.
-        for function in H::functions() {
-            let before = f.messages().len();
-            let status = f.call_valid(function, &args);
-            assert_eq!(status, H::ERROR, "{at}: {function}");
-            let new = &f.messages()[before..];
-            assert!(
-                new.len() == 1 && new[0].2.starts_with(&format!("{function}: illegal call")),
-                "{at}: {function}: {new:?}"
-            );
-            assert_eq!(f.state(), State::Fatal, "{at}: {function}");
-        }
-
-        // FreeInstance releases a Fatal instance: at least the instance itself goes back to
-        // the allocator (a refused free would keep it).
-        let held = live_bytes();
-        f.free();
-        let released = held - live_bytes();
-        assert!(
-            released >= size_of::<Instance>() as isize,
-            "{at}: FreeInstance released {released} bytes"
-        );
+        assert_fatal(&mut f, function, status, &args, &at);
 
         // Another instance of the same model is untouched: its run is that of a clean one.
         let mut whole = first_half;
         whole.extend(run(&bystander, 20, 20));
         assert_eq!(whole, expected, "{at}: bystander");
+    }
+}
+
+/// What a panic inside `function`, which returned `status`, must leave: fmi?Fatal, the message
+/// logged, an instance in Fatal that refuses every function but FreeInstance, and that
+/// FreeInstance releases.
+pub fn assert_fatal<H: PanicHost>(
+    f: &mut H,
+    function: &str,
+    status: c_int,
+    args: &H::Args,
+    at: &str,
+) {
+    assert_eq!(status, H::FATAL, "{at}: {:?}", f.messages());
+    let (st, category, text) = f.messages().last().cloned().unwrap();
+    assert_eq!(
+        (st, category.as_str()),
+        (H::FATAL, "logStatusError"),
+        "{at}"
+    );
+    assert!(
+        text.starts_with(&format!("{function}: internal error, instance unusable"))
+            && text.contains(MARKER),
+        "{at}: {text}"
+    );
+    assert_eq!(f.state(), State::Fatal, "{at}");
+
+    // Every function is refused in Fatal, and the instance stays Fatal.
+    for function in H::functions() {
+        let before = f.messages().len();
+        let status = f.call_valid(function, args);
+        assert_eq!(status, H::ERROR, "{at}: {function}");
+        let new = &f.messages()[before..];
+        assert!(
+            new.len() == 1 && new[0].2.starts_with(&format!("{function}: illegal call")),
+            "{at}: {function}: {new:?}"
+        );
+        assert_eq!(f.state(), State::Fatal, "{at}: {function}");
+    }
+
+    // FreeInstance releases a Fatal instance: at least the instance itself goes back to
+    // the allocator (a refused free would keep it).
+    let held = live_bytes();
+    f.free();
+    let released = held - live_bytes();
+    assert!(
+        released >= size_of::<Instance>() as isize,
+        "{at}: FreeInstance released {released} bytes"
+    );
+}
+
+/// A Model Exchange instance of a standard, for [`me_panics_become_fatal`].
+pub trait MePanicHost: PanicHost {
+    fn new_me(desc: &'static ModelDescription) -> Self;
+    /// [`PanicHost::args`] from a Model Exchange instance.
+    fn me_args(desc: &'static ModelDescription) -> Self::Args;
+    /// Initialised, the initial event settled, in Continuous-Time Mode at t = 0.
+    fn run_me(&self);
+    /// From Continuous-Time Mode at t = 0, arms `site` and makes the call that enters the
+    /// model there: GetDerivatives (fmi3GetContinuousStateDerivatives) for `Outputs`, in Event
+    /// Mode the discrete-state update for `Step`. The function's name and status.
+    fn me_panic_at(&self, site: Site) -> (&'static str, c_int);
+    /// At `t` in Continuous-Time Mode: the derivatives and the first real output, as bits.
+    fn me_output(&self, t: f64) -> Vec<u64>;
+}
+
+/// The check of [`panics_become_fatal`] for Model Exchange: a panic inside GetDerivatives
+/// (fault site `Outputs`) and inside the discrete-state update (`Step`) is Fatal for that
+/// instance only.
+pub fn me_panics_become_fatal<H: MePanicHost>(desc: &'static ModelDescription) {
+    let args = H::me_args(desc);
+    let times = [0.0, 0.25, 0.5];
+    let clean = H::new_me(desc);
+    clean.run_me();
+    let expected: Vec<_> = times.iter().map(|t| clean.me_output(*t)).collect();
+    for site in [Site::Outputs, Site::Step] {
+        let bystander = H::new_me(desc);
+        bystander.run_me();
+        let first = bystander.me_output(times[0]);
+        let mut f = H::new_me(desc);
+        f.run_me();
+        let (function, status) = f.me_panic_at(site);
+        let at = format!("{} (Model Exchange) {site:?}", desc.model_name);
+        assert_fatal(&mut f, function, status, &args, &at);
+        let mut seen = vec![first];
+        seen.extend(times[1..].iter().map(|t| bystander.me_output(*t)));
+        assert_eq!(seen, expected, "{at}: bystander");
     }
 }
