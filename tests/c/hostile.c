@@ -6,7 +6,10 @@
  * valgrind ("all") and natively ("long"); tests/python/test_wine.py builds it with mingw and
  * runs "all" on the win64 DLLs under wine.
  *
- *   hostile all|long ROBOT.so ROBOT_GUID CONTROLLER.so CONTROLLER_GUID name=vr...
+ * The Model Exchange functions get the same: NULL, foreign and freed instances ("freed", run
+ * natively), NULL arrays, wrong lengths, NaN states, and calls of the other interface type.
+ *
+ *   hostile all|long|freed ROBOT.so ROBOT_GUID CONTROLLER.so CONTROLLER_GUID name=vr...
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -33,6 +36,10 @@ typedef struct {
     FN(fmi2SetRealInputDerivatives) FN(fmi2GetRealOutputDerivatives) FN(fmi2DoStep)
     FN(fmi2CancelStep) FN(fmi2GetStatus) FN(fmi2GetRealStatus) FN(fmi2GetIntegerStatus)
     FN(fmi2GetBooleanStatus) FN(fmi2GetStringStatus)
+    FN(fmi2EnterEventMode) FN(fmi2NewDiscreteStates) FN(fmi2EnterContinuousTimeMode)
+    FN(fmi2CompletedIntegratorStep) FN(fmi2SetTime) FN(fmi2SetContinuousStates)
+    FN(fmi2GetDerivatives) FN(fmi2GetEventIndicators) FN(fmi2GetContinuousStates)
+    FN(fmi2GetNominalsOfContinuousStates)
     dl_lib lib;
     const char *guid;
     const char *model; /* "robot" or "ctrl": the prefix of its name=vr arguments */
@@ -92,6 +99,10 @@ static void load(Fmu *f, const char *path, const char *guid, const char *model) 
     LOAD(fmi2GetRealOutputDerivatives) LOAD(fmi2DoStep) LOAD(fmi2CancelStep)
     LOAD(fmi2GetStatus) LOAD(fmi2GetRealStatus) LOAD(fmi2GetIntegerStatus)
     LOAD(fmi2GetBooleanStatus) LOAD(fmi2GetStringStatus)
+    LOAD(fmi2EnterEventMode) LOAD(fmi2NewDiscreteStates) LOAD(fmi2EnterContinuousTimeMode)
+    LOAD(fmi2CompletedIntegratorStep) LOAD(fmi2SetTime) LOAD(fmi2SetContinuousStates)
+    LOAD(fmi2GetDerivatives) LOAD(fmi2GetEventIndicators) LOAD(fmi2GetContinuousStates)
+    LOAD(fmi2GetNominalsOfContinuousStates)
 }
 
 static fmi2Component make(const Fmu *f, const char *name) {
@@ -129,6 +140,149 @@ static void outputs_finite_or_error(const Fmu *f, fmi2Component c, const char *w
     if (s == fmi2OK)
         for (size_t i = 0; i < n; i++)
             CHECK(isfinite(x[i]), "%s: vr %u = %g with fmi2OK", when, out[i], x[i]);
+}
+
+/* ---- Model Exchange ---- */
+
+static fmi2Component make_me(const Fmu *f, const char *name) {
+    fmi2Component c = f->fmi2Instantiate(name, fmi2ModelExchange, f->guid, "file:///tmp",
+                                         &callbacks, fmi2False, fmi2False);
+    if (!c) { printf("FAIL instantiate %s for Model Exchange: %s\n", f->model, last_text); exit(102); }
+    return c;
+}
+
+/* The continuous states of the model (the controller has none). */
+static size_t n_states(const Fmu *f) { return f->model[0] == 'r' ? 4 : 0; }
+
+/* One fmi2NewDiscreteStates into a fresh event info. */
+static fmi2Status new_discrete_states(const Fmu *f, fmi2Component c) {
+    fmi2EventInfo info;
+    memset(&info, 0xA5, sizeof info);
+    return f->fmi2NewDiscreteStates(c, &info);
+}
+
+/* Every Model Exchange function, with valid-looking arguments, returns fmi2Error on `c`. */
+static void me_functions_refuse(const Fmu *f, fmi2Component c, const char *what) {
+    double xs[4] = { 0 };
+    fmi2Boolean b1 = 0, b2 = 0;
+    size_t n = n_states(f);
+    CHECK(f->fmi2EnterEventMode(c) == fmi2Error, "%s", what);
+    CHECK(new_discrete_states(f, c) == fmi2Error, "%s", what);
+    CHECK(f->fmi2EnterContinuousTimeMode(c) == fmi2Error, "%s", what);
+    CHECK(f->fmi2CompletedIntegratorStep(c, fmi2True, &b1, &b2) == fmi2Error, "%s", what);
+    CHECK(f->fmi2SetTime(c, 0.0) == fmi2Error, "%s", what);
+    CHECK(f->fmi2SetContinuousStates(c, xs, n) == fmi2Error, "%s", what);
+    CHECK(f->fmi2GetDerivatives(c, xs, n) == fmi2Error, "%s", what);
+    CHECK(f->fmi2GetEventIndicators(c, xs, 0) == fmi2Error, "%s", what);
+    CHECK(f->fmi2GetContinuousStates(c, xs, n) == fmi2Error, "%s", what);
+    CHECK(f->fmi2GetNominalsOfContinuousStates(c, xs, n) == fmi2Error, "%s", what);
+}
+
+/* Initialised, the initial event settled, in Continuous-Time Mode. */
+static int init_me(const Fmu *f, fmi2Component c) {
+    return init(f, c) && new_discrete_states(f, c) == fmi2OK
+        && f->fmi2EnterContinuousTimeMode(c) == fmi2OK;
+}
+
+/* An error naming `want`, one message for it, and the instance still in Continuous-Time Mode
+ * (FMI 2.0 lets a refused argument keep the state). */
+#define REFUSED(call, want)                                                                   \
+    do {                                                                                      \
+        int before_ = n_logged;                                                               \
+        CHECK((call) == fmi2Error && n_logged == before_ + 1 && last_status == fmi2Error      \
+              && strstr(last_text, want), "%s: %s", #call, last_text);                        \
+        CHECK(f->fmi2SetTime(c, 1e-3) == fmi2OK, "still usable after %s: %s", #call, last_text); \
+    } while (0)
+
+static void model_exchange(const Fmu *f) {
+    int robot = f->model[0] == 'r';
+    size_t n = n_states(f);
+    double x[8] = { 0 }, dx[8] = { 0 };
+    fmi2Boolean b1 = 0, b2 = 0;
+    fmi2Component c = make_me(f, "model-exchange");
+    /* Before initialisation the state functions are out of sequence. */
+    CHECK(f->fmi2GetDerivatives(c, dx, n) == fmi2Error && strstr(last_text, "illegal call sequence"), "%s", last_text);
+    CHECK(f->fmi2Reset(c) == fmi2OK, "%s", last_text);
+    CHECK(init(f, c), "%s", last_text);
+    /* A NULL event info changes nothing: the update is then made with a valid one. */
+    CHECK(f->fmi2NewDiscreteStates(c, NULL) == fmi2Error && strstr(last_text, "fmi2eventInfo is NULL"), "%s", last_text);
+    CHECK(new_discrete_states(f, c) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2EnterContinuousTimeMode(c) == fmi2OK, "%s", last_text);
+    CHECK(f->fmi2GetContinuousStates(c, x, n) == fmi2OK, "%s", last_text);
+    /* NULL arrays with n > 0, NULL out-arguments. */
+    if (robot) {
+        REFUSED(f->fmi2SetContinuousStates(c, NULL, n), "x is NULL");
+        REFUSED(f->fmi2GetDerivatives(c, NULL, n), "derivatives is NULL");
+        REFUSED(f->fmi2GetContinuousStates(c, NULL, n), "x is NULL");
+        REFUSED(f->fmi2GetNominalsOfContinuousStates(c, NULL, n), "x_nominal is NULL");
+    }
+    REFUSED(f->fmi2GetEventIndicators(c, NULL, 1), "ni = 1");
+    REFUSED(f->fmi2CompletedIntegratorStep(c, fmi2True, NULL, &b2), "enterEventMode is NULL");
+    REFUSED(f->fmi2CompletedIntegratorStep(c, fmi2True, &b1, NULL), "terminateSimulation is NULL");
+    /* Wrong lengths, the impossible one included: refused before any element is touched. */
+    const size_t wrong[3] = { n + 1, n == 0 ? 5 : n - 1, SIZE_MAX };
+    for (int k = 0; k < 3; k++) {
+        REFUSED(f->fmi2SetContinuousStates(c, x, wrong[k]), "nx = ");
+        REFUSED(f->fmi2GetDerivatives(c, dx, wrong[k]), "nx = ");
+        REFUSED(f->fmi2GetContinuousStates(c, x, wrong[k]), "nx = ");
+        REFUSED(f->fmi2GetNominalsOfContinuousStates(c, x, wrong[k]), "nx = ");
+        REFUSED(f->fmi2GetEventIndicators(c, x, wrong[k]), "ni = ");
+    }
+    /* Non-finite states and times: refused, the states unchanged. */
+    const double bad[3] = { NAN, INFINITY, -INFINITY };
+    for (int k = 0; k < 3; k++) {
+        REFUSED(f->fmi2SetTime(c, bad[k]), "not finite");
+        if (robot) {
+            double y[4] = { 0.1, 0.2, 0.3, 0.4 };
+            y[k + 1] = bad[k];
+            REFUSED(f->fmi2SetContinuousStates(c, y, n), "not finite");
+        }
+    }
+    double kept[8] = { 0 };
+    CHECK(f->fmi2GetContinuousStates(c, kept, n) == fmi2OK && memcmp(kept, x, n * sizeof x[0]) == 0, "the states kept their values");
+    /* Co-Simulation functions on a Model Exchange instance: illegal. */
+    fmi2Status status;
+    fmi2ValueReference in = vr(f, robot ? "u_F1" : "theta");
+    fmi2Integer order = 1;
+    fmi2Real value = 0;
+    for (int k = 0; k < 5; k++) {
+        int before_ = n_logged;
+        fmi2Status s = k == 0 ? f->fmi2DoStep(c, 1e-3, 1e-3, fmi2True)
+                     : k == 1 ? f->fmi2CancelStep(c)
+                     : k == 2 ? f->fmi2GetStatus(c, fmi2DoStepStatus, &status)
+                     : k == 3 ? f->fmi2SetRealInputDerivatives(c, &in, 1, &order, x)
+                     : f->fmi2GetRealOutputDerivatives(c, &in, 1, &order, &value);
+        CHECK(s == fmi2Error && n_logged == before_ + 1
+              && strstr(last_text, "illegal call sequence (a Co-Simulation function"), "%d: %s", k, last_text);
+        /* An illegal call leads to Error, from where Reset brings the instance back. */
+        CHECK(f->fmi2Reset(c) == fmi2OK && init_me(f, c), "%s", last_text);
+    }
+    /* Still a working model: finite derivatives. */
+    CHECK(f->fmi2SetTime(c, 1e-3) == fmi2OK && f->fmi2GetDerivatives(c, dx, n) == fmi2OK, "%s", last_text);
+    for (size_t i = 0; i < n; i++) CHECK(isfinite(dx[i]), "der %zu = %g", i, dx[i]);
+    f->fmi2FreeInstance(c);
+
+    /* Model Exchange functions on a Co-Simulation instance: illegal, each. */
+    c = make(f, "co-simulation");
+    CHECK(init(f, c), "%s", last_text);
+    int before = n_logged;
+    me_functions_refuse(f, c, "a Co-Simulation instance");
+    CHECK(n_logged == before + 10 && strstr(last_text, "a Model Exchange function"), "%s", last_text);
+    f->fmi2FreeInstance(c);
+}
+
+/* A freed instance: a contract violation of the host that the FMU's magic check catches while
+ * the freed memory is intact. Run natively only: valgrind rightly calls the read invalid. */
+static void freed_instances(const Fmu *f) {
+    fmi2Component c = make_me(f, "freed");
+    CHECK(init_me(f, c), "%s", last_text);
+    f->fmi2FreeInstance(c);
+    me_functions_refuse(f, c, "a freed Model Exchange instance");
+    CHECK(f->fmi2DoStep(c, 0.0, 1e-3, fmi2True) == fmi2Error, "a freed instance");
+    c = make(f, "freed-cs");
+    CHECK(init(f, c), "%s", last_text);
+    f->fmi2FreeInstance(c);
+    me_functions_refuse(f, c, "a freed Co-Simulation instance");
 }
 
 /* ---- the cases ---- */
@@ -178,6 +332,7 @@ static void null_and_foreign_instances(const Fmu *f) {
         CHECK(f->fmi2GetIntegerStatus(c, fmi2DoStepStatus, &i) == fmi2Error, "%d", k);
         CHECK(f->fmi2GetBooleanStatus(c, fmi2Terminated, &b) == fmi2Error, "%d", k);
         CHECK(f->fmi2GetStringStatus(c, fmi2PendingStatus, &s) == fmi2Error, "%d", k);
+        me_functions_refuse(f, c, "not an instance");
         f->fmi2FreeInstance(c); /* ignored: not ours */
     }
     /* A valid instance refuses a foreign FMU state object the same way. */
@@ -196,7 +351,9 @@ static void instantiate_arguments(const Fmu *f) {
     CHECK(n_logged == before + 1 && strstr(last_text, "instanceName is NULL"), "%s", last_text);
     CHECK(f->fmi2Instantiate("x", fmi2CoSimulation, "", "", &callbacks, 0, 0) == NULL, "empty GUID");
     CHECK(f->fmi2Instantiate("x", fmi2CoSimulation, NULL, "", &callbacks, 0, 0) == NULL, "NULL GUID");
-    CHECK(f->fmi2Instantiate("x", fmi2ModelExchange, f->guid, "", &callbacks, 0, 0) == NULL, "ME");
+    fmi2Component me = f->fmi2Instantiate("x", fmi2ModelExchange, f->guid, "", &callbacks, 0, 0);
+    CHECK(me != NULL, "Model Exchange: %s", last_text);
+    f->fmi2FreeInstance(me);
     CHECK(f->fmi2Instantiate("x", (fmi2Type)7, f->guid, "", &callbacks, 0, 0) == NULL, "type 7");
     CHECK(f->fmi2Instantiate("x", fmi2CoSimulation, f->guid, "", NULL, 0, 0) == NULL, "NULL callbacks");
     fmi2CallbackFunctions no_logger = { NULL, calloc, free, NULL, NULL };
@@ -561,6 +718,9 @@ int main(int argc, char **argv) {
     load(&ctrl, argv[4], argv[5], "ctrl");
     if (strcmp(argv[1], "long") == 0) {
         long_run(&robot, &ctrl);
+    } else if (strcmp(argv[1], "freed") == 0) {
+        freed_instances(&robot);
+        freed_instances(&ctrl);
     } else {
         const Fmu *both[2] = { &robot, &ctrl };
         for (int m = 0; m < 2; m++) {
@@ -574,6 +734,7 @@ int main(int argc, char **argv) {
             freed_name_buffer(both[m]);
             format_strings_in_messages(both[m]);
             foreign_state_pointers(both[m]);
+            model_exchange(both[m]);
         }
         state_objects(&robot, &ctrl);
     }

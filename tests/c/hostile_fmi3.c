@@ -7,7 +7,9 @@
  * FMU misbehaves; the exit code is the number of failures. The policy is docs/reliability.md §1
  * with FMI 3.0's one difference: every fmi3Error leaves the instance in Terminated (FMI 3.0
  * §2.3), from where fmi3Reset recovers it. tests/python/test_hostile.py compiles this with
- * -Wall -Wextra -Werror -pedantic and runs it under valgrind.
+ * -Wall -Wextra -Werror -pedantic and runs it under valgrind. The Model Exchange functions get
+ * the same: NULL, foreign and freed instances (with HOSTILE_FREED set, run natively), NULL
+ * arrays, wrong lengths, NaN states, and calls of the other interface type.
  *
  *   hostile_fmi3 ROBOT.so ROBOT_TOKEN CONTROLLER.so CONTROLLER_TOKEN name=vr...
  */
@@ -271,11 +273,12 @@ static void instantiate_arguments(const Fmu *f) {
     CHECK(instantiate(f, "x", fmi3True, fmi3False, NULL, 0) == NULL && strstr(last_text, "eventModeUsed"), "%s", last_text);
     CHECK(instantiate(f, "x", fmi3False, fmi3True, NULL, 0) == NULL && strstr(last_text, "earlyReturnAllowed"), "%s", last_text);
     CHECK(instantiate(f, "x", fmi3False, fmi3False, req, 2) == NULL && strstr(last_text, "intermediate"), "%s", last_text);
-    CHECK(f->fmi3InstantiateModelExchange("x", f->token, NULL, 0, 0, &logger_env, log_message) == NULL
-          && strstr(last_text, "co-simulation only"), "%s", last_text);
     CHECK(f->fmi3InstantiateScheduledExecution("x", f->token, NULL, 0, 0, &logger_env, log_message, NULL, NULL, NULL) == NULL
-          && strstr(last_text, "co-simulation only"), "%s", last_text);
-    CHECK(last_status == fmi3Error && n_logged == before + 8, "one error message each: %d", n_logged - before);
+          && strstr(last_text, "Scheduled Execution"), "%s", last_text);
+    CHECK(last_status == fmi3Error && n_logged == before + 7, "one error message each: %d", n_logged - before);
+    fmi3Instance me = f->fmi3InstantiateModelExchange("x", f->token, NULL, 0, 0, &logger_env, log_message);
+    CHECK(me != NULL && n_logged == before + 7, "Model Exchange: %s", last_text);
+    f->fmi3FreeInstance(me);
     /* Without a logger nothing can be said, but the instance works and refuses quietly. */
     fmi3Instance c = f->fmi3InstantiateCoSimulation("quiet", f->token, NULL, 0, 0, 0, 0, NULL, 0, NULL, NULL, NULL);
     CHECK(c != NULL, "NULL logMessage");
@@ -511,6 +514,145 @@ static void wrong_states_and_absent_capabilities(const Fmu *f) {
     f->fmi3FreeInstance(c);
 }
 
+/* ---- Model Exchange ---- */
+
+static fmi3Instance make_me(const Fmu *f, const char *name) {
+    fmi3Instance c = f->fmi3InstantiateModelExchange(name, f->token, "/tmp/", fmi3False, fmi3False,
+                                                     &logger_env, log_message);
+    if (!c) { printf("FAIL instantiate %s for Model Exchange: %s\n", f->model, last_text); exit(102); }
+    return c;
+}
+
+static size_t n_states(const Fmu *f) { return is_robot(f) ? 4 : 0; }
+
+static fmi3Status update(const Fmu *f, fmi3Instance c) {
+    fmi3Boolean b1, b2, b3, b4, b5;
+    double next;
+    return f->fmi3UpdateDiscreteStates(c, &b1, &b2, &b3, &b4, &b5, &next);
+}
+
+/* Initialised, the initial event settled, in Continuous-Time Mode. */
+static int init_me(const Fmu *f, fmi3Instance c) {
+    return init(f, c) && update(f, c) == fmi3OK && f->fmi3EnterContinuousTimeMode(c) == fmi3OK;
+}
+
+/* Every Model Exchange function, with valid-looking arguments, returns fmi3Error on `c`. */
+static void me_functions_refuse(const Fmu *f, fmi3Instance c, const char *what) {
+    double xs[4] = { 0 };
+    fmi3Boolean b1 = 0, b2 = 0;
+    size_t n = n_states(f), count = 0;
+    CHECK(f->fmi3EnterEventMode(c) == fmi3Error, "%s", what);
+    CHECK(update(f, c) == fmi3Error, "%s", what);
+    CHECK(f->fmi3EnterContinuousTimeMode(c) == fmi3Error, "%s", what);
+    CHECK(f->fmi3CompletedIntegratorStep(c, fmi3True, &b1, &b2) == fmi3Error, "%s", what);
+    CHECK(f->fmi3SetTime(c, 0.0) == fmi3Error, "%s", what);
+    CHECK(f->fmi3SetContinuousStates(c, xs, n) == fmi3Error, "%s", what);
+    CHECK(f->fmi3GetContinuousStateDerivatives(c, xs, n) == fmi3Error, "%s", what);
+    CHECK(f->fmi3GetEventIndicators(c, xs, 0) == fmi3Error, "%s", what);
+    CHECK(f->fmi3GetContinuousStates(c, xs, n) == fmi3Error, "%s", what);
+    CHECK(f->fmi3GetNominalsOfContinuousStates(c, xs, n) == fmi3Error, "%s", what);
+    CHECK(f->fmi3GetNumberOfEventIndicators(c, &count) == fmi3Error, "%s", what);
+    CHECK(f->fmi3GetNumberOfContinuousStates(c, &count) == fmi3Error, "%s", what);
+}
+
+/* An error naming `want` with one message; the instance is then Terminated (FMI 3.0 §2.3), and
+ * fmi3Reset brings it back. */
+#define ME_REFUSED(call, want)                                                                \
+    do {                                                                                      \
+        int before_ = n_logged;                                                               \
+        CHECK((call) == fmi3Error && n_logged == before_ + 1 && last_status == fmi3Error      \
+              && strstr(last_text, want), "%s: %s", #call, last_text);                        \
+        CHECK(f->fmi3EnterContinuousTimeMode(c) == fmi3Error                                  \
+              && strstr(last_text, "in state Terminated"), "after %s: %s", #call, last_text); \
+        CHECK(f->fmi3Reset(c) == fmi3OK && init_me(f, c), "after %s: %s", #call, last_text);  \
+    } while (0)
+
+static void model_exchange(const Fmu *f) {
+    int robot = is_robot(f);
+    size_t n = n_states(f), count = 99;
+    double x[8] = { 0 }, dx[8] = { 0 }, next = 0;
+    fmi3Boolean b1 = 0, b2 = 0, b3 = 0, b4 = 0, b5 = 0;
+    fmi3Instance c = make_me(f, "model-exchange");
+    CHECK(f->fmi3GetNumberOfContinuousStates(c, &count) == fmi3OK && count == n, "%zu: %s", count, last_text);
+    ME_REFUSED(f->fmi3GetContinuousStateDerivatives(c, dx, n), "illegal call sequence");
+    CHECK(f->fmi3GetContinuousStates(c, x, n) == fmi3OK, "%s", last_text);
+    /* NULL arrays with n > 0, NULL out-arguments. */
+    if (robot) {
+        ME_REFUSED(f->fmi3SetContinuousStates(c, NULL, n), "is NULL");
+        ME_REFUSED(f->fmi3GetContinuousStateDerivatives(c, NULL, n), "derivatives is NULL");
+        ME_REFUSED(f->fmi3GetContinuousStates(c, NULL, n), "continuousStates is NULL");
+        ME_REFUSED(f->fmi3GetNominalsOfContinuousStates(c, NULL, n), "nominals is NULL");
+    }
+    ME_REFUSED(f->fmi3GetEventIndicators(c, NULL, 1), "nEventIndicators = 1");
+    ME_REFUSED(f->fmi3CompletedIntegratorStep(c, fmi3True, NULL, &b2), "enterEventMode is NULL");
+    ME_REFUSED(f->fmi3CompletedIntegratorStep(c, fmi3True, &b1, NULL), "terminateSimulation is NULL");
+    ME_REFUSED(f->fmi3GetNumberOfContinuousStates(c, NULL), "nContinuousStates is NULL");
+    CHECK(f->fmi3EnterEventMode(c) == fmi3OK, "%s", last_text);
+    ME_REFUSED(f->fmi3UpdateDiscreteStates(c, NULL, &b2, &b3, &b4, &b5, &next), "discreteStatesNeedUpdate is NULL");
+    CHECK(f->fmi3EnterEventMode(c) == fmi3OK, "%s", last_text);
+    ME_REFUSED(f->fmi3UpdateDiscreteStates(c, &b1, &b2, &b3, &b4, &b5, NULL), "nextEventTime is NULL");
+    /* Wrong lengths, the impossible one included. */
+    const size_t wrong[3] = { n + 1, n == 0 ? 5 : n - 1, SIZE_MAX };
+    for (int k = 0; k < 3; k++) {
+        ME_REFUSED(f->fmi3SetContinuousStates(c, x, wrong[k]), "nContinuousStates = ");
+        ME_REFUSED(f->fmi3GetContinuousStateDerivatives(c, dx, wrong[k]), "nContinuousStates = ");
+        ME_REFUSED(f->fmi3GetContinuousStates(c, x, wrong[k]), "nContinuousStates = ");
+        ME_REFUSED(f->fmi3GetNominalsOfContinuousStates(c, x, wrong[k]), "nContinuousStates = ");
+        ME_REFUSED(f->fmi3GetEventIndicators(c, x, wrong[k]), "nEventIndicators = ");
+    }
+    /* Non-finite states and times: refused, the states unchanged. */
+    CHECK(f->fmi3GetContinuousStates(c, x, n) == fmi3OK, "%s", last_text);
+    const double bad[3] = { NAN, INFINITY, -INFINITY };
+    for (int k = 0; k < 3; k++) {
+        ME_REFUSED(f->fmi3SetTime(c, bad[k]), "not finite");
+        if (robot) {
+            double y[4] = { 0.1, 0.2, 0.3, 0.4 };
+            y[k + 1] = bad[k];
+            int before = n_logged;
+            CHECK(f->fmi3SetContinuousStates(c, y, n) == fmi3Error && n_logged == before + 1
+                  && strstr(last_text, "not finite"), "%s", last_text);
+            double kept[4] = { 0 };
+            CHECK(f->fmi3GetContinuousStates(c, kept, n) == fmi3OK && memcmp(kept, x, sizeof kept) == 0,
+                  "the states kept their values: %s", last_text);
+            CHECK(f->fmi3Reset(c) == fmi3OK && init_me(f, c), "%s", last_text);
+        }
+    }
+    /* Co-Simulation functions on a Model Exchange instance: illegal. */
+    fmi3ValueReference out = vr(f, robot ? "theta" : "u_F1");
+    int32_t order = 1;
+    ME_REFUSED(f->fmi3DoStep(c, 0.0, 1e-3, fmi3True, &b1, &b2, &b3, &next), "a Co-Simulation function");
+    ME_REFUSED(f->fmi3EnterStepMode(c), "illegal call sequence");
+    ME_REFUSED(f->fmi3GetOutputDerivatives(c, &out, 1, &order, x, 1), "a Co-Simulation function");
+    /* Still a working model: finite derivatives. */
+    CHECK(f->fmi3SetTime(c, 1e-3) == fmi3OK && f->fmi3GetContinuousStateDerivatives(c, dx, n) == fmi3OK, "%s", last_text);
+    for (size_t i = 0; i < n; i++) CHECK(isfinite(dx[i]), "der %zu = %g", i, dx[i]);
+    f->fmi3FreeInstance(c);
+
+    /* Model Exchange functions on a Co-Simulation instance: illegal, each. */
+    c = make(f, "co-simulation");
+    CHECK(init(f, c), "%s", last_text);
+    int before = n_logged;
+    me_functions_refuse(f, c, "a Co-Simulation instance");
+    CHECK(n_logged == before + 12 && strstr(last_text, "a Model Exchange function"), "%d: %s", n_logged - before, last_text);
+    f->fmi3FreeInstance(c);
+}
+
+/* A freed instance: a contract violation of the importer that the FMU's magic check catches
+ * while the freed memory is intact. Run natively only: valgrind rightly calls the read invalid. */
+static void freed_instances(const Fmu *f) {
+    fmi3Instance c = make_me(f, "freed");
+    CHECK(init_me(f, c), "%s", last_text);
+    f->fmi3FreeInstance(c);
+    int before = n_logged;
+    me_functions_refuse(f, c, "a freed Model Exchange instance");
+    c = make(f, "freed-cs");
+    CHECK(init(f, c), "%s", last_text);
+    f->fmi3FreeInstance(c);
+    me_functions_refuse(f, c, "a freed Co-Simulation instance");
+    CHECK(step(f, c, 0.0, 1e-3, NULL) == fmi3Error, "a freed instance");
+    CHECK(n_logged == before, "a message through a freed instance");
+}
+
 static void names(const Fmu *f) {
     const char *list[6] = {
         "robot with spaces", "percent %25 %41 100%", "Ünïcödé ロボット 機器人",
@@ -671,6 +813,12 @@ int main(int argc, char **argv) {
     load(&ctrl, argv[3], argv[4], "ctrl");
     CHECK(strcmp(robot.fmi3GetVersion(), "3.0") == 0, "version");
     const Fmu *both[2] = { &robot, &ctrl };
+    if (getenv("HOSTILE_FREED")) {
+        freed_instances(&robot);
+        freed_instances(&ctrl);
+        printf("hostile fmi3 freed: %d failures, %d messages logged\n", failures, n_logged);
+        return failures;
+    }
     for (int m = 0; m < 2; m++) {
         null_and_foreign_instances(both[m]);
         instantiate_arguments(both[m]);
@@ -681,6 +829,7 @@ int main(int argc, char **argv) {
         wrong_states_and_absent_capabilities(both[m]);
         names(both[m]);
         foreign_state_pointers(both[m]);
+        model_exchange(both[m]);
     }
     state_objects(&robot, &ctrl);
     CHECK(wrong_env == 0, "%d messages with another instanceEnvironment", wrong_env);

@@ -1,7 +1,9 @@
 """A hostile C host (tests/c/hostile.c) against the .so files of the built FMUs: NULL and foreign
 instances, NULL arrays, impossible lengths, unknown and duplicate value references, wrong types,
 NaN/Inf, absurd step sizes and communication points, odd instance names and resource locations,
-a host that frees its name buffer, format strings in messages; under valgrind. Then 10^6
+a host that frees its name buffer, format strings in messages, the Model Exchange functions
+(NULL arrays, wrong lengths, NaN states, the other interface type's calls); under valgrind;
+freed instances natively. Then 10^6
 closed-loop steps natively. The same for FMI 3.0 (tests/c/hostile_fmi3.c against the FMI 3.0
 FMUs, under valgrind). Also: the shipped binaries carry no fault-injection trigger."""
 
@@ -98,6 +100,18 @@ def host3(tmp_path_factory):
 def test_hostile_fmi3_host_under_valgrind(host3):
     exe, args = host3
     assert "hostile fmi3: 0 failures" in memcheck([str(exe), *args])
+
+
+def test_freed_instances_natively(host, host3):
+    """Calls through freed instances (Model Exchange and Co-Simulation) are refused: natively,
+    as valgrind rightly calls reading freed memory invalid."""
+    exe, args, _ = host
+    out = run([str(exe), "freed", *args])
+    assert "hostile freed: 0 failures" in out, out
+    exe3, args3 = host3
+    p = subprocess.run([str(exe3), *args3], capture_output=True, text=True,
+                       env={**os.environ, "HOSTILE_FREED": "1"})
+    assert p.returncode == 0 and "hostile fmi3 freed: 0 failures" in p.stdout, p.stdout + p.stderr
 
 
 def test_a_million_closed_loop_steps(host):
