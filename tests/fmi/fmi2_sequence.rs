@@ -427,7 +427,7 @@ fn drive_me(f: &Fmu, reach: MeReach) -> (State, f64) {
             assert_eq!(fmi2EnterContinuousTimeMode(f.c), fmi2OK);
             assert_eq!(fmi2SetTime(f.c, 1e-3), fmi2OK);
             match reach {
-                MeReach::ContinuousTimeMode => return (State::ContinuousTimeMode, 1e-3),
+                MeReach::ContinuousTimeMode => (State::ContinuousTimeMode, 1e-3),
                 MeReach::Terminated => {
                     assert_eq!(fmi2Terminate(f.c), fmi2OK);
                     (State::Terminated, 1e-3)
