@@ -259,7 +259,7 @@ static void model_exchange(const Fmu *f) {
     }
     /* Still a working model: finite derivatives. */
     CHECK(f->fmi2SetTime(c, 1e-3) == fmi2OK && f->fmi2GetDerivatives(c, dx, n) == fmi2OK, "%s", last_text);
-    for (size_t i = 0; i < n; i++) CHECK(isfinite(dx[i]), "der %zu = %g", i, dx[i]);
+    for (size_t i = 0; i < n; i++) CHECK(isfinite(dx[i]), "der %u = %g", (unsigned)i, dx[i]);
     f->fmi2FreeInstance(c);
 
     /* Model Exchange functions on a Co-Simulation instance: illegal, each. */
