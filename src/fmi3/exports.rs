@@ -761,7 +761,7 @@ refused!(fmi3GetOutputDerivatives, GetOutputDerivatives,
     vr: *const fmi3ValueReference, nValueReferences: usize, orders: *const fmi3Int32,
     values: *mut fmi3Float64, nValues: usize);
 refused!(fmi3ActivateModelPartition, ActivateModelPartition,
-    "Scheduled Execution is not provided (co-simulation only)",
+    "Scheduled Execution is not provided (Co-Simulation and Model Exchange only)",
     clockReference: fmi3ValueReference, activationTime: fmi3Float64);
 
 /// Updates the discrete states at the current time and says when the next time event is.

@@ -17,6 +17,7 @@ mod support {
 
 mod fmi2;
 mod fmi2_lazy_outputs;
+mod fmi2_me_rhs;
 mod fmi2_no_alloc;
 mod fmi2_safe_output;
 mod fmi2_sequence;
@@ -28,5 +29,6 @@ mod fmi3_sequence;
 mod fuzz_fmi;
 mod fuzz_regressions;
 mod me_controller;
+mod me_no_alloc;
 mod model_description;
 mod released_vrs;
