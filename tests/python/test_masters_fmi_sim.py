@@ -5,9 +5,10 @@ the same clock t_k = k h. Same code, same times, one master and no coupling: the
 must agree to 1e-12. And ClosedLoop.fmu, which needs no input, in the paper scenario against the
 native runner, like test_closed_loop_fmu.py runs it in fmpy.
 
-fmi-sim's FMI 3.0 reader (fmi-schema 0.8.0) refuses the `unit` attribute of a Float64 variable,
-which FMI 3.0 allows (fmi3RealBaseAttributes), with `unknown field "unit" in element
-"FmiFloat64"`: it runs a copy of the FMI 3.0 FMU whose variables carry no unit, the only change.
+fmi-sim's FMI 3.0 reader (fmi-schema 0.8.0) refuses the `unit` and `nominal` attributes of a
+Float64 variable, which FMI 3.0 allows (fmi3RealBaseAttributes, fmi3RealVariableAttributes),
+with `unknown field "unit" in element "FmiFloat64"` (and "nominal"): it runs a copy of the
+FMI 3.0 FMU whose variables carry neither, the only change.
 Its FMI 3.0 loop also steps by (k+1) h - k h where its FMI 2.0 loop steps by h: every point t_k
 is the same, but 59 992 of the 60 000 steps are up to 4.8e-15 s longer or shorter than h. That
 moved the state by up to 4.5e-11 (phi_dot) over 60 s (an FMU3Slave loop taking fmi-sim's steps
@@ -68,7 +69,8 @@ def native_plant(tmp_path):
 
 
 def without_variable_units(fmu, out):
-    """A copy of `fmu` whose model variables have no `unit` attribute (module docstring)."""
+    """A copy of `fmu` whose model variables have no `unit` and `nominal` attributes (module
+    docstring)."""
     with zipfile.ZipFile(fmu) as src, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as dst:
         for info in src.infolist():
             data = src.read(info)
@@ -76,6 +78,7 @@ def without_variable_units(fmu, out):
                 root = etree.fromstring(data)
                 for v in root.find("ModelVariables"):
                     v.attrib.pop("unit", None)
+                    v.attrib.pop("nominal", None)
                 data = etree.tostring(root, xml_declaration=True, encoding="UTF-8")
             dst.writestr(info, data)
     return str(out)
