@@ -100,9 +100,13 @@ lint: ## cargo fmt --check and cargo clippy -D warnings
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 
-rust-test: ## cargo test, and the panic tests with the fault-injection feature
-	$(CARGO) test --workspace
-	$(CARGO) test -p crf --features fault-injection --test panic
+# One cargo invocation with the fault-injection feature, so the panic tests (which need it) are
+# built with the rest: a second `cargo test -p crf --features fault-injection` resolves other
+# features for the shared dependencies and rebuilds them and crf. The fault
+# sites do nothing unless a test arms them on its own thread (src/fmi/fault.rs), and the shipped
+# build (`make fmu`) never has the feature (tests/python/test_hostile.py checks).
+rust-test: ## cargo test of the workspace, the panic tests included (the fault-injection feature)
+	$(CARGO) test --workspace --features crf/fault-injection
 
 py-test: fmu dist venv interop py-crf cff-venv ## The Python tests (pytest tests/python), after building what they need
 	$(PY) -m pytest -q tests/python
