@@ -1,8 +1,8 @@
 //! examples/c/closed_loop.c and examples/cpp/closed_loop.cpp, compiled with warnings as errors
-//! against include/crf.h and target/<profile>/libcrf.so, run the paper scenario through the C
-//! API and must reproduce `crf::sim::run(&Scenario::default())`. Also: the latency harness
-//! examples/c/sample_timing.c builds and runs, and the shared library exports exactly the
-//! functions the header declares.
+//! against include/crf.h and the libcrf.so of this build (target/<profile>/deps/), run the
+//! paper scenario through the C API and must reproduce `crf::sim::run(&Scenario::default())`.
+//! Also: the latency harness examples/c/sample_timing.c builds and runs, and the shared library
+//! exports exactly the functions the header declares.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -22,29 +22,24 @@ fn run(cmd: &mut Command) -> String {
     String::from_utf8(out.stdout).expect("UTF-8 output")
 }
 
-/// target/<profile>/, found from this test binary (target/<profile>/deps/capi-…), with
-/// libcrf.so built there by cargo (a no-op when it is up to date).
+/// target/<profile>/deps/, the folder of this test binary, where cargo wrote the libcrf.so of
+/// the crate under test: `crate-type = ["cdylib", "rlib"]` makes the one rustc run that gives
+/// this binary its rlib write the cdylib beside it, with the same profile and features. Not a
+/// nested `cargo build --lib`: it resolves the dependencies' features without the
+/// dev-dependencies, so it would rebuild syn, serde and crf inside the test run, and its
+/// libcrf.rlib (a cdylib's files carry no hash) would replace the one cargo test built.
 fn library_dir() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let exe = std::env::current_exe().unwrap();
-        let profile_dir = exe.parent().unwrap().parent().unwrap().to_path_buf();
-        let target_dir = profile_dir.parent().unwrap();
-        let profile = match profile_dir.file_name().unwrap().to_str().unwrap() {
-            "debug" => "dev".to_string(),
-            other => other.to_string(),
-        };
-        run(Command::new(env!("CARGO"))
-            .args(["build", "--lib", "--profile", &profile])
-            .env("CARGO_TARGET_DIR", target_dir)
-            .current_dir(root()));
-        let lib = profile_dir.join("libcrf.so");
+        let deps = exe.parent().unwrap().to_path_buf();
+        let lib = deps.join("libcrf.so");
         assert!(
             lib.exists(),
-            "cargo build did not produce {}",
+            "cargo did not write {} beside the test binary",
             lib.display()
         );
-        profile_dir
+        deps
     })
 }
 
