@@ -67,8 +67,14 @@ libs=()
 strip --strip-all -o "$STAGE/linux64.so" target/release/libcrf.so
 libs+=("--lib" "linux64=$STAGE/linux64.so")
 
+# The cross targets are checked first and then built by one cargo invocation: cargo schedules
+# the targets' crates together on every core, where one build per target leaves cores idle
+# while each target's crf compiles alone.
+targets=()
+
 # aarch64-linux: rustc's aarch64-unknown-linux-gnu target, Debian's cross gcc as the linker
 # against the cross glibc (.cargo/config.toml); tests/python/test_qemu.py runs it under qemu.
+aarch64_linux=no
 if ! wanted aarch64-linux; then
     :
 elif ! apt_have gcc-aarch64-linux-gnu libc6-dev-arm64-cross binutils-aarch64-linux-gnu; then
@@ -76,13 +82,12 @@ elif ! apt_have gcc-aarch64-linux-gnu libc6-dev-arm64-cross binutils-aarch64-lin
 elif ! rust_target aarch64-unknown-linux-gnu; then
     leave_out aarch64-linux "rustup cannot add the target aarch64-unknown-linux-gnu"
 else
-    say "building aarch64-linux"
-    nice "$CARGO" build --release --lib --target aarch64-unknown-linux-gnu
-    cp target/aarch64-unknown-linux-gnu/release/libcrf.so "$STAGE/aarch64-linux.so"
-    libs+=("--lib" "aarch64-linux=$STAGE/aarch64-linux.so")
+    aarch64_linux=yes
+    targets+=(aarch64-unknown-linux-gnu)
 fi
 
 # win64: rustc's windows-gnu target, Debian's mingw-w64 as the linker (.cargo/config.toml).
+win64=no
 if ! wanted win64; then
     :
 elif ! apt_have gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64; then
@@ -90,44 +95,60 @@ elif ! apt_have gcc-mingw-w64-x86-64 binutils-mingw-w64-x86-64; then
 elif ! rust_target x86_64-pc-windows-gnu; then
     leave_out win64 "rustup cannot add the target x86_64-pc-windows-gnu"
 else
-    say "building win64"
-    nice "$CARGO" build --release --lib --target x86_64-pc-windows-gnu
-    cp target/x86_64-pc-windows-gnu/release/crf.dll "$STAGE/win64.dll"
-    libs+=("--lib" "win64=$STAGE/win64.dll")
+    win64=yes
+    targets+=(x86_64-pc-windows-gnu)
 fi
 
 # darwin: rustc's own rust-lld against the libSystem stub in scripts/macos-sdk
 # (.cargo/config.toml), one build per Mac architecture; llvm-lipo (Debian llvm) merges them
 # into FMI 2.0's universal darwin64, and FMI 3.0 takes the thin files as they are.
-darwin() {
+darwin=no
+darwin_check() {
     local all="darwin64, x86_64-darwin and aarch64-darwin"
     wanted darwin || return 0
     if ! apt_have llvm; then
         leave_out "$all" "$APT_WHY"
         return
     fi
-    local lipo
     lipo=$(command -v llvm-lipo || ls /usr/bin/llvm-lipo-* 2>/dev/null | sort -V | tail -n 1 || true)
     if [ -z "$lipo" ]; then
         leave_out "$all" "the Debian package llvm has no llvm-lipo here"
         return
     fi
-    local slices=() thin=()
     for t in x86_64-apple-darwin aarch64-apple-darwin; do
         if ! rust_target "$t"; then
             leave_out "$all" "rustup cannot add the target $t"
             return
         fi
-        say "building $t"
-        nice "$CARGO" build --release --lib --target "$t"
+    done
+    darwin=yes
+    targets+=(x86_64-apple-darwin aarch64-apple-darwin)
+}
+darwin_check
+
+if [ ${#targets[@]} -gt 0 ]; then
+    say "building ${targets[*]}"
+    nice "$CARGO" build --release --lib "${targets[@]/#/--target=}"
+fi
+
+if [ $aarch64_linux = yes ]; then
+    cp target/aarch64-unknown-linux-gnu/release/libcrf.so "$STAGE/aarch64-linux.so"
+    libs+=("--lib" "aarch64-linux=$STAGE/aarch64-linux.so")
+fi
+if [ $win64 = yes ]; then
+    cp target/x86_64-pc-windows-gnu/release/crf.dll "$STAGE/win64.dll"
+    libs+=("--lib" "win64=$STAGE/win64.dll")
+fi
+if [ $darwin = yes ]; then
+    slices=() thin=()
+    for t in x86_64-apple-darwin aarch64-apple-darwin; do
         slices+=("target/$t/release/libcrf.dylib")
-        local tuple=${t%%-*}-darwin
+        tuple=${t%%-*}-darwin
         cp "target/$t/release/libcrf.dylib" "$STAGE/$tuple.dylib"
         thin+=("--lib" "$tuple=$STAGE/$tuple.dylib")
     done
     "$lipo" -create "${slices[@]}" -output "$STAGE/darwin64.dylib"
     libs+=("--lib" "darwin64=$STAGE/darwin64.dylib" "${thin[@]}")
-}
-darwin
+fi
 
 echo "${libs[@]}"
