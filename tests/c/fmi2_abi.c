@@ -1,8 +1,8 @@
 /* ABI check (tests/python/test_c_abi.py): the official FMI 2.0 headers and our generated
  * declarations in one translation unit. A C redeclaration must be compatible with the first, so
- * this compiles only if every one of our 34 exports has exactly the standard's type; each is then
+ * this compiles only if every one of our 44 exports has exactly the standard's type; each is then
  * also assigned to the standard's function-pointer type, and linking against libcrf.so proves
- * that all 34 are exported. */
+ * that all 44 are exported (the common functions, Model Exchange's and Co-Simulation's). */
 #include <stdio.h>
 
 #include "fmi2Functions.h"
@@ -20,7 +20,11 @@ int main(void) {
     CHECK(fmi2GetString); CHECK(fmi2SetReal); CHECK(fmi2SetInteger); CHECK(fmi2SetBoolean);
     CHECK(fmi2SetString); CHECK(fmi2GetFMUstate); CHECK(fmi2SetFMUstate); CHECK(fmi2FreeFMUstate);
     CHECK(fmi2SerializedFMUstateSize); CHECK(fmi2SerializeFMUstate); CHECK(fmi2DeSerializeFMUstate);
-    CHECK(fmi2GetDirectionalDerivative); CHECK(fmi2SetRealInputDerivatives);
+    CHECK(fmi2GetDirectionalDerivative); CHECK(fmi2EnterEventMode); CHECK(fmi2NewDiscreteStates);
+    CHECK(fmi2EnterContinuousTimeMode); CHECK(fmi2CompletedIntegratorStep); CHECK(fmi2SetTime);
+    CHECK(fmi2SetContinuousStates); CHECK(fmi2GetDerivatives); CHECK(fmi2GetEventIndicators);
+    CHECK(fmi2GetContinuousStates); CHECK(fmi2GetNominalsOfContinuousStates);
+    CHECK(fmi2SetRealInputDerivatives);
     CHECK(fmi2GetRealOutputDerivatives); CHECK(fmi2DoStep); CHECK(fmi2CancelStep);
     CHECK(fmi2GetStatus); CHECK(fmi2GetRealStatus); CHECK(fmi2GetIntegerStatus);
     CHECK(fmi2GetBooleanStatus); CHECK(fmi2GetStringStatus);

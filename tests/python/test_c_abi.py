@@ -30,7 +30,7 @@ def test_exports_have_the_standard_types(fmus, tmp_path, compiler, std, suffix):
     lib_dir = os.path.dirname(LIB)
     run([compiler, std, *STRICT, "-I", FMI_HEADERS, "-I", os.path.join(ROOT, "include"),
          str(src), "-L", lib_dir, "-lcrf", f"-Wl,-rpath,{lib_dir}", "-o", str(exe)])
-    assert run([str(exe)]).split() == ["34", "2.0", "default"]
+    assert run([str(exe)]).split() == [str(len(fmi2_header_functions())), "2.0", "default"]
 
 
 @pytest.mark.parametrize("compiler, std, suffix", [("gcc", "-std=c99", "c"), ("g++", "-std=c++17", "cpp")])
@@ -44,6 +44,14 @@ def test_fmi3_exports_have_the_standard_types(fmus, tmp_path, compiler, std, suf
     assert run([str(exe)]).split() == ["75", "3.0"]
 
 
+def fmi2_header_functions():
+    """Every function fmi2Functions.h declares: the common ones, Model Exchange's and
+    Co-Simulation's."""
+    text = open(os.path.join(FMI_HEADERS, "fmi2Functions.h")).read()
+    return {line.split()[2].rstrip(";") for line in text.splitlines()
+            if line.strip().startswith("FMI2_Export ")}
+
+
 def fmi3_header_functions():
     text = open(os.path.join(FMI_HEADERS, "fmi3Functions.h")).read()
     return {line.split()[2].rstrip(";") for line in text.splitlines()
@@ -53,8 +61,8 @@ def fmi3_header_functions():
 def test_the_library_exports_only_fmi2_fmi3_and_crf_symbols(fmus):
     out = run(["nm", "-D", "--defined-only", LIB])
     names = [line.split()[-1] for line in out.splitlines() if line.strip()]
-    assert len([n for n in names if n.startswith("fmi2")]) == 34
-    # Every FMI 3.0 function of the standard's header, and no other fmi3 name.
+    # Every function of each standard's header, and no other fmi2 or fmi3 name.
+    assert {n for n in names if n.startswith("fmi2")} == fmi2_header_functions()
     assert {n for n in names if n.startswith("fmi3")} == fmi3_header_functions()
     assert [n for n in names if not n.startswith(("fmi2", "fmi3", "crf_"))] == []
     crf = [n for n in names if n.startswith("crf_")]

@@ -1,6 +1,6 @@
 """The binaries of the built FMUs on every platform (docs/platforms.md), read with the cross tools:
-each exports exactly the 34 fmi2 functions, the FMI 3.0 functions of the standard's
-fmi3Functions.h and the crf_ functions of include/crf.h, and nothing else of ours; the Windows DLL
+each exports exactly the FMI 2.0 functions of the standard's fmi2Functions.h, the FMI 3.0
+functions of its fmi3Functions.h and the crf_ functions of include/crf.h, and nothing else of ours; the Windows DLL
 imports only Windows system DLLs (no MinGW runtime to ship); the aarch64 ELF needs only glibc and
 libgcc_s; the FMI 2.0 macOS dylib is universal (x86_64 and arm64), the FMI 3.0 ones are one thin
 file per architecture, byte for byte the universal file's slices; each Mach-O file links only
@@ -18,7 +18,7 @@ import zipfile
 import pytest
 
 from conftest import CONTROLLER, ROBOT, ROOT
-from test_c_abi import fmi3_header_functions
+from test_c_abi import fmi2_header_functions, fmi3_header_functions
 from test_fmi3 import CONTROLLER3, ROBOT3
 
 MODELS = {"ContinuumRobot": ROBOT, "AftcController": CONTROLLER}
@@ -111,7 +111,7 @@ def binary(binaries, model, platform):
 
 def check_exports(names, where):
     ours = [n for n in names if n.startswith(("fmi2", "fmi3", "crf_"))]
-    assert len([n for n in names if n.startswith("fmi2")]) == 34, where
+    assert {n for n in names if n.startswith("fmi2")} == fmi2_header_functions(), where
     assert {n for n in names if n.startswith("fmi3")} == fmi3_header_functions(), where
     assert set(n for n in names if n.startswith("crf_")) == header_functions(), where
     assert sorted(set(names) - set(ours)) == [], f"{where}: exports not ours or not declared"
