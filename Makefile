@@ -116,11 +116,13 @@ test: lint rust-test py-test ## Every test: lint, rust-test and py-test
 # What the interoperability tests (tests/python/test_masters_*.py) need beyond the venv: the
 # Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), for
 # tests/python/test_platforms.py and test_wine.py wine64, mingw-w64 and llvm, and for
-# test_qemu.py qemu-user and the aarch64 cross gcc and glibc, installed when missing and we
-# are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
+# test_qemu.py qemu-user and the aarch64 cross gcc and glibc, for the Cortex-M library and
+# firmware (docs/embedded.md) the GNU Arm toolchain, newlib and qemu-system-arm, installed when
+# missing and we are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
 # and fmi-sim 0.7.0 in the tool cache (built once per machine; its time: docs/platforms.md).
 SYSDEPS := libtbb12 libclang-dev wine64 gcc-mingw-w64-x86-64 llvm qemu-user gcc-aarch64-linux-gnu \
-    libc6-dev-arm64-cross
+    libc6-dev-arm64-cross binutils-arm-none-eabi gcc-arm-none-eabi libnewlib-arm-none-eabi \
+    qemu-system-arm
 FMI_SIM_ROOT := $(TOOLS)/fmi-sim-0.7.0
 FMI_SIM := $(FMI_SIM_ROOT)/bin/fmi-sim
 

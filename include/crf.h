@@ -102,6 +102,11 @@ enum CrfStatus
      * A panic was caught inside the library; the handle is poisoned until reset or restore.
      */
     CRF_ERR_PANIC = -11,
+    /**
+     * Every handle of the library's fixed pool is in use (the heap-free build for
+     * microcontrollers); free one first.
+     */
+    CRF_ERR_NO_HANDLE = -12,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

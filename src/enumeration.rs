@@ -3,7 +3,7 @@
 //! core, the FMU `TypeDefinitions`, the C API, `include/crf.h` and the Python package cannot
 //! disagree on a number. Pure Rust, no FFI: the C strings are only stored here.
 
-use std::ffi::CStr;
+use core::ffi::CStr;
 
 /// One item of an [`Enumeration`].
 #[derive(Debug, PartialEq, Eq)]
@@ -41,7 +41,7 @@ const fn c_str(s: &'static str) -> &'static CStr {
 }
 
 const fn text(c: &'static CStr) -> &'static str {
-    match std::str::from_utf8(c.to_bytes()) {
+    match core::str::from_utf8(c.to_bytes()) {
         Ok(s) => s,
         Err(_) => panic!("UTF-8"),
     }
@@ -123,7 +123,7 @@ pub const fn lower<const N: usize>(s: &str) -> [u8; N] {
 
 /// The `&str` of the bytes [`lower`] made (ASCII in, ASCII out).
 pub const fn ascii(b: &'static [u8]) -> &'static str {
-    match std::str::from_utf8(b) {
+    match core::str::from_utf8(b) {
         Ok(s) => s,
         Err(_) => panic!("ASCII"),
     }
@@ -243,7 +243,7 @@ mod tests {
     fn name_is_the_serde_spelling() {
         fn check<T>(all: &[T], name: fn(&T) -> &'static str)
         where
-            T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug,
+            T: serde::Serialize + serde::de::DeserializeOwned + PartialEq + core::fmt::Debug,
         {
             for x in all {
                 let written = toml::Value::try_from(x).unwrap();

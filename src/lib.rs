@@ -11,17 +11,33 @@
 //! - [`capi`]: the native C API (`crf_*`) over the core.
 //!
 //! [`enumeration`] declares every enumeration of the interface once, for all the layers.
+//!
+//! Without the default feature `std` (and with `libm`) the crate is `#![no_std]` and heap-free:
+//! [`robot`], [`control`] and the controller part of [`capi`], for microcontrollers
+//! (docs/embedded.md).
+
+#![cfg_attr(not(feature = "std"), no_std)]
 
 pub mod capi;
 pub mod control;
 pub mod enumeration;
+#[cfg(feature = "std")]
 pub mod fmi;
+#[cfg(feature = "std")]
 pub mod fmi2;
+#[cfg(feature = "std")]
 pub mod fmi3;
+#[cfg(not(feature = "std"))]
+mod math;
+#[cfg(feature = "std")]
 pub mod models;
+#[cfg(feature = "std")]
 mod panic;
 pub mod params;
 pub mod robot;
+#[cfg(feature = "std")]
 pub mod sim;
+#[cfg(feature = "std")]
 pub mod snapshot;
+pub mod text;
 pub mod trig;

@@ -1,13 +1,17 @@
 //! Parameter checking shared by every parameter struct: an error names the field and the value.
 
-use std::fmt;
+use core::fmt;
 
-/// A rejected parameter: which field, what value, and why.
+use crate::text;
+pub use crate::text::Text;
+
+/// A rejected parameter: which field, what value, and why. Built without a heap in the
+/// `no_std` build (where [`Text`] has a fixed capacity).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamError {
-    pub field: String,
-    pub value: String,
-    pub reason: String,
+    pub field: Text,
+    pub value: Text,
+    pub reason: Text,
 }
 
 impl fmt::Display for ParamError {
@@ -16,24 +20,25 @@ impl fmt::Display for ParamError {
     }
 }
 
-impl std::error::Error for ParamError {}
+impl core::error::Error for ParamError {}
 
 pub type ParamResult = Result<(), ParamError>;
 
-/// Joins a path prefix and a field name the way scenario files spell them (`plant.robot.length`).
-pub fn path(prefix: &str, field: &str) -> String {
+/// Joins a path prefix and a field name the way scenario files spell them (`plant.robot.length`);
+/// `field` may be formatted in place (`format_args!("k1[{i}]")`).
+pub fn path(prefix: &str, field: impl fmt::Display) -> Text {
     if prefix.is_empty() {
-        field.to_string()
+        text!("{field}")
     } else {
-        format!("{prefix}.{field}")
+        text!("{prefix}.{field}")
     }
 }
 
-pub fn fail(field: String, value: impl fmt::Display, reason: impl Into<String>) -> ParamError {
+pub fn fail(field: Text, value: impl fmt::Display, reason: impl fmt::Display) -> ParamError {
     ParamError {
         field,
-        value: value.to_string(),
-        reason: reason.into(),
+        value: text!("{value}"),
+        reason: text!("{reason}"),
     }
 }
 
@@ -71,7 +76,7 @@ pub fn each(
     check: fn(&str, &str, f64) -> ParamResult,
 ) -> ParamResult {
     for (i, x) in v.iter().enumerate() {
-        check(prefix, &format!("{field}[{i}]"), *x)?;
+        check(prefix, &text!("{field}[{i}]"), *x)?;
     }
     Ok(())
 }

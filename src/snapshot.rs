@@ -2,7 +2,7 @@
 //! (magic, format version, kind, payload length, CRC-32), so a state written by one process can
 //! be read by another and a damaged or foreign blob is rejected, never trusted.
 
-use std::fmt;
+use core::fmt;
 
 const MAGIC: [u8; 4] = *b"CRFS";
 
@@ -66,7 +66,7 @@ impl fmt::Display for SnapshotError {
     }
 }
 
-impl std::error::Error for SnapshotError {}
+impl core::error::Error for SnapshotError {}
 
 /// CRC-32 (IEEE 802.3, reflected 0xEDB88320).
 pub fn crc32(data: &[u8]) -> u32 {

@@ -5,6 +5,9 @@
 //! bits on every x86-64 CPU (glibc picks different sin/cos code on CPUs with FMA). Arguments
 //! beyond |x| = 10⁶ go to the library.
 
+#[cfg(not(feature = "std"))]
+use crate::math::Real;
+
 /// π/2 in three parts (fdlibm's pio2_1, pio2_2, pio2_2t): the first two have 33 significant
 /// bits, so k·part is exact for |k| < 2²⁰.
 const PIO2_1: f64 = 1.570_796_326_734_125_6;
@@ -51,7 +54,7 @@ fn cos_kernel(x: f64) -> f64 {
 /// x reduced to r ∈ [−π/4, π/4] with x = r + k π/2; the quadrant k mod 4.
 #[inline(always)]
 fn reduce(x: f64) -> (f64, i64) {
-    let k = (x * std::f64::consts::FRAC_2_PI + ROUND) - ROUND;
+    let k = (x * core::f64::consts::FRAC_2_PI + ROUND) - ROUND;
     (
         ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_2T,
         (k as i64) & 3,
@@ -59,7 +62,7 @@ fn reduce(x: f64) -> (f64, i64) {
 }
 
 fn in_kernel_range(x: f64) -> bool {
-    x.abs() <= std::f64::consts::FRAC_PI_4
+    x.abs() <= core::f64::consts::FRAC_PI_4
 }
 
 fn for_library(x: f64) -> bool {
@@ -158,12 +161,12 @@ mod tests {
             assert!(s.to_bits() == ls.to_bits() && c.to_bits() == lc.to_bits());
         }
         // Near multiples of π/2 the reduction keeps relative accuracy of the small result.
-        let (s, _) = sin_cos(std::f64::consts::PI);
-        assert!((s - std::f64::consts::PI.sin()).abs() < 1e-30);
+        let (s, _) = sin_cos(core::f64::consts::PI);
+        assert!((s - core::f64::consts::PI.sin()).abs() < 1e-30);
         assert!(
             ulps(
-                cos(std::f64::consts::FRAC_PI_2 * 7.0),
-                (std::f64::consts::FRAC_PI_2 * 7.0).cos()
+                cos(core::f64::consts::FRAC_PI_2 * 7.0),
+                (core::f64::consts::FRAC_PI_2 * 7.0).cos()
             ) <= 1.0
         );
     }

@@ -10,7 +10,7 @@
 //! call) gives identical numbers and suits a real-time loop: read sensors, step, write actuators.
 //! A sample may be repeated before the advance (the last successful one is committed).
 
-use std::ffi::c_char;
+use core::ffi::c_char;
 
 use super::controller_params::{CrfControllerParams, invalid};
 use super::diagnostics::{CrfCounters, CrfDiagnostics, CrfReference};
@@ -37,6 +37,11 @@ impl Kind for Controller {
     type Opaque = CrfController;
     const MAGIC: u64 = u64::from_le_bytes(*b"crf-ctrl");
     const NAME: &'static str = "CrfController";
+    #[cfg(not(feature = "std"))]
+    fn pool() -> &'static handle::Pool<Self> {
+        static POOL: handle::Pool<Controller> = handle::empty_pool();
+        &POOL
+    }
 }
 
 impl Controller {
@@ -112,14 +117,14 @@ pub unsafe extern "C" fn crf_controller_create(
 ) -> CrfStatus {
     ffi::entry(|| {
         ffi::check_ptr(out, "out")?;
-        unsafe { out.write(std::ptr::null_mut()) };
+        unsafe { out.write(core::ptr::null_mut()) };
         let p = unsafe { ffi::read(params, "params")? };
         let core = p.to_core().map_err(|e| invalid(&e))?;
         let unit = ControlUnit::new(&core).map_err(|e| invalid(&e))?;
         let handle = handle::into_raw(Controller {
             unit,
             pending: false,
-        });
+        })?;
         unsafe { out.write(handle) };
         Ok(())
     })

@@ -1,6 +1,8 @@
 //! C representations of booleans and enumerations inside parameter structs: plain `int32_t`, so
 //! that any value a C caller writes is a valid Rust value and is checked, not trusted.
 
+use core::fmt;
+
 use crate::enumeration::Enumeration;
 use crate::params::{ParamError, fail, path};
 
@@ -29,14 +31,24 @@ pub(crate) fn choice<T>(
     if let Some(t) = from_value(v) {
         return Ok(t);
     }
-    let accepted: Vec<String> = e
-        .items
-        .iter()
-        .map(|i| format!("{} ({})", i.value, i.c_name))
-        .collect();
     Err(fail(
         path(prefix, field),
         v,
-        format!("must be one of {}", accepted.join(", ")),
+        format_args!("must be one of {}", Accepted(e)),
     ))
+}
+
+/// An enumeration's items as `0 (CRF_X), 1 (CRF_Y)`, written without allocating.
+struct Accepted<'a>(&'a Enumeration);
+
+impl fmt::Display for Accepted<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for (k, i) in self.0.items.iter().enumerate() {
+            if k > 0 {
+                f.write_str(", ")?;
+            }
+            write!(f, "{} ({})", i.value, i.c_name)?;
+        }
+        Ok(())
+    }
 }

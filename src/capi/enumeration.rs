@@ -1,7 +1,7 @@
 //! The enumerations of the C API as data, so that a binding reads the names and numbers from the
 //! library it loads instead of copying them (the Python package does).
 
-use std::ffi::c_char;
+use core::ffi::c_char;
 
 use super::ffi::{self, fail};
 use super::status::CrfStatus;
@@ -31,7 +31,7 @@ pub static ENUMERATIONS: [&Enumeration; 5] = [
 pub unsafe extern "C" fn crf_enumeration_name(enumeration: u32) -> *const c_char {
     ENUMERATIONS
         .get(enumeration as usize)
-        .map_or(std::ptr::null(), |e| e.c_type_c().as_ptr())
+        .map_or(core::ptr::null(), |e| e.c_type_c().as_ptr())
 }
 
 /// Item number `item` (0, 1, ...) of enumeration number `enumeration` (as

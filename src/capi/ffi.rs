@@ -1,8 +1,8 @@
 //! The boundary guards every exported function uses: panic catching, pointer checks, finite
 //! checks. Failures record their message in the calling thread when they are created.
 
-use std::any::Any;
-use std::fmt;
+use core::fmt;
+#[cfg(feature = "std")]
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use super::message;
@@ -12,7 +12,7 @@ use super::status::CrfStatus;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Error(pub CrfStatus);
 
-pub(crate) type Result<T> = std::result::Result<T, Error>;
+pub(crate) type Result<T> = core::result::Result<T, Error>;
 
 /// Records the message and returns the failure.
 pub(crate) fn fail(status: CrfStatus, args: fmt::Arguments<'_>) -> Error {
@@ -20,11 +20,13 @@ pub(crate) fn fail(status: CrfStatus, args: fmt::Arguments<'_>) -> Error {
     Error(status)
 }
 
-pub(crate) fn panic_message(payload: &(dyn Any + Send)) -> &str {
+#[cfg(feature = "std")]
+pub(crate) fn panic_message(payload: &(dyn core::any::Any + Send)) -> &str {
     crate::panic::message(payload).unwrap_or("(no message)")
 }
 
 /// Runs an exported function's body; a panic becomes `CRF_ERR_PANIC` with its message.
+#[cfg(feature = "std")]
 pub(crate) fn entry(body: impl FnOnce() -> Result<()>) -> CrfStatus {
     match catch_unwind(AssertUnwindSafe(body)) {
         Ok(Ok(())) => CrfStatus::CRF_OK,
@@ -37,6 +39,16 @@ pub(crate) fn entry(body: impl FnOnce() -> Result<()>) -> CrfStatus {
             )
             .0
         }
+    }
+}
+
+/// Runs an exported function's body. Without std there is no unwinding: a panic ends in the
+/// firmware's panic handler (docs/embedded.md), never back here.
+#[cfg(not(feature = "std"))]
+pub(crate) fn entry(body: impl FnOnce() -> Result<()>) -> CrfStatus {
+    match body() {
+        Ok(()) => CrfStatus::CRF_OK,
+        Err(e) => e.0,
     }
 }
 
@@ -53,7 +65,7 @@ pub(crate) fn check_ptr<T>(p: *const T, name: impl fmt::Display) -> Result<()> {
             CrfStatus::CRF_ERR_MISALIGNED_POINTER,
             format_args!(
                 "{name} = {p:p} is not aligned to {} bytes",
-                std::mem::align_of::<T>()
+                core::mem::align_of::<T>()
             ),
         ));
     }
@@ -153,7 +165,7 @@ mod tests {
     fn pointer_checks() {
         let v = [1.0f64, 2.0, 3.0];
         assert_eq!(check_ptr(v.as_ptr(), "v"), Ok(()));
-        let null: *const f64 = std::ptr::null();
+        let null: *const f64 = core::ptr::null();
         assert_eq!(
             check_ptr(null, "q"),
             Err(Error(CrfStatus::CRF_ERR_NULL_POINTER))

@@ -1,20 +1,62 @@
-//! Opaque handles: a boxed, tagged wrapper around a core object with its own last-error
-//! message and a poison flag, and the checked ways in and out of it.
+//! Opaque handles: a boxed (without std: pooled), tagged wrapper around a core object with its
+//! own last-error message and a poison flag, and the checked ways in and out of it.
 
-use std::cell::{Cell, RefCell};
-use std::ffi::c_char;
+use core::cell::{Cell, RefCell};
+use core::ffi::c_char;
+#[cfg(feature = "std")]
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use super::ffi::{self, Error, Result, fail};
+#[cfg(feature = "std")]
+use super::ffi::Error;
+use super::ffi::{self, Result, fail};
 use super::message::{self, MessageBuf};
 use super::status::CrfStatus;
 
 /// What a handle wraps: its C-visible opaque type, a tag and a name for messages.
-pub(crate) trait Kind: Sized {
+pub(crate) trait Kind: Sized + 'static {
     /// The type C sees only behind a pointer.
     type Opaque;
     const MAGIC: u64;
     const NAME: &'static str;
+    /// Without a heap, the handles of this kind live in a fixed pool.
+    #[cfg(not(feature = "std"))]
+    fn pool() -> &'static Pool<Self>;
+}
+
+/// Handles a heap-free build can hand out at once, per kind.
+#[cfg(not(feature = "std"))]
+pub(crate) const POOL_SIZE: usize = 2;
+
+/// The fixed storage of one kind's handles. Zero-initialised (`live` all false, the slots
+/// uninitialised), so the pool takes RAM (.bss) but no flash.
+#[cfg(not(feature = "std"))]
+pub(crate) struct Slots<T> {
+    live: [bool; POOL_SIZE],
+    slots: [core::mem::MaybeUninit<Handle<T>>; POOL_SIZE],
+}
+
+#[cfg(not(feature = "std"))]
+pub(crate) type Pool<T> = super::single::Single<Slots<T>>;
+
+#[cfg(not(feature = "std"))]
+pub(crate) const fn empty_pool<T>() -> Pool<T> {
+    super::single::Single::new(Slots {
+        live: [false; POOL_SIZE],
+        slots: [const { core::mem::MaybeUninit::uninit() }; POOL_SIZE],
+    })
+}
+
+#[cfg(not(feature = "std"))]
+impl<T> Slots<T> {
+    /// The live handles, as pointers.
+    fn live(&mut self) -> impl Iterator<Item = (usize, *mut Handle<T>)> + '_ {
+        let live = self.live;
+        self.slots
+            .iter_mut()
+            .enumerate()
+            .filter(move |(i, _)| live[*i])
+            .map(|(i, s)| (i, s.as_mut_ptr()))
+    }
 }
 
 /// `repr(C)` puts the tag first, so it can be read before the type is trusted.
@@ -33,21 +75,70 @@ pub(crate) enum Access {
     Revive,
 }
 
+impl<T: Kind> Handle<T> {
+    fn new(inner: T) -> Self {
+        Self {
+            magic: T::MAGIC,
+            poisoned: Cell::new(false),
+            error: RefCell::new(MessageBuf::new()),
+            inner,
+        }
+    }
+}
+
 /// Boxes a new handle and hands it out as its opaque pointer.
-pub(crate) fn into_raw<T: Kind>(inner: T) -> *mut T::Opaque {
-    let handle = Box::new(Handle {
-        magic: T::MAGIC,
-        poisoned: Cell::new(false),
-        error: RefCell::new(MessageBuf::new()),
-        inner,
-    });
-    Box::into_raw(handle).cast()
+#[cfg(feature = "std")]
+pub(crate) fn into_raw<T: Kind>(inner: T) -> Result<*mut T::Opaque> {
+    Ok(Box::into_raw(Box::new(Handle::new(inner))).cast())
+}
+
+/// Puts a new handle in a free slot of the kind's pool and hands it out.
+#[cfg(not(feature = "std"))]
+pub(crate) fn into_raw<T: Kind>(inner: T) -> Result<*mut T::Opaque> {
+    // SAFETY: single context (`Single`); no reference into the pool outlives a crf call.
+    let pool = unsafe { &mut *T::pool().get() };
+    match pool.live.iter().position(|live| !live) {
+        Some(i) => {
+            pool.live[i] = true;
+            let h: *mut Handle<T> = pool.slots[i].write(Handle::new(inner));
+            Ok(h.cast())
+        }
+        None => Err(fail(
+            CrfStatus::CRF_ERR_NO_HANDLE,
+            format_args!(
+                "all {POOL_SIZE} {} handles are in use: free one first",
+                T::NAME
+            ),
+        )),
+    }
+}
+
+/// Without a heap a handle is valid only if it is one of the pool's live slots, so a foreign
+/// or freed pointer is refused without being read.
+#[cfg(not(feature = "std"))]
+unsafe fn resolve<T: Kind>(p: *const T::Opaque) -> Result<*mut Handle<T>> {
+    ffi::check_ptr(p.cast::<Handle<T>>(), format_args!("{} handle", T::NAME))?;
+    // SAFETY: as in `into_raw`.
+    let pool = unsafe { &mut *T::pool().get() };
+    pool.live()
+        .map(|(_, h)| h)
+        .find(|h| h.cast_const().cast::<T::Opaque>() == p)
+        .ok_or_else(|| {
+            fail(
+                CrfStatus::CRF_ERR_INVALID_HANDLE,
+                format_args!(
+                    "{p:p} is not a live {} handle (freed, or not handed out by this library)",
+                    T::NAME
+                ),
+            )
+        })
 }
 
 /// NULL, misaligned and wrongly tagged handles are rejected before anything else is read.
 ///
 /// # Safety
 /// A non-NULL aligned `p` must point to at least 8 readable bytes (a live crf handle).
+#[cfg(feature = "std")]
 unsafe fn resolve<T: Kind>(p: *const T::Opaque) -> Result<*mut Handle<T>> {
     let h = p.cast::<Handle<T>>();
     ffi::check_ptr(h, format_args!("{} handle", T::NAME))?;
@@ -79,7 +170,8 @@ impl<T: Kind> Handle<T> {
     }
 
     /// Turns a caught panic into a poisoned handle and a status.
-    fn poison(&self, payload: &(dyn std::any::Any + Send)) -> Error {
+    #[cfg(feature = "std")]
+    fn poison(&self, payload: &(dyn core::any::Any + Send)) -> Error {
         self.poisoned.set(true);
         fail(
             CrfStatus::CRF_ERR_PANIC,
@@ -113,8 +205,11 @@ pub(crate) unsafe fn call_mut<T: Kind>(
     ffi::entry(|| {
         let h = unsafe { &mut *resolve::<T>(p)? };
         let r = h.check_poison(access).and_then(|()| {
-            catch_unwind(AssertUnwindSafe(|| f(&mut h.inner)))
-                .unwrap_or_else(|p| Err(h.poison(&*p)))
+            #[cfg(feature = "std")]
+            return catch_unwind(AssertUnwindSafe(|| f(&mut h.inner)))
+                .unwrap_or_else(|p| Err(h.poison(&*p)));
+            #[cfg(not(feature = "std"))]
+            f(&mut h.inner)
         });
         if r.is_ok() && access == Access::Revive {
             h.poisoned.set(false);
@@ -134,7 +229,11 @@ pub(crate) unsafe fn call_ref<T: Kind>(
     ffi::entry(|| {
         let h = unsafe { &*resolve::<T>(p)? };
         let r = h.check_poison(Access::Normal).and_then(|()| {
-            catch_unwind(AssertUnwindSafe(|| f(&h.inner))).unwrap_or_else(|p| Err(h.poison(&*p)))
+            #[cfg(feature = "std")]
+            return catch_unwind(AssertUnwindSafe(|| f(&h.inner)))
+                .unwrap_or_else(|p| Err(h.poison(&*p)));
+            #[cfg(not(feature = "std"))]
+            f(&h.inner)
         });
         h.record(r)
     })
@@ -150,9 +249,23 @@ pub(crate) unsafe fn free<T: Kind>(p: *mut T::Opaque) {
     }
     ffi::entry(|| {
         let h = unsafe { resolve::<T>(p)? };
-        // Clear the tag so a later use of this dangling pointer is likely (not certain) caught.
-        unsafe { std::ptr::write_volatile(h.cast::<u64>(), 0) };
-        drop(unsafe { Box::from_raw(h) });
+        #[cfg(feature = "std")]
+        {
+            // Clear the tag so a later use of this dangling pointer is likely (not certain)
+            // caught.
+            unsafe { core::ptr::write_volatile(h.cast::<u64>(), 0) };
+            drop(unsafe { Box::from_raw(h) });
+        }
+        #[cfg(not(feature = "std"))]
+        {
+            // SAFETY: as in `into_raw`; `h` is one of the pool's live slots, dropped once.
+            let pool = unsafe { &mut *T::pool().get() };
+            let found = pool.live().find(|&(_, s)| s == h).map(|(i, _)| i);
+            if let Some(i) = found {
+                pool.live[i] = false;
+                unsafe { core::ptr::drop_in_place(h) };
+            }
+        }
         Ok(())
     });
 }
@@ -162,7 +275,7 @@ pub(crate) unsafe fn free<T: Kind>(p: *mut T::Opaque) {
 /// # Safety
 /// As for [`call_mut`].
 pub(crate) unsafe fn last_error<T: Kind>(p: *const T::Opaque) -> *const c_char {
-    let mut out = std::ptr::null();
+    let mut out = core::ptr::null();
     let status = ffi::entry(|| {
         let h = unsafe { resolve::<T>(p)? };
         out = unsafe { MessageBuf::c_str((*h).error.as_ptr()) };
@@ -196,7 +309,7 @@ mod tests {
 
     #[test]
     fn a_panic_poisons_the_handle_until_it_is_revived() {
-        let p = into_raw(Counter(0));
+        let p = into_raw(Counter(0)).expect("the heap build always has room");
         let bump = |c: &mut Counter| {
             c.0 += 1;
             Ok(())

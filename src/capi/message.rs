@@ -1,9 +1,9 @@
 //! Error messages in fixed-size buffers, so that failing calls on the real-time path allocate
 //! nothing: one per handle and one per thread (for errors with no handle, e.g. create).
 
-use std::cell::RefCell;
-use std::ffi::c_char;
-use std::fmt;
+use core::cell::RefCell;
+use core::ffi::c_char;
+use core::fmt;
 
 /// Longest message kept, in bytes including the terminating NUL; longer ones are truncated.
 pub const CRF_MESSAGE_CAPACITY: usize = 512;
@@ -37,7 +37,7 @@ impl MessageBuf {
 
     #[cfg(test)]
     pub fn as_str(&self) -> &str {
-        std::str::from_utf8(&self.bytes[..self.len]).expect("only whole characters are copied")
+        core::str::from_utf8(&self.bytes[..self.len]).expect("only whole characters are copied")
     }
 
     /// The message as a C string, valid while `this` is neither moved nor written.
@@ -45,7 +45,7 @@ impl MessageBuf {
     /// # Safety
     /// `this` must point to a live `MessageBuf`.
     pub unsafe fn c_str(this: *const MessageBuf) -> *const c_char {
-        unsafe { std::ptr::addr_of!((*this).bytes).cast() }
+        unsafe { core::ptr::addr_of!((*this).bytes).cast() }
     }
 }
 
@@ -65,10 +65,16 @@ impl fmt::Write for MessageBuf {
     }
 }
 
+#[cfg(feature = "std")]
 thread_local! {
     // Const-initialised and without `Drop`: no allocation or registration on first use.
     static LAST_ERROR: RefCell<MessageBuf> = const { RefCell::new(MessageBuf::new()) };
 }
+
+/// Without std: one message for the one execution context.
+#[cfg(not(feature = "std"))]
+static LAST_ERROR: super::single::Single<RefCell<MessageBuf>> =
+    super::single::Single::new(RefCell::new(MessageBuf::new()));
 
 /// Records the message of a failure in the calling thread.
 pub(crate) fn set_last(args: fmt::Arguments<'_>) {

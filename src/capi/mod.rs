@@ -20,6 +20,7 @@
 //! `tests/capi/capi_mirrors.rs` can walk them beside the core's structs and fail on any field
 //! the two do not share or a conversion does not carry to its namesake.
 
+#[cfg(feature = "std")]
 mod campaign;
 mod controller;
 mod controller_params;
@@ -30,14 +31,21 @@ mod ffi;
 mod handle;
 mod law_params;
 mod message;
+#[cfg(feature = "std")]
 mod plant;
+#[cfg(feature = "std")]
 mod plant_io;
+#[cfg(feature = "std")]
 mod plant_params;
 mod robot_params;
+#[cfg(not(feature = "std"))]
+mod single;
+#[cfg(feature = "std")]
 mod state;
 mod status;
 mod version;
 
+#[cfg(feature = "std")]
 pub use campaign::*;
 pub use controller::*;
 pub use controller_params::*;
@@ -45,10 +53,14 @@ pub use diagnostics::*;
 pub use enumeration::*;
 pub use law_params::*;
 pub use message::{CRF_MESSAGE_CAPACITY, crf_last_error};
+#[cfg(feature = "std")]
 pub use plant::*;
+#[cfg(feature = "std")]
 pub use plant_io::*;
+#[cfg(feature = "std")]
 pub use plant_params::*;
 pub use robot_params::*;
+#[cfg(feature = "std")]
 pub use state::*;
 pub use status::*;
 pub use version::*;

@@ -80,7 +80,7 @@ pub unsafe extern "C" fn crf_plant_create(
         let p = unsafe { ffi::read(params, "params")? };
         let core = p.to_core().map_err(|e| invalid(&e))?;
         let plant = Plant::new(core).map_err(|e| invalid(&e))?;
-        unsafe { out.write(handle::into_raw(plant)) };
+        unsafe { out.write(handle::into_raw(plant)?) };
         Ok(())
     })
 }

@@ -1,6 +1,6 @@
 //! Status codes of every fallible `crf_*` call.
 
-use std::ffi::c_char;
+use core::ffi::c_char;
 
 crate::enumeration::declare! {
     #[allow(non_camel_case_types)]
@@ -38,6 +38,9 @@ crate::enumeration::declare! {
         CRF_ERR_PANIC = -11, "ERR_PANIC", "ERR_PANIC",
             "A panic was caught inside the library; the handle is poisoned until reset or \
              restore";
+        CRF_ERR_NO_HANDLE = -12, "ERR_NO_HANDLE", "ERR_NO_HANDLE",
+            "Every handle of the library's fixed pool is in use (the heap-free build for \
+             microcontrollers); free one first";
     }
 }
 

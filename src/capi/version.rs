@@ -1,6 +1,6 @@
 //! Library and API versions.
 
-use std::ffi::c_char;
+use core::ffi::c_char;
 
 /// Version of the C API this header describes; bumped on every incompatible change of a
 /// function, struct or constant. Compare with `crf_api_version()` at start-up.

@@ -7,12 +7,15 @@
 use nalgebra::{SMatrix, Vector2};
 use serde::{Deserialize, Serialize};
 
+#[cfg(feature = "std")]
+use super::finite;
 use super::funnel::FunnelParams;
 use super::fuzzy::{self, RULES, Strengths};
 use super::reference::RefPoint;
-use super::{Controller, Counters, NotSampled, Signals, count, finite, report_funnel};
+use super::{Controller, Counters, NotSampled, Signals, count, report_funnel};
 use crate::params::{self, ParamResult};
 use crate::robot::{Dynamics, RobotParams};
+#[cfg(feature = "std")]
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
 /// Largest |z|/b used in the tangent barrier; beyond it the sample is clamped and counted.
@@ -155,7 +158,7 @@ impl Controller for Afftc {
                 z = z.signum() * Z_CLAMP * b;
                 clamped = true;
             }
-            let (sin, cos) = crate::trig::sin_cos(std::f64::consts::FRAC_PI_2 * z / b);
+            let (sin, cos) = crate::trig::sin_cos(core::f64::consts::FRAC_PI_2 * z / b);
             barrier[i] = sin / (b * cos * cos * cos); // φ_mᵢ η_bᵢ = tan/(b cos²)
             xi[i] = fuzzy::strengths(s[i], b);
             fuzzy_out[i] = self.theta_hat.column(i).dot(&xi[i]); // f̂ᵢ = θ̂ᵢᵀ ξ(sᵢ)
@@ -213,6 +216,7 @@ impl Controller for Afftc {
     }
 }
 
+#[cfg(feature = "std")]
 impl Snapshot for Afftc {
     fn save(&self, w: &mut Writer) {
         w.f64s(self.theta_hat.as_slice());

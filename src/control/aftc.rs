@@ -5,12 +5,15 @@
 use nalgebra::{SMatrix, Vector2};
 use serde::{Deserialize, Serialize};
 
+#[cfg(feature = "std")]
+use super::finite;
 use super::fourier::{self, Basis, N_BASIS};
 use super::funnel::{FunnelParams, FunnelPoint};
 use super::reference::RefPoint;
-use super::{Controller, Counters, NotSampled, Signals, count, finite, report_funnel};
+use super::{Controller, Counters, NotSampled, Signals, count, report_funnel};
 use crate::params::{self, ParamResult};
 use crate::robot::{Dynamics, RobotParams};
+#[cfg(feature = "std")]
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
 /// The observer gain Λ = Ψ′(e₂) the controller uses stays within [b/4, max(b, 25)] N·s/rad
@@ -77,7 +80,7 @@ impl AftcParams {
         chi_s: 0.5,
         gamma: [0.1, 0.1],
         adaptation: [2.0, 2.0],
-        omega_f: std::f64::consts::PI / 6.0,
+        omega_f: core::f64::consts::PI / 6.0,
         psi: PsiForm::P1,
         psi_quadratic: 3.0,
         psi_linear: 2.0,
@@ -323,6 +326,7 @@ impl Controller for Aftc {
     }
 }
 
+#[cfg(feature = "std")]
 impl Snapshot for Aftc {
     fn save(&self, w: &mut Writer) {
         w.f64s(self.w_hat.as_slice());

@@ -31,7 +31,7 @@ mod tests {
 
     #[test]
     fn matches_direct_evaluation() {
-        let w = std::f64::consts::PI / 6.0;
+        let w = core::f64::consts::PI / 6.0;
         for t in [0.0, 0.37, 11.0, 59.999] {
             let phi = basis(t, w);
             assert_eq!(phi[0], 1.0);

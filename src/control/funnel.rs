@@ -1,6 +1,8 @@
 //! Time-varying asymmetric bounds k_b(t) < e₁ < k_c(t) (12)-(14) and the barrier pieces of the
 //! BLF (15)-(24): S, μ, λ, and Λ₁ of the virtual control (22).
 
+#[cfg(not(feature = "std"))]
+use crate::math::Real;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -116,9 +118,9 @@ impl Bound {
         for i in 0..2 {
             if sign * self.offset[i] <= 0.0 {
                 return Err(fail(
-                    path(prefix, &format!("offset[{i}]")),
+                    path(prefix, format_args!("offset[{i}]")),
                     self.offset[i],
-                    format!(
+                    format_args!(
                         "{name}(t) must stay {rule}, but {name}(∞) = {}",
                         self.offset[i]
                     ),
@@ -127,9 +129,9 @@ impl Bound {
             let start = self.amplitude[i] + self.offset[i];
             if sign * start <= 0.0 {
                 return Err(fail(
-                    path(prefix, &format!("amplitude[{i}]")),
+                    path(prefix, format_args!("amplitude[{i}]")),
                     self.amplitude[i],
-                    format!("{name}(t) must stay {rule}, but {name}(0) = {start}"),
+                    format_args!("{name}(t) must stay {rule}, but {name}(0) = {start}"),
                 ));
             }
         }

@@ -1,6 +1,8 @@
 //! Single-input Gaussian fuzzy system for the AFFTC baseline (docs/equations.md §12, proposed completion):
 //! 7 rules with centres spread over (−b, b), normalised firing strengths ξ(s).
 
+#[cfg(not(feature = "std"))]
+use crate::math::Real;
 use nalgebra::SVector;
 
 pub const RULES: usize = 7;

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::params::{ParamError, fail, path};
 use crate::robot::RobotParams;
+#[cfg(feature = "std")]
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 pub use afftc::{Afftc, AfftcParams};
 pub use aftc::{Aftc, AftcParams};
@@ -72,6 +73,7 @@ pub struct Counters {
     pub output_limited: u64,
 }
 
+#[cfg(feature = "std")]
 impl Counters {
     fn save(&self, w: &mut Writer) {
         for c in [
@@ -206,7 +208,7 @@ impl OutputLimit {
     pub fn validate(&self, prefix: &str) -> Result<(), ParamError> {
         for i in 0..2 {
             let (lo, hi) = (self.min[i], self.max[i]);
-            let field = |f: &str| path(prefix, &format!("{f}[{i}]"));
+            let field = |f: &str| path(prefix, format_args!("{f}[{i}]"));
             if lo.is_nan() || lo > 0.0 {
                 return Err(fail(
                     field("min"),
@@ -221,7 +223,9 @@ impl OutputLimit {
                 return Err(fail(
                     field("max"),
                     hi,
-                    format!("must be above min[{i}] = {lo}: the range would be a single force"),
+                    format_args!(
+                        "must be above min[{i}] = {lo}: the range would be a single force"
+                    ),
                 ));
             }
         }
@@ -386,6 +390,7 @@ impl ControlUnit {
     }
 }
 
+#[cfg(feature = "std")]
 impl Snapshot for ControlUnit {
     fn save(&self, w: &mut Writer) {
         w.u64(self.params.algorithm as u64);
@@ -449,6 +454,7 @@ fn report_funnel(s: &mut Signals, f: &funnel::FunnelPoint, e1: &Vector2<f64>) ->
 }
 
 /// A restored adaptive state must be finite, or every later sample would be NaN.
+#[cfg(feature = "std")]
 fn finite<'a>(mut values: impl Iterator<Item = &'a f64>) -> Result<(), SnapshotError> {
     if values.all(|x| x.is_finite()) {
         Ok(())

@@ -5,10 +5,13 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
+#[cfg(feature = "std")]
+use super::finite;
 use super::funnel::FunnelParams;
 use super::reference::RefPoint;
-use super::{Controller, Counters, NotSampled, Signals, count, finite, report_funnel};
+use super::{Controller, Counters, NotSampled, Signals, count, report_funnel};
 use crate::params::{self, ParamResult};
+#[cfg(feature = "std")]
 use crate::snapshot::{Reader, Snapshot, SnapshotError, Writer};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -148,6 +151,7 @@ impl Controller for Pid {
     }
 }
 
+#[cfg(feature = "std")]
 impl Snapshot for Pid {
     fn save(&self, w: &mut Writer) {
         w.f64s(self.integral.as_slice());

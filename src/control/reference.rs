@@ -1,7 +1,7 @@
 //! Desired trajectory x₁d with analytic first and second derivatives (docs/equations.md §10):
 //! θ_d = 1 − cos(πt/35), φ_d = (2π/3) sin(πt/40) by default.
 
-use std::f64::consts::PI;
+use core::f64::consts::PI;
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};

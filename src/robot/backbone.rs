@@ -2,10 +2,12 @@
 //! force (docs/model.md §3): F = B(q) f, B = [[cos(β₁−φ), cos(β₂−φ)], [θ sin(β₁−φ), θ sin(β₂−φ)]].
 //! A post-processing helper only: det B = θ sin(2π/3) vanishes for the straight robot.
 
+#[cfg(not(feature = "std"))]
+use crate::math::Real;
 use nalgebra::{Matrix2, Vector2};
 
 /// Angular positions β₁ = 0, β₂ = 2π/3 of the two driving backbones on the disk.
-pub const BACKBONE_ANGLES: [f64; 2] = [0.0, 2.0 * std::f64::consts::FRAC_PI_3];
+pub const BACKBONE_ANGLES: [f64; 2] = [0.0, 2.0 * core::f64::consts::FRAC_PI_3];
 
 pub fn backbone_matrix(q: &Vector2<f64>) -> Matrix2<f64> {
     let (theta, phi) = (q[0], q[1]);
@@ -38,7 +40,7 @@ mod tests {
     fn determinant_is_theta_sin_two_thirds_pi() {
         for (theta, phi) in [(0.3, 0.1), (1.7, -2.0), (0.0, 1.0)] {
             let det = backbone_matrix(&Vector2::new(theta, phi)).determinant();
-            assert!((det - theta * (2.0 * std::f64::consts::FRAC_PI_3).sin()).abs() < 1e-14);
+            assert!((det - theta * (2.0 * core::f64::consts::FRAC_PI_3).sin()).abs() < 1e-14);
         }
     }
 

@@ -79,7 +79,7 @@ impl DisturbanceParams {
     pub fn validate(&self, prefix: &str) -> ParamResult {
         for (name, terms) in [("theta", &self.theta), ("phi", &self.phi)] {
             for (i, h) in terms.iter().enumerate() {
-                h.validate(&path(prefix, &format!("{name}[{i}]")))?;
+                h.validate(&path(prefix, format_args!("{name}[{i}]")))?;
             }
         }
         Ok(())

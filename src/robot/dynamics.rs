@@ -170,7 +170,7 @@ impl Dynamics {
     pub fn new(p: &RobotParams, mass_factor: f64) -> Self {
         let n = (p.disks as usize).clamp(1, MAX_DISKS);
         let radius = 0.5 * p.disk_diameter;
-        let disk_area = std::f64::consts::PI * radius * radius;
+        let disk_area = core::f64::consts::PI * radius * radius;
         let backbone_share = p.backbone_mass() / n as f64;
         let scale = mass_factor / p.r_norm;
         let mut nodes = [Node::default(); MAX_DISKS];

@@ -4,6 +4,8 @@
 //! bit): a fault that recovers (healthy again from `end`), and a stuck actuator (ρⱼ = 0 on one
 //! joint over a window), used by the robustness campaign.
 
+#[cfg(not(feature = "std"))]
+use crate::math::Real;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -195,7 +197,7 @@ impl FaultParams {
             return Err(fail(
                 path(prefix, "end"),
                 self.end,
-                format!("a recovering fault must end after its onset {}", self.onset),
+                format_args!("a recovering fault must end after its onset {}", self.onset),
             ));
         }
         if !(1..=2).contains(&self.stuck_joint) {
@@ -212,9 +214,9 @@ impl FaultParams {
                 self.rho_mean[i] - self.rho_sin_amplitude[i].hypot(self.rho_cos_amplitude[i]);
             if lowest < 0.0 {
                 return Err(fail(
-                    path(prefix, &format!("rho_mean[{i}]")),
+                    path(prefix, format_args!("rho_mean[{i}]")),
                     self.rho_mean[i],
-                    format!(
+                    format_args!(
                         "the gain fault would reach rho = {lowest} < 0 (a reversed actuator, not a fault)"
                     ),
                 ));

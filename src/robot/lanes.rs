@@ -5,7 +5,7 @@
 //! code with the same operations computes. The compiler does not vectorise the node loop well
 //! by itself (its SLP pass splits it into shuffles and spills), hence the explicit registers.
 
-use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 /// What the shape-function formulas need from a number: f64 itself or lanes of it.
 pub(crate) trait Lane:
@@ -55,7 +55,7 @@ pub(crate) use plain::F4;
 #[cfg(any(test, not(target_arch = "x86_64")))]
 mod plain {
     use super::{Lane, Lanes4};
-    use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+    use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
     #[derive(Debug, Clone, Copy, PartialEq)]
     pub(crate) struct F4(pub [f64; 4]);
@@ -76,7 +76,7 @@ mod plain {
                 type Output = $t;
                 #[inline(always)]
                 fn $method(self, o: $t) -> $t {
-                    $t(std::array::from_fn(|i| self.0[i] $op o.0[i]))
+                    $t(core::array::from_fn(|i| self.0[i] $op o.0[i]))
                 }
             }
         };
@@ -147,7 +147,7 @@ mod plain {
         }
         #[inline(always)]
         fn select(mask: Self, yes: Self, no: Self) -> Self {
-            F4(std::array::from_fn(|i| {
+            F4(core::array::from_fn(|i| {
                 if mask.0[i].to_bits() != 0 {
                     yes.0[i]
                 } else {
@@ -157,7 +157,7 @@ mod plain {
         }
         #[inline(always)]
         fn transpose(a: Self, b: Self, c: Self, d: Self) -> [Self; 4] {
-            std::array::from_fn(|i| F4([a.0[i], b.0[i], c.0[i], d.0[i]]))
+            core::array::from_fn(|i| F4([a.0[i], b.0[i], c.0[i], d.0[i]]))
         }
         #[inline(always)]
         fn interleave(x: Self, y: Self) -> [Self; 2] {
@@ -173,8 +173,8 @@ pub(crate) use x86::{Avx, Sse};
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use super::{Lane, Lanes4};
-    use std::arch::x86_64::*;
-    use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
+    use core::arch::x86_64::*;
+    use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
     // The SSE2 intrinsics are `unsafe` to call only because they carry
     // `#[target_feature(enable = "sse2")]`; SSE2 is part of every x86-64 CPU, which is what

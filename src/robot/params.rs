@@ -4,6 +4,8 @@
 //! masses or stiffnesses. The same struct describes the "true" plant (scaled by a mass factor) and
 //! the nominal model a controller uses.
 
+#[cfg(not(feature = "std"))]
+use crate::math::Real;
 use serde::{Deserialize, Serialize};
 
 use crate::params::{self, ParamResult, fail, path};
@@ -77,7 +79,7 @@ impl Default for RobotParams {
 impl RobotParams {
     /// Bending stiffness K_e = E (I_p + 3 I_s) / L in N·m/rad (generalised, before `r_norm`).
     pub fn bending_stiffness(&self) -> f64 {
-        let second_moment = |d: f64| std::f64::consts::PI * d.powi(4) / 64.0;
+        let second_moment = |d: f64| core::f64::consts::PI * d.powi(4) / 64.0;
         self.youngs_modulus
             * (second_moment(self.primary_diameter) + 3.0 * second_moment(self.secondary_diameter))
             / self.length
@@ -85,7 +87,7 @@ impl RobotParams {
 
     /// Mass of the four backbones, kg; lumped equally onto the moving disks.
     pub fn backbone_mass(&self) -> f64 {
-        let area = |d: f64| std::f64::consts::PI * d * d / 4.0;
+        let area = |d: f64| core::f64::consts::PI * d * d / 4.0;
         self.backbone_density
             * self.length
             * (area(self.primary_diameter) + 3.0 * area(self.secondary_diameter))
@@ -99,7 +101,7 @@ impl RobotParams {
             return Err(fail(
                 path(prefix, "disks"),
                 self.disks,
-                format!("must be between 1 and {MAX_DISKS}"),
+                format_args!("must be between 1 and {MAX_DISKS}"),
             ));
         }
         params::non_negative(prefix, "disk_diameter", self.disk_diameter)?;

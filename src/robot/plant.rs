@@ -2,6 +2,8 @@
 //! model scaled by a mass factor (ΔM, ΔC, ΔG), integrated by RK6 (or RK4) with the input held
 //! (ZOH).
 
+#[cfg(not(feature = "std"))]
+use crate::math::Real;
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
@@ -24,8 +26,8 @@ pub struct StepTooLong {
     pub internal_step: f64,
 }
 
-impl std::fmt::Display for StepTooLong {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl core::fmt::Display for StepTooLong {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(
             f,
             "a step of {:e} s needs {:.3e} internal steps of internal_step = {:e} s (at most {MAX_SUBSTEPS:e} per step): take shorter steps",
@@ -388,7 +390,8 @@ impl Plant {
         let tol = SLACK * h.abs().max(f64::EPSILON);
         let (mut switches, n) = faults.switches();
         let inside = &mut switches[..n];
-        inside.sort_by(f64::total_cmp);
+        // Unstable is enough: values equal under total_cmp have the same bits.
+        inside.sort_unstable_by(f64::total_cmp);
         let mut ta = t0;
         for &tb in inside.iter() {
             // A switch within `tol` of a segment end is that end (rounding of k·T).
@@ -579,6 +582,7 @@ impl Plant {
     }
 }
 
+#[cfg(feature = "std")]
 impl crate::snapshot::Snapshot for Plant {
     fn save(&self, w: &mut crate::snapshot::Writer) {
         w.f64(self.t);

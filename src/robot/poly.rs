@@ -4,7 +4,7 @@
 //! does the same element-wise IEEE multiplications and additions in the same order (Estrin's
 //! scheme, no fused multiply-add), so every form gives every lane the same bits.
 
-use std::ops::{Add, Mul};
+use core::ops::{Add, Mul};
 
 /// Coefficients per polynomial (degree + 1); Estrin's scheme below is written for 16.
 pub(crate) const TERMS: usize = 16;
@@ -78,8 +78,8 @@ pub(crate) use x86::{Avx, Avx512, Sse};
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use super::{ROWS, Row, Vf};
-    use std::arch::x86_64::*;
-    use std::ops::{Add, Mul};
+    use core::arch::x86_64::*;
+    use core::ops::{Add, Mul};
 
     /// Two lanes, SSE2 (every x86-64 CPU; `SAFETY: SSE2` below refers to that).
     #[derive(Clone, Copy)]
@@ -258,8 +258,8 @@ mod tests {
 
     fn rows() -> [Row; TERMS] {
         let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-        std::array::from_fn(|_| {
-            Row(std::array::from_fn(|_| {
+        core::array::from_fn(|_| {
+            Row(core::array::from_fn(|_| {
                 x ^= x << 13;
                 x ^= x >> 7;
                 x ^= x << 17;

@@ -4,12 +4,14 @@
 //! (θ = 0) where the closed forms cancel. Outside |θ| ≤ [`FIT_LIMIT`] the caller evaluates the
 //! disks exactly.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+#[cfg(not(feature = "std"))]
+use crate::math::Real;
+use core::sync::atomic::{AtomicBool, Ordering};
 
 use super::poly::{self, ROWS, Row, Simd, TERMS};
 
 /// The fitted range of |θ|, rad: every β_j then lies in [−π, π].
-pub const FIT_LIMIT: f64 = std::f64::consts::PI;
+pub const FIT_LIMIT: f64 = core::f64::consts::PI;
 
 /// Lanes of a table row: the sums' polynomial parts.
 pub(crate) const M11: usize = 0;
@@ -51,12 +53,12 @@ impl Table {
     /// table.
     pub(crate) fn fit(sums: impl Fn(f64) -> [f64; ROWS]) -> Self {
         let n = TERMS;
-        let angle = |i: usize| std::f64::consts::PI * (i as f64 + 0.5) / n as f64;
-        let values: [[f64; ROWS]; TERMS] = std::array::from_fn(|i| {
+        let angle = |i: usize| core::f64::consts::PI * (i as f64 + 0.5) / n as f64;
+        let values: [[f64; ROWS]; TERMS] = core::array::from_fn(|i| {
             let u = crate::trig::cos(angle(i));
             let theta = ((u + 1.0) * 0.5).sqrt() * FIT_LIMIT;
             let s = sums(theta);
-            std::array::from_fn(|r| s[r] / theta.powi(THETA_POWER[r] as i32))
+            core::array::from_fn(|r| s[r] / theta.powi(THETA_POWER[r] as i32))
         });
         // Chebyshev coefficients c_k = (2/n) Σᵢ f(uᵢ) T_k(uᵢ), c₀ halved.
         let mut cheb = [[0.0; ROWS]; TERMS];
@@ -99,6 +101,6 @@ impl Table {
         let u = x * (2.0 / (FIT_LIMIT * FIT_LIMIT)) - 1.0;
         let p = poly::eval(&self.c, u, simd);
         let power = [1.0, theta, x];
-        std::array::from_fn(|r| p[r] * power[THETA_POWER[r] as usize])
+        core::array::from_fn(|r| p[r] * power[THETA_POWER[r] as usize])
     }
 }
