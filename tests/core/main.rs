@@ -17,6 +17,7 @@ mod doc_references;
 mod dynamics;
 mod fault_schedule;
 mod integrator;
+mod libm_maths;
 mod no_alloc;
 mod output_limit;
 mod scenario;
