@@ -1223,6 +1223,48 @@ const char *crf_plant_last_error(const struct CrfPlant *p);
 CrfStatus crf_plant_default_params(struct CrfPlantParams *out);
 
 /**
+ * Signals per sample that `crf_simulate` writes: the columns of `crf simulate --out`.
+ *
+ * # Safety
+ * Always safe to call, from any thread.
+ */
+size_t crf_simulate_columns(void);
+
+/**
+ * Writes the name of column `index` (`"time"`, `"theta"`, … as in the CSV header),
+ * NUL-terminated; `*written` as for `crf_campaign_scenario`. An index past the last returns
+ * `CRF_ERR_INVALID_ARGUMENT`.
+ *
+ * # Safety
+ * `buf` must be NULL or point to `capacity` writable bytes; `written` must be NULL or point to
+ * a writable, aligned `size_t`. Any thread.
+ */
+CrfStatus crf_simulate_column(size_t index, char *buf, size_t capacity, size_t *written);
+
+/**
+ * Runs one scenario (TOML text, as `crf scenario` prints; `algorithm` as for
+ * `crf_run_scenario`) and writes every sample's signals to `out`, row-major:
+ * `crf_simulate_columns()` doubles per sample, in the CSV's column order, the very values
+ * `crf simulate --out` prints. `*rows` receives the number of samples written.
+ *
+ * The buffer must hold the whole run: if `capacity` (in doubles) is smaller, nothing runs,
+ * `*rows` receives the samples the run has and the call returns `CRF_ERR_BUFFER_TOO_SMALL`
+ * (`out` may be NULL when `capacity` is 0, to ask). A run that turns non-finite stops at that
+ * sample, as `crf simulate` does, and writes fewer rows. A scenario that does not parse or
+ * validate returns `CRF_ERR_INVALID_PARAMETER`.
+ *
+ * # Safety
+ * `scenario` must be NULL or a NUL-terminated string; `out` must be NULL or point to
+ * `capacity` writable, aligned doubles; `rows` must point to a writable, aligned `size_t`.
+ * Any thread.
+ */
+CrfStatus crf_simulate(const char *scenario,
+                       int32_t algorithm,
+                       double *out,
+                       size_t capacity,
+                       size_t *rows);
+
+/**
  * Writes to `*size` the number of bytes `crf_controller_save_state` needs now (it grows by 48
  * bytes while an external reference is set).
  *

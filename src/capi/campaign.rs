@@ -16,7 +16,7 @@ use crate::control::Algorithm;
 use crate::sim::campaign::{self, Config, Draw, output, report};
 use crate::sim::{self, Scenario};
 
-unsafe fn text_out(
+pub(super) unsafe fn text_out(
     text: &str,
     buf: *mut c_char,
     capacity: usize,
@@ -39,7 +39,7 @@ unsafe fn text_out(
     Ok(())
 }
 
-unsafe fn text_in<'a>(p: *const c_char, name: &str) -> Result<&'a str> {
+pub(super) unsafe fn text_in<'a>(p: *const c_char, name: &str) -> Result<&'a str> {
     ffi::check_ptr(p, name)?;
     unsafe { CStr::from_ptr(p) }.to_str().map_err(|e| {
         fail(
@@ -113,23 +113,33 @@ pub unsafe extern "C" fn crf_run_scenario(
     written: *mut usize,
 ) -> CrfStatus {
     entry(|| {
-        let text = unsafe { text_in(scenario, "scenario") }?;
-        let a = if algorithm == 0 {
-            None
-        } else {
-            Some(self::algorithm(algorithm)?)
-        };
+        let s = unsafe { scenario_in(scenario, algorithm) }?;
         ffi::check_ptr(buf, "buf")?;
-        let invalid = |e: &dyn std::fmt::Display| {
-            fail(CrfStatus::CRF_ERR_INVALID_PARAMETER, format_args!("{e}"))
-        };
-        let mut s = Scenario::from_toml(text).map_err(|e| invalid(&e))?;
-        if let Some(a) = a {
-            s.controller.algorithm = a;
-        }
         let summary = sim::run(&s, |_| {}).map_err(|e| invalid(&e))?;
         unsafe { text_out(&summary.to_toml(), buf, capacity, written) }
     })
+}
+
+pub(super) fn invalid(e: &dyn std::fmt::Display) -> super::ffi::Error {
+    fail(CrfStatus::CRF_ERR_INVALID_PARAMETER, format_args!("{e}"))
+}
+
+/// The scenario of a TOML text with `algorithm` 0 (its own controller) or a `CrfAlgorithm`.
+///
+/// # Safety
+/// `scenario` must be NULL or a NUL-terminated string.
+pub(super) unsafe fn scenario_in(scenario: *const c_char, algorithm: i32) -> Result<Scenario> {
+    let text = unsafe { text_in(scenario, "scenario") }?;
+    let a = if algorithm == 0 {
+        None
+    } else {
+        Some(self::algorithm(algorithm)?)
+    };
+    let mut s = Scenario::from_toml(text).map_err(|e| invalid(&e))?;
+    if let Some(a) = a {
+        s.controller.algorithm = a;
+    }
+    Ok(s)
 }
 
 /// Runs scenario `index` of the campaign with `seed` (runs of `t_end` seconds) with controller

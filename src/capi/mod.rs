@@ -38,6 +38,8 @@ mod plant_io;
 #[cfg(feature = "std")]
 mod plant_params;
 mod robot_params;
+#[cfg(feature = "std")]
+mod simulate;
 #[cfg(not(feature = "std"))]
 mod single;
 #[cfg(feature = "std")]
@@ -60,6 +62,8 @@ pub use plant_io::*;
 #[cfg(feature = "std")]
 pub use plant_params::*;
 pub use robot_params::*;
+#[cfg(feature = "std")]
+pub use simulate::*;
 #[cfg(feature = "std")]
 pub use state::*;
 pub use status::*;

@@ -67,15 +67,18 @@ pub const COLUMNS: &[&str] = &[
     "xi2",
 ];
 
+/// Signals per sample: the length of a CSV line and of a row of `crf_simulate`.
+pub const N_COLUMNS: usize = COLUMNS.len();
+
 pub fn write_header(w: &mut impl Write) -> io::Result<()> {
     writeln!(w, "{}", COLUMNS.join(","))
 }
 
-/// Shortest round-trip formatting, so a reader gets the exact f64 back.
-pub fn write_row(w: &mut impl Write, r: &Row) -> io::Result<()> {
+/// The sample's signals in the order of [`COLUMNS`] (`bound_ok` as 0 or 1).
+pub fn values(r: &Row) -> [f64; N_COLUMNS] {
     let c = &r.control;
     let p = &r.plant;
-    let v = [
+    [
         r.t,
         r.q[0],
         r.q[1],
@@ -114,9 +117,12 @@ pub fn write_row(w: &mut impl Write, r: &Row) -> io::Result<()> {
         p.d[1],
         p.xi[0],
         p.xi[1],
-    ];
-    debug_assert_eq!(v.len(), COLUMNS.len());
-    for (i, x) in v.iter().enumerate() {
+    ]
+}
+
+/// Shortest round-trip formatting, so a reader gets the exact f64 back.
+pub fn write_row(w: &mut impl Write, r: &Row) -> io::Result<()> {
+    for (i, x) in values(r).iter().enumerate() {
         if i > 0 {
             w.write_all(b",")?;
         }

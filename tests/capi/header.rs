@@ -446,11 +446,12 @@ mod c_api {
     }
 
     /// The topics, by the file of src/capi/ that defines an item, in page order.
-    const TOPICS: [(&str, &[&str]); 10] = [
+    const TOPICS: [(&str, &[&str]); 11] = [
         ("Controller", &["controller.rs"]),
         ("Plant", &["plant.rs"]),
         ("Saving and restoring state", &["state.rs"]),
         ("Campaigns and scenarios", &["campaign.rs"]),
+        ("Trajectories", &["simulate.rs"]),
         ("Errors", &["status.rs", "message.rs"]),
         ("Versions", &["version.rs"]),
         ("Enumerations", &["enumeration.rs"]),
