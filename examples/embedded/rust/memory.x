@@ -1,0 +1,6 @@
+/* qemu's mps2-an500 (Cortex-M7): ZBT SSRAM1 at 0 holds the image, SSRAM2/3 at 0x20000000. */
+MEMORY
+{
+  FLASH : ORIGIN = 0x00000000, LENGTH = 4M
+  RAM   : ORIGIN = 0x20000000, LENGTH = 4M
+}
