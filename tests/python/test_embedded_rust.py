@@ -49,8 +49,10 @@ def firmware():
                     "built")
     start = time.perf_counter()
     # The firmware's own workspace and .cargo/config.toml (target, CPU, linker script): cargo
-    # is run from its directory, with no CARGO_* settings of an outer cargo leaking in.
-    env = {k: v for k, v in os.environ.items() if not k.startswith("CARGO_")}
+    # is run from its directory, with no CARGO_* settings of an outer cargo leaking in, and no
+    # RUSTFLAGS, which would replace the config's flags (the CPU, the linker script).
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith("CARGO_") and k not in ("RUSTFLAGS", "RUSTDOCFLAGS")}
     env["CRF_FIRMWARE_PRINT_EVERY"] = "1"
     subprocess.run(["cargo", "build", "--release", "--locked"], cwd=FIRMWARE, env=env,
                    check=True)
