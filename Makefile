@@ -13,7 +13,7 @@ PY := $(VENV)/bin/python
 FMUS := fmu/ContinuumRobot.fmu fmu/AftcController.fmu
 CLOSED_LOOP_FMU := fmu/ClosedLoop.fmu
 
-.PHONY: help all build fmu dist venv cff-venv test lint rust-test py-test demo figures bench generate clean sysdeps interop wheel py-crf compat
+.PHONY: help all build fmu dist venv cff-venv test lint rust-test py-test demo figures bench generate clean sysdeps interop wheel wheel-venv py-crf compat
 
 all: fmu ## The default target: the same as make fmu
 
@@ -84,17 +84,33 @@ $(CFF_VENV)/.installed: tests/python/requirements-cff.txt
 
 cff-venv: $(CFF_VENV)/.installed ## Create .venv-cff with the pinned cffconvert (tests/python/requirements-cff.txt)
 
-# The crf Python package (python/crf: ctypes binding, campaign on Dask) as a wheel bundling
-# this build's libcrf, written by a standard-library script (no build backend to pin);
-# `pip install` of it is all a Dask worker needs (docs/campaign.md §6). Always rebuilt and
-# reinstalled into .venv: it takes a second, and a stale library would fail the identity check.
-WHEEL_DIR := target/wheels
-wheel: build venv ## Build the crf Python package (ctypes binding, Dask campaign) as a wheel
-	$(PY) python/build_wheel.py --lib target/release/libcrf.so --out $(WHEEL_DIR)
+# maturin, zig, cffi and twine, pinned, in a venv of their own (tests/python/requirements-wheel.txt).
+WHEEL_VENV := .venv-wheel
+$(WHEEL_VENV)/.installed: tests/python/requirements-wheel.txt
+	$(PYTHON) -m venv $(WHEEL_VENV)
+	$(WHEEL_VENV)/bin/python -m pip install --quiet --disable-pip-version-check \
+	    -r tests/python/requirements-wheel.txt
+	touch $@
 
-py-crf: wheel ## Install the crf wheel into .venv
+wheel-venv: $(WHEEL_VENV)/.installed ## Create .venv-wheel with the pinned maturin, zig, cffi and twine
+
+# The crf Python package (python/crf: the cffi binding maturin generates from include/crf.h,
+# the campaign on Dask) as wheels bundling libcrf, built by maturin (pyproject.toml) for
+# WHEEL_PLATFORMS (default: PLATFORMS): manylinux2014 x86-64 and aarch64 linked by zig,
+# win_amd64, macOS x86-64 and arm64 (scripts/wheels.sh); `pip install` of one is all a Dask
+# worker needs (docs/campaign.md §6). Always rebuilt: cargo decides what is stale.
+WHEEL_DIR := target/wheels
+WHEEL_PLATFORMS ?= $(PLATFORMS)
+wheel: wheel-venv ## Build the crf Python package (cffi binding, Dask campaign) as manylinux, Windows and macOS wheels
+	WHEEL_PLATFORMS="$(WHEEL_PLATFORMS)" scripts/wheels.sh $(WHEEL_VENV) $(WHEEL_DIR)
+
+# The Linux x86-64 wheel only (a target-specific value reaches the wheel prerequisite), so
+# `make test` builds no cross wheel; reinstalled every time, as a stale library would fail the
+# identity check.
+py-crf: WHEEL_PLATFORMS = linux64
+py-crf: wheel venv ## Install the Linux x86-64 crf wheel into .venv
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --force-reinstall \
-	    $(WHEEL_DIR)/crf-*.whl
+	    $(WHEEL_DIR)/crf-*manylinux*_x86_64.whl
 
 lint: ## cargo fmt --check and cargo clippy -D warnings
 	$(CARGO) fmt --all -- --check
@@ -207,7 +223,8 @@ generate: ## Regenerate the checked-in generated files (model descriptions, head
 
 clean: ## Remove the build, the FMUs, results/, dist/ and the virtual environments
 	$(CARGO) clean
-	rm -rf $(FMUS) fmu/fmi3 fmu/ClosedLoop.ssp $(CLOSED_LOOP_FMU) results dist $(VENV) $(CFF_VENV)
+	rm -rf $(FMUS) fmu/fmi3 fmu/ClosedLoop.ssp $(CLOSED_LOOP_FMU) results dist $(VENV) $(CFF_VENV) \
+	    $(WHEEL_VENV)
 
 # The controller robustness campaign (docs/campaign.md §1; 1000 random fault scenarios x 3
 # controllers, 60 s each, on all cores); `crf campaign --help` for the options.

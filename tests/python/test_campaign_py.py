@@ -23,9 +23,17 @@ def native(tmp_path_factory):
 
 
 def test_the_package_carries_this_build_of_the_library():
+    """The installed library is the one of the wheel `make wheel` built last (maturin builds
+    it, zig links it: not target/release/libcrf.so)."""
     import hashlib
+    import re
+    import zipfile
 
-    built = hashlib.sha256((ROOT / "target/release/libcrf.so").read_bytes()).hexdigest()
+    wheels = sorted((ROOT / "target/wheels").glob("crf-*manylinux*_x86_64.whl"))
+    assert len(wheels) == 1, "no Linux x86-64 wheel: run make py-crf"
+    with zipfile.ZipFile(wheels[0]) as z:
+        name = next(n for n in z.namelist() if re.fullmatch(r"crf/_native/[^/]+\.so", n))
+        built = hashlib.sha256(z.read(name)).hexdigest()
     assert crf.identity()["sha256"] == built, "stale wheel: run make py-crf"
     assert crf.__version__ == subprocess.run([str(CRF), "--version"], capture_output=True,
                                              text=True).stdout.split()[1]

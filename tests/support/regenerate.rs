@@ -13,7 +13,9 @@ pub fn regenerating() -> bool {
 /// `path` against `generated`: written first when [`regenerating`], then compared.
 pub fn check_file(path: &Path, generated: &(impl AsRef<[u8]> + ?Sized)) {
     let generated = generated.as_ref();
-    if regenerating() {
+    // An unchanged file keeps its modification time: build.rs reruns (and crf recompiles)
+    // when include/crf.h is touched.
+    if regenerating() && std::fs::read(path).ok().as_deref() != Some(generated) {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(path, generated).unwrap();
     }
