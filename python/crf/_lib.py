@@ -68,7 +68,8 @@ def _enumerations():
         items, i = {}, 0
         c_name, name = ffi.new("const char **"), ffi.new("const char **")
         value = ffi.new("int32_t *")
-        while _lib.crf_enumeration_item(e, i, c_name, name, value) == 0:  # an error: past the last
+        # An item past the last is an error: the loop ends there.
+        while _lib.crf_enumeration_item(e, i, c_name, name, value) == _lib.CRF_OK:
             items[_string(c_name[0])] = (_string(name[0]), value[0])
             i += 1
         out[ty] = items
@@ -84,11 +85,11 @@ ALGORITHMS = {name.lower(): value for name, value in ENUMERATIONS["CrfAlgorithm"
 # CrfStatus by C name.
 STATUS = {c_name: value for c_name, (_, value) in ENUMERATIONS["CrfStatus"].items()}
 
-_BUFFER_TOO_SMALL = STATUS["CRF_ERR_BUFFER_TOO_SMALL"]
+_BUFFER_TOO_SMALL = _lib.CRF_ERR_BUFFER_TOO_SMALL
 
 
 def _check(function, status):
-    if status != 0:
+    if status != _lib.CRF_OK:
         raise CrfError(function, _string(_lib.crf_status_name(status)),
                        _string(_lib.crf_last_error()))
 
