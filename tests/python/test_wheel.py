@@ -26,9 +26,6 @@ HEADER = ROOT / "include" / "crf.h"
 TAGS = re.compile(r"py3-none-(manylinux_2_17_(x86_64|aarch64)|win_amd64|macosx_\d+_\d+_(x86_64|arm64))")
 LIBRARY = re.compile(r"crf/_native/(lib_native\.so|lib_native\.dylib|_native\.dll)")
 
-pytestmark = pytest.mark.skipif(not LINUX64, reason="no Linux x86-64 wheel: run make wheel")
-
-
 def pins(*names):
     """The `name==version` lines of requirements-wheel.txt for names."""
     text = (ROOT / "tests/python/requirements-wheel.txt").read_text()
@@ -97,6 +94,7 @@ def test_twine_check_passes_on_every_wheel():
 
 
 def test_the_wheel_in_a_fresh_venv_runs_a_scenario_as_crf_simulate(tmp_path):
+    assert len(LINUX64) == 1, "no Linux x86-64 wheel in target/wheels: run make py-crf"
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=120)
     py = venv / "bin" / "python"
