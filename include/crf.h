@@ -1223,6 +1223,27 @@ const char *crf_plant_last_error(const struct CrfPlant *p);
 CrfStatus crf_plant_default_params(struct CrfPlantParams *out);
 
 /**
+ * Parses a scenario (TOML text, as `crf scenario` prints; keys it leaves out keep the paper
+ * scenario's values, so `""` is the paper scenario) and writes its plant parameters, its
+ * controller parameters (`algorithm` 0 keeps the scenario's controller, a `CrfAlgorithm`
+ * replaces it), its end time t_end (s) and its sampling period T (s). Each output may be NULL
+ * when not wanted. A scenario that does not parse or validate returns
+ * `CRF_ERR_INVALID_PARAMETER` with the field and value in the message; on any error nothing
+ * is written.
+ *
+ * # Safety
+ * `scenario` must be NULL or a NUL-terminated string; `plant`, `controller`, `t_end` and
+ * `sample_period` must each be NULL or point to a writable, aligned value of its type.
+ * Any thread.
+ */
+CrfStatus crf_scenario_params(const char *scenario,
+                              int32_t algorithm,
+                              struct CrfPlantParams *plant,
+                              struct CrfControllerParams *controller,
+                              double *t_end,
+                              double *sample_period);
+
+/**
  * Signals per sample that `crf_simulate` writes: the columns of `crf simulate --out`.
  *
  * # Safety

@@ -39,6 +39,8 @@ mod plant_io;
 mod plant_params;
 mod robot_params;
 #[cfg(feature = "std")]
+mod scenario;
+#[cfg(feature = "std")]
 mod simulate;
 #[cfg(not(feature = "std"))]
 mod single;
@@ -62,6 +64,8 @@ pub use plant_io::*;
 #[cfg(feature = "std")]
 pub use plant_params::*;
 pub use robot_params::*;
+#[cfg(feature = "std")]
+pub use scenario::*;
 #[cfg(feature = "std")]
 pub use simulate::*;
 #[cfg(feature = "std")]

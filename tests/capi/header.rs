@@ -450,7 +450,7 @@ mod c_api {
         ("Controller", &["controller.rs"]),
         ("Plant", &["plant.rs"]),
         ("Saving and restoring state", &["state.rs"]),
-        ("Campaigns and scenarios", &["campaign.rs"]),
+        ("Campaigns and scenarios", &["campaign.rs", "scenario.rs"]),
         ("Trajectories", &["simulate.rs"]),
         ("Errors", &["status.rs", "message.rs"]),
         ("Versions", &["version.rs"]),

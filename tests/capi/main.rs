@@ -13,6 +13,7 @@ mod capi_errors;
 mod capi_examples;
 mod capi_mirrors;
 mod capi_no_alloc;
+mod capi_scenario;
 mod capi_simulate;
 mod capi_state;
 mod fmi2_header;
