@@ -26,9 +26,9 @@ HEADER = ROOT / "include" / "crf.h"
 TAGS = re.compile(r"py3-none-(manylinux_2_17_(x86_64|aarch64)|win_amd64|macosx_\d+_\d+_(x86_64|arm64))")
 LIBRARY = re.compile(r"crf/_native/(lib_native\.so|lib_native\.dylib|_native\.dll)")
 
-def pins(*names):
-    """The `name==version` lines of requirements-wheel.txt for names."""
-    text = (ROOT / "tests/python/requirements-wheel.txt").read_text()
+def pins(*names, file="requirements-wheel.txt"):
+    """The `name==version` lines of tests/python/`file` for names."""
+    text = (ROOT / "tests/python" / file).read_text()
     got = {m[1].lower(): m[0] for m in re.findall(r"^(([\w.-]+)==\S+)$", text, re.M)}
     return [got[n.lower()] for n in names]
 
@@ -99,7 +99,8 @@ def test_the_wheel_in_a_fresh_venv_runs_a_scenario_as_crf_simulate(tmp_path):
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=120)
     py = venv / "bin" / "python"
     subprocess.run([str(py), "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
-                    str(LINUX64[0]), *pins("cffi", "pycparser")], check=True, timeout=300)
+                    str(LINUX64[0]), *pins("cffi", "pycparser"),
+                    *pins("numpy", file="requirements.txt")], check=True, timeout=300)
     toml = tmp_path / "s.toml"
     code = ("import json, sys, crf; "
             "text = crf.scenario(7, 2, 'pid', 3.0); open(sys.argv[1], 'w').write(text); "
