@@ -35,7 +35,8 @@ export CRF_TOOLS := $(TOOLS)
 # it left out and why) into a stage it empties first, so only this run's binaries are packed.
 LIB_STAGE := target/fmu-libs
 
-# RECORD=1 on a measuring target (fmu, bench, bench-fmi, bench-fmi-ir, campaign, bench-campaign)
+# RECORD=1 on a measuring target (fmu, bench, bench-fmi, bench-fmi-ir, campaign, bench-campaign,
+# bench-py)
 # writes what it measured into the one results file, docs/figures.json; `make generate` then
 # rewrites the tables of README.md and docs/ from it (scripts/figures.py;
 # tests/python/test_figures.py fails when a table differs from the file).
@@ -243,6 +244,15 @@ bench-campaign: py-crf ## Campaign throughput: crf campaign against Dask on 1 an
 	$(PY) benches/campaign_dask.py --n 32 --chunk 4 --repeat 2 > target/bench-campaign.txt; \
 	    s=$$?; cat target/bench-campaign.txt; exit $$s
 	$(if $(RECORD),$(FIGURES) record campaign-throughput target/bench-campaign.txt)
+
+# crf.simulate against the native runner, the 60 s paper scenario, interleaved
+# (docs/python.md): the Python package must stay within twice `crf simulate`'s time.
+.PHONY: bench-py
+bench-py: py-crf build ## crf.simulate against crf simulate, 60 s paper scenario (RECORD=1: into docs/figures.json)
+	@mkdir -p target
+	$(PY) benches/python_simulate.py --runs 11 > target/bench-py.txt; \
+	    s=$$?; cat target/bench-py.txt; exit $$s
+	$(if $(RECORD),$(FIGURES) record python-simulate target/bench-py.txt)
 
 # The same campaign as Dask tasks on a local cluster of 2 worker processes (docs/campaign.md
 # §6); the files are byte for byte those of `make campaign`.

@@ -338,8 +338,22 @@ def t_campaign_throughput(f):
     return lines
 
 
+def t_python_simulate(f):
+    g = f.group("python-simulate")
+    labels = {"crf simulate": "`crf simulate --t-end 60` (native runner, summary only)",
+              "crf simulate --out": "`crf simulate --t-end 60 --out run.csv` (every sample to CSV)",
+              "crf.simulate": "`crf.simulate(t_end=60.0)` (every sample into NumPy arrays)"}
+    rows = [[labels.get(k, k), duration(f.get("python-simulate", k))]
+            for k in f.keys("python-simulate") if k != "ratio"]
+    lines = table(["60 s AFTC paper scenario, per run", "median wall time"], rows)
+    lines += ["", f"crf.simulate / crf simulate: {f.get('python-simulate', 'ratio'):.2f} "
+              f"(goal < 2); medians of {g['runs']} interleaved runs, {g['samples']} samples."]
+    return lines + f.footer("python-simulate")
+
+
 TABLES = {
     "machine": t_machine,
+    "python-simulate": t_python_simulate,
     "campaign-throughput": t_campaign_throughput,
     "performance": t_performance,
     "core-benchmarks": t_core,
@@ -456,6 +470,20 @@ def parse_fmpy_loop(text):
 
 
 PER_SCENARIO = "CPU per scenario"
+
+
+def parse_python_simulate(text):
+    """benches/python_simulate.py: `python-simulate NAME  median X ms` and the ratio line ->
+    ({NAME: ns, "ratio": r}, the run's settings)."""
+    setup = re.search(r"^60 s AFTC paper scenario, (\d+) samples x \d+ signals, median of (\d+) "
+                      r"interleaved runs:$", text, re.M)
+    out = {m.group(1): round(float(m.group(2)) * 1e6) for m in
+           re.finditer(r"^python-simulate (\S.*?)  median ([0-9.]+) ms", text, re.M)}
+    ratio = re.search(r"^python-simulate ratio  ([0-9.]+)", text, re.M)
+    if not setup or not out or not ratio:
+        return {}, {}
+    out["ratio"] = float(ratio.group(1))
+    return out, {"samples": int(setup.group(1)), "runs": int(setup.group(2))}
 
 
 def parse_campaign_throughput(text):
@@ -648,6 +676,7 @@ COMMANDS = {
     "masters": "make record-masters",
     "model-exchange": "make record-model-exchange",
     "campaign-throughput": "make bench-campaign RECORD=1",
+    "python-simulate": "make bench-py RECORD=1",
 }
 
 
@@ -666,6 +695,10 @@ def record(root, group, source):
         figures = parse_instructions(text)
     elif group == "fmpy-loop":
         figures = parse_fmpy_loop(text)
+    elif group == "python-simulate":
+        figures, extra = parse_python_simulate(text)
+        store(root, group, figures, COMMANDS[group], extra=extra)
+        return
     elif group == "campaign-throughput":
         figures, extra = parse_campaign_throughput(text)
         store(root, group, figures, COMMANDS[group], extra=extra)

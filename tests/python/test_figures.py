@@ -132,6 +132,18 @@ def test_the_callgrind_and_fmpy_outputs_are_read():
     assert figures.parse_fmpy_loop(loop) == {"plain FMU2Slave": 12.5, "raw ctypes": 5.2}
 
 
+def test_the_python_simulate_bench_output_is_read():
+    out = ("60 s AFTC paper scenario, 60001 samples x 38 signals, median of 11 interleaved runs:\n"
+           "python-simulate crf simulate  median 128.64 ms  (min 89.07, max 166.56)\n"
+           "python-simulate crf simulate --out  median 887.71 ms  (min 859.99, max 1074.40)\n"
+           "python-simulate crf.simulate  median 179.25 ms  (min 112.48, max 215.47)\n"
+           "python-simulate ratio  1.393  (crf.simulate / crf simulate; goal < 2)\n")
+    assert figures.parse_python_simulate(out) == (
+        {"crf simulate": 128_640_000, "crf simulate --out": 887_710_000, "crf.simulate": 179_250_000,
+         "ratio": 1.393}, {"samples": 60001, "runs": 11})
+    assert figures.parse_python_simulate(out.split("python-simulate ratio")[0]) == ({}, {})
+
+
 def test_the_platform_and_master_test_lines_are_read():
     out = """
 FMI 3.0 aarch64-linux under qemu, aftc: max |de1| = 0 rad, 3.4 s
