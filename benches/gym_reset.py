@@ -1,4 +1,4 @@
-"""What a reset of crf.gym's ContinuumRobot-v0 costs beside a step (docs/gym.md §4).
+"""What a reset of crf.gym's ContinuumRobot-v0 costs beside a step (docs/gym.md §5).
 
     .venv/bin/python benches/gym_reset.py [--repeat 200]
 

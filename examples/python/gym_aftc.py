@@ -4,16 +4,17 @@ robot through the Gymnasium interface, and its tracking error e1 is the native r
 The policy is a `crf.Controller` of the episode's own scenario: at each step it samples at the
 observation's time t_k (info["t"]) with the observed q, q_dot, the environment holds that u_F
 over the step, and the policy commits the sample with the step's length (info["h"]). That is
-the order of the native closed loop (src/sim/runner.rs), so e1 at every sample, and the
-summary's RMSE, max mu and samples outside the bounds built from it, equal `crf.run_scenario`
-(what `crf simulate` prints) of the same scenario text bit for bit.
+the order of the native closed loop (src/sim/runner.rs), so e1 at every sample equals
+`crf.simulate` (the trajectory of `crf simulate --out`) of the same scenario text bit for bit,
+and so do the summary's RMSE, max mu and samples outside the bounds built from it
+(`crf.run_scenario`, what `crf simulate` prints).
 
     from gym_aftc import run
     ep = run(seed=42, episode_length=10.0)
     ep["t"], ep["e1"], ep["mu"], ep["bound_ok"], ep["scenario"], ep["return"]
 
-Run as a script it prints the episode's summary beside the native one and exits 1 if they
-differ.
+Run as a script it prints the episode's summary beside the native one, and whether e1 is the
+native trajectory's at every sample; it exits 1 if anything differs.
 """
 
 import argparse
@@ -83,6 +84,14 @@ def summary(ep):
     return out
 
 
+def same_e1(ep):
+    """Whether the episode's e1 is `crf.simulate`'s of its scenario, bit for bit."""
+    native = crf.simulate(ep["scenario"])
+    e1 = np.column_stack([native["e1_1"], native["e1_2"]])
+    return (e1.shape == ep["e1"].shape and np.array_equal(native["time"], ep["t"])
+            and np.array_equal(e1.view(np.uint64), ep["e1"].view(np.uint64)))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--seed", type=int, default=42)
@@ -102,6 +111,10 @@ def main():
         same &= ok
         print(f"  {key:24} gym {value!r:48} native {native.get(key)!r}"
               f"{'' if ok else '  DIFFERENT'}")
+    trajectory = same_e1(ep)
+    print(f"  e1 at all {len(ep['t'])} samples: "
+          f"{'the same as crf.simulate' if trajectory else 'DIFFERENT from crf.simulate'}")
+    same &= trajectory
     print("bit for bit: yes" if same else "bit for bit: NO")
     return 0 if same else 1
 

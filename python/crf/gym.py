@@ -39,7 +39,7 @@ def fault_class(scenario):
     """The fault class of a campaign scenario, from its TOML text or its parsed dict."""
     if isinstance(scenario, str):
         # The table's two flags read from the text: tomllib would parse the whole scenario,
-        # which costs more than the rest of a reset (docs/gym.md §4).
+        # which costs more than the rest of a reset (docs/gym.md §5).
         _, found, rest = scenario.partition("\n[plant.faults]\n")
         if not found:
             raise ValueError("scenario text has no [plant.faults] table")
@@ -96,7 +96,8 @@ class ContinuumRobotEnv(gymnasium.Env):
     scenarios, index by index, until one of those classes comes up: deterministic in the seed.
 
     An episode ends by truncation at ``episode_length`` (the last step is shorter when the
-    sample period does not divide it, as in the native runner); it never terminates.
+    sample period does not divide it, as in the native runner); it never terminates. A plant
+    whose state turns non-finite raises `crf.CrfError` from `step`.
     """
 
     metadata = {"render_modes": []}
@@ -207,7 +208,7 @@ class ContinuumRobotEnv(gymnasium.Env):
         self._next_index = self._index + 1
 
         # A plant handle resets only to its own parameters, and each scenario has its own
-        # faults, disturbance and masses: a new plant per episode (docs/gym.md measures it).
+        # faults, disturbance and masses: a new plant per episode (docs/gym.md §5 measures it).
         self._close_plant()
         self._plant = Plant(scenario=self._scenario)
         part = self._scenario[self._scenario.index("\n[controller]"):]
@@ -246,13 +247,13 @@ class ContinuumRobotEnv(gymnasium.Env):
 
     def _close_plant(self):
         # The handle is freed now rather than when the garbage collector gets to it.
-        if self._plant is not None and hasattr(self._plant, "close"):
+        if self._plant is not None:
             self._plant.close()
         self._plant = None
 
     def close(self):
         self._close_plant()
-        if self._reference is not None and hasattr(self._reference, "close"):
+        if self._reference is not None:
             self._reference.close()
         self._reference = None
         self._reference_part = None

@@ -3,20 +3,20 @@ episodes from the campaign's draw, the fault-class filter, the reward formula, t
 step schedule, and AFTC as a policy against `crf simulate` bit for bit. Short episodes: quick."""
 
 import csv
+import os
 import re
 import subprocess
 import sys
 import tomllib
 
+import gymnasium
 import numpy as np
 import pytest
+from gymnasium.utils.env_checker import check_env
 
-gymnasium = pytest.importorskip("gymnasium")  # noqa: E402 (the venv pins it: never skips there)
-
-import crf  # noqa: E402
-import crf.gym  # noqa: E402
-from conftest import CRF  # noqa: E402
-from gymnasium.utils.env_checker import check_env  # noqa: E402
+import crf
+import crf.gym
+from conftest import CRF
 
 NAME_CLASS = re.compile(r'^name = "campaign seed \d+ scenario \d+ \((\w+)\)"$', re.MULTILINE)
 
@@ -147,6 +147,8 @@ def test_reset_reuses_the_reference_controller():
 
 
 def native_e1(scenario_text, tmp_path):
+    if not os.path.exists(CRF):
+        pytest.fail(f"{CRF} is missing: run `make build` first (make py-test does)")
     path = tmp_path / "scenario.toml"
     path.write_text(scenario_text)
     out = tmp_path / "run.csv"
@@ -165,9 +167,10 @@ def native_e1(scenario_text, tmp_path):
     (3e-3, 2.0, "recovering"),  # 666 full periods and a 2 ms remainder
 ])
 def test_aftc_policy_is_the_native_run(sample_period, episode_length, cls, tmp_path):
-    """AFTC through the environment (examples/python/gym_aftc.py) and `crf simulate` of the
-    episode's scenario: the same e1 at every sample, bit for bit, and the same summary."""
-    from gym_aftc import run, summary
+    """AFTC through the environment (examples/python/gym_aftc.py) and `crf simulate --out`, and
+    `crf.simulate`, of the episode's scenario: the same e1 at every sample, bit for bit, and
+    the same summary."""
+    from gym_aftc import run, same_e1, summary
 
     ep = run(seed=42, episode_length=episode_length, sample_period=sample_period,
              fault_classes=[cls])
@@ -176,6 +179,7 @@ def test_aftc_policy_is_the_native_run(sample_period, episode_length, cls, tmp_p
     assert ep["e1"].shape == e1.shape
     np.testing.assert_array_equal(ep["t"], t)
     assert np.array_equal(ep["e1"].view(np.uint64), e1.view(np.uint64))
+    assert same_e1(ep)  # crf.simulate, in this process
     native = crf.run_scenario(ep["scenario"])["results"]
     for key, value in summary(ep).items():
         assert native[key] == value, key
