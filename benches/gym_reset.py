@@ -43,7 +43,8 @@ def main():
     rows = [
         ("env.step (random u_F)", step),
         ("env.reset", reset),
-        ("  crf.scenario (draw + TOML text)", median_us(lambda: crf.scenario(0, 1, "aftc", 60.0), n)),
+        ("  crf.scenario (draw + TOML text)",
+         median_us(lambda: crf.scenario(0, 1, "aftc", 60.0), n)),
         ("  crf.Plant(scenario) (create)", median_us(lambda: crf.Plant(scenario=text), n)),
         ("  plant.reset() (same parameters only)", median_us(plant.reset, n)),
         ("  crf.Controller(scenario) (create)",
