@@ -1,5 +1,6 @@
 """`crf.Plant` and `crf.Controller`: the C API's plant and controller handles for a loop written
-in Python (crf_plant_*, crf_controller_*; docs/c-api.md), built from a scenario's TOML text.
+in Python (the plant and controller functions of docs/reference/c-api.md), built from a
+scenario's TOML text.
 
 In crf.sim::run's order, one sample period T at t_k:
 
@@ -89,8 +90,8 @@ class _Handle:
 
 
 class Plant(_Handle):
-    """The simulated continuum robot of a scenario (crf_plant_*): its "true" dynamics, friction,
-    disturbance and actuator faults, stepped over an interval with the force held.
+    """The simulated continuum robot of a scenario (the C API's CrfPlant): its "true" dynamics,
+    friction, disturbance and actuator faults, stepped over an interval with the force held.
 
     `scenario` is a TOML text (as `crf scenario` prints or `crf.scenario(seed, index, ...)`
     returns; None is the paper scenario); the plant takes its `[plant]` part. It starts at
@@ -150,7 +151,7 @@ class Plant(_Handle):
 
 
 class Controller(_Handle):
-    """One control law of a scenario with its adaptive state (crf_controller_*).
+    """One control law of a scenario with its adaptive state (the C API's CrfController).
 
     `scenario` is a TOML text (None: the paper scenario); the controller takes its
     `[controller]` part, and `controller` ('aftc', 'pid', 'afftc') overrides its algorithm.
