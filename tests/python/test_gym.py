@@ -187,7 +187,7 @@ def test_aftc_policy_is_the_native_run(sample_period, episode_length, cls, tmp_p
 
 def test_random_example_reports_exits():
     """The script's count of samples outside the bounds is the one of the same seeded episode
-    run here, and a random policy does leave the bounds."""
+    in this process, and a random policy does leave the bounds."""
     import gym_random
 
     env = make(episode_length=1.0)
