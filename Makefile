@@ -111,16 +111,19 @@ rust-test: ## cargo test of the workspace, the panic tests included (the fault-i
 py-test: fmu dist venv interop py-crf cff-venv ## The Python tests (pytest tests/python), after building what they need
 	$(PY) -m pytest -q tests/python
 
-test: lint rust-test py-test ## Every test: lint, rust-test and py-test
+test: lint rust-test py-test pil ## Every test: lint, rust-test, py-test and pil
 
 # What the interoperability tests (tests/python/test_masters_*.py) need beyond the venv: the
 # Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), for
 # tests/python/test_platforms.py and test_wine.py wine64, mingw-w64 and llvm, and for
-# test_qemu.py qemu-user and the aarch64 cross gcc and glibc, installed when missing and we
-# are root; the run bit on the ecospy wheel's ecos and proxyfmu (pip drops it);
-# and fmi-sim 0.7.0 in the tool cache (built once per machine; its time: docs/platforms.md).
+# test_qemu.py qemu-user and the aarch64 cross gcc and glibc, for `make pil` the bare-metal
+# Arm gcc, newlib and qemu-system-arm, installed when missing and we are root; the run bit on
+# the ecospy wheel's ecos and proxyfmu (pip drops it); and fmi-sim 0.7.0 in the tool cache
+# (built once per machine; its time: docs/platforms.md).
+# scripts/pil.sh installs the PIL ones itself when missing, so `make pil` needs no venv.
+PIL_SYSDEPS := gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm
 SYSDEPS := libtbb12 libclang-dev wine64 gcc-mingw-w64-x86-64 llvm qemu-user gcc-aarch64-linux-gnu \
-    libc6-dev-arm64-cross
+    libc6-dev-arm64-cross $(PIL_SYSDEPS)
 FMI_SIM_ROOT := $(TOOLS)/fmi-sim-0.7.0
 FMI_SIM := $(FMI_SIM_ROOT)/bin/fmi-sim
 
@@ -194,6 +197,18 @@ record-masters: fmu venv interop ## Run the master tests and record their result
 	$(PY) -m pytest -q -s $(addprefix tests/python/,$(MASTER_TESTS)) \
 	    > target/figures-masters.txt; s=$$?; cat target/figures-masters.txt; exit $$s
 	$(FIGURES) record masters target/figures-masters.txt
+
+# Processor-in-the-loop (docs/embedded.md): the controller library built for the Cortex-M7
+# and the Cortex-M4, linked into the firmware of examples/embedded/c, run under
+# qemu-system-arm against the plant on the host; one `PIL <law> <scenario>` line per case.
+.PHONY: pil record-pil
+pil: ## PIL runs of every law on the Cortex-M7 (mps2-an500) and Cortex-M4 (mps2-an386) under qemu
+	scripts/pil.sh
+
+record-pil: ## make pil, and its cost figures (instructions, stack, flash, RAM) into docs/figures.json
+	@mkdir -p target/pil && rm -f target/pil/report.jsonl
+	PIL_REPORT=$(CURDIR)/target/pil/report.jsonl scripts/pil.sh
+	$(FIGURES) record pil target/pil/report.jsonl
 
 # Regenerate the checked-in generated files (model descriptions, terminals, C headers, the
 # generated pages of docs/reference/: variables, C API, scenario keys, CSV columns, CLI, and the

@@ -338,6 +338,65 @@ def t_campaign_throughput(f):
     return lines
 
 
+# The cycle model of docs/embedded.md: cycles = instructions × CPI, at the stated clocks. The
+# M7 issues up to two instructions a cycle but waits on the FPU's f64 latencies and on
+# branches: CPI 1.0 for code and data in TCM. The M4F runs f64 as integer library calls
+# (compiler-builtins' soft float), single issue, with flash wait states hidden by a prefetch
+# accelerator (the STM32F4's ART): CPI 1.3.
+PIL_CPUS = {
+    "mps2-an500": ("cortex-m7", "Cortex-M7, f64 in the FPU", 1.0, (216, 480)),
+    "mps2-an386": ("cortex-m4", "Cortex-M4F, f64 in software", 1.3, (168,)),
+}
+PIL_PERIOD_US = 1000.0  # 1 kHz
+
+
+def pil_cases(f):
+    """(key, entry) of every PIL case, reading each (so each is shown)."""
+    return [(k, f.get("pil", k)) for k in f.keys("pil")]
+
+
+def t_pil_runs(f):
+    rows = []
+    for _, r in pil_cases(f):
+        cpu = PIL_CPUS[r["machine"]]
+        rows.append([f"{cpu[0]} (`{r['machine']}`)", r["law"].upper(), f"`{r['scenario']}`",
+                     grouped(r["samples"]), f"{rad(r['max_de1'])} rad", seconds(r["wall_s"])])
+    lines = table(["target (QEMU machine)", "law", "scenario", "samples",
+                   "max \\|Δe₁\\| against `crf::sim::run`", "wall time"], rows)
+    return lines + f.footer("pil")
+
+
+def t_embedded_cost(f):
+    by = {}
+    for _, r in pil_cases(f):
+        by.setdefault((r["machine"], r["law"]), []).append(r)
+    rows = []
+    for (machine_name, law), runs in by.items():
+        cpu, label, cpi, clocks = PIL_CPUS[machine_name]
+        paper = [r for r in runs if r["scenario"] == "paper"] or runs
+        median = paper[0]["insn_median"]
+        worst = max(r["insn_max"] for r in runs)
+        times = [worst * cpi / mhz for mhz in clocks]
+        fits = " / ".join(
+            f"{sig(t, 2)} µs ({sig(100 * t / PIL_PERIOD_US, 2)} %)" for t in times)
+        verdict = "yes" if max(times) < PIL_PERIOD_US else "no"
+        rows.append([
+            label, law.upper(), grouped(round(median)), grouped(round(worst)),
+            f"{sig(cpi, 2)}", " / ".join(f"{m} MHz" for m in clocks), fits, verdict,
+            grouped(max(r["stack_controller"] for r in runs)),
+            grouped(max(r["stack_total"] for r in runs)),
+            grouped(max(r["stack_create"] for r in runs)),
+            grouped(runs[0]["flash"]), grouped(runs[0]["ram"]),
+        ])
+    lines = table(["target", "law", "instructions per sample, median", "max", "CPI (model)",
+                   "clock", "worst sample at that clock (share of 1 ms)", "1 kHz fits",
+                   "stack per sample below the main loop, bytes",
+                   "stack high-water of the samples, bytes",
+                   "stack high-water of `crf_controller_create`, bytes",
+                   "flash, bytes", "static RAM, bytes"], rows)
+    return lines + f.footer("pil")
+
+
 TABLES = {
     "machine": t_machine,
     "campaign-throughput": t_campaign_throughput,
@@ -350,6 +409,8 @@ TABLES = {
     "model-exchange": t_model_exchange,
     "sizes": t_sizes,
     "build-times": t_build_times,
+    "pil-runs": t_pil_runs,
+    "embedded-cost": t_embedded_cost,
 }
 
 
@@ -504,6 +565,24 @@ def parse_model_exchange(text):
     return out
 
 
+def parse_pil(text):
+    """crf-pil --report: one JSON object per case -> {"<cpu> <law> <scenario>": figures}."""
+    out = {}
+    for line in text.splitlines():
+        if line.strip():
+            r = json.loads(line)
+            keep = {k: r[k] for k in ("law", "scenario", "machine", "icount_shift", "t_end",
+                                      "samples", "max_de1", "ticks_per_insn", "insn_median",
+                                      "insn_max", "max_ticks", "stack_total",
+                                      "stack_controller", "stack_create", "flash", "ram",
+                                      "stack_reserved",
+                                      "wall_s")}
+            keep["insn_median"] = round(keep["insn_median"], 1)
+            keep["insn_max"] = round(keep["insn_max"], 1)
+            out[f"{PIL_CPUS[r['machine']][0]} {r['law']} {r['scenario']}"] = keep
+    return out
+
+
 def parse_masters(text):
     """pytest -s of the master tests: {label: (max |Δe₁| θ, φ or None, seconds or None)}."""
     out = {}
@@ -648,6 +727,7 @@ COMMANDS = {
     "masters": "make record-masters",
     "model-exchange": "make record-model-exchange",
     "campaign-throughput": "make bench-campaign RECORD=1",
+    "pil": "make record-pil",
 }
 
 
@@ -675,6 +755,8 @@ def record(root, group, source):
         store(root, group, figures, COMMANDS[group],
               extra={"time": "wall time of the run, on one core beside the test's others"})
         return
+    elif group == "pil":
+        figures = parse_pil(text)
     elif group == "platforms":
         figures = parse_platforms(text)
         extra = {"time": "wall time of the 60 s run, one run in the test"}

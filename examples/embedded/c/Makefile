@@ -14,6 +14,7 @@ FPU_cortex-m7 := fpv5-d16
 FPU_cortex-m4 := fpv4-sp-d16
 ARCH := -mcpu=$(CPU) -mthumb -mfloat-abi=hard -mfpu=$(FPU_$(CPU))
 CFLAGS := $(ARCH) -std=c99 -O2 -g -Wall -Wextra -Werror -ffunction-sections -fdata-sections \
+    -Wa,--noexecstack \
     -I$(ROOT)/include
 LDFLAGS := $(ARCH) -nostartfiles --specs=nano.specs --specs=nosys.specs -T mps2.ld \
     -Wl,--gc-sections -Wl,-Map=$(OUT)/pil.map

@@ -25,12 +25,15 @@ static inline uint32_t systick_elapsed(uint32_t start, uint32_t end) {
  * other as ADP_Stopped_RunTimeErrorUnknown (QEMU then exits with 1). */
 __attribute__((noreturn)) void board_exit(int status);
 
-/* The stack: painted with STACK_PAINT from __stack_bottom up to the reset handler's frame. */
+/* The stack: painted with STACK_PAINT from __stack_bottom up to the caller's frame, by the
+ * reset handler and again by paint_stack() calls, so stack_high_water() finds how deep the
+ * code since the last painting went. */
 #define STACK_PAINT 0xC5C5C5C5u
 extern uint32_t __stack_bottom[];
 extern uint32_t __stack_top[];
 /* Bytes of stack ever used, counted from the top: the first unpainted word from the bottom. */
 size_t stack_high_water(void);
+void paint_stack(void);
 
 /* Called by the HardFault handler with the stacked exception frame (r0-r3, r12, lr, pc, xpsr). */
 __attribute__((noreturn)) void pil_fault(const uint32_t *frame, uint32_t cfsr, uint32_t hfsr);

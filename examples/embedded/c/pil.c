@@ -134,6 +134,9 @@ int main(void) {
     systick_start();
     hello();
     CrfController *c = start();
+    /* Creation builds the controller on the stack; the samples are measured on their own. */
+    const size_t create_high_water = stack_high_water();
+    paint_stack();
     uint32_t main_sp;
     __asm__ volatile("mov %0, sp" : "=r"(main_sp));
     const size_t main_depth = (size_t)((uintptr_t)__stack_top - main_sp);
@@ -142,10 +145,11 @@ int main(void) {
         uint32_t seq;
         size_t len = receive(&type, &seq);
         if (type == PIL_END) {
-            uint8_t p[8];
+            uint8_t p[12];
             size_t total = stack_high_water();
             put_u32(p, (uint32_t)total);
             put_u32(p + 4, (uint32_t)(total - main_depth));
+            put_u32(p + 8, (uint32_t)create_high_water);
             send(PIL_DONE, seq, p, sizeof p);
             crf_controller_free(c);
             return 0;

@@ -12,7 +12,8 @@
  * firmware -> host  OUTPUT  seq k: u_F[2], e1[2] (CrfDiagnostics), SysTick ticks of the
  *                           controller's sample and advance
  * host -> firmware  END
- * firmware -> host  DONE    stack high-water mark (whole stack; below the main loop's frame)
+ * firmware -> host  DONE    stack high-water marks of the samples (whole stack; below the main
+ *                           loop's frame) and of crf_controller_create (whole stack)
  * firmware -> host  ERROR   code, expected seq, received seq, a message; then the firmware exits
  * firmware -> host  FAULT   the HardFault's stacked frame, CFSR, HFSR; then the firmware exits
  */

@@ -37,10 +37,9 @@ __attribute__((section(".vectors"), used)) static void (*const vectors[16])(void
     default_handler, /* SysTick */
 };
 
-/* Paints the stack below the current frame, so stack_high_water() finds how deep it went. Not
- * inlined and without locals on the stack of its own beyond the saved registers, so the words it
- * paints are all below what is live. */
-__attribute__((noinline)) static void paint_stack(void) {
+/* Not inlined, and with no locals on the stack beyond the saved registers, so the words it
+ * paints are all below its caller's live frame. */
+__attribute__((noinline)) void paint_stack(void) {
     uint32_t here;
     __asm__ volatile("mov %0, sp" : "=r"(here));
     for (volatile uint32_t *p = __stack_bottom; (uintptr_t)p < here - 16; p++) {

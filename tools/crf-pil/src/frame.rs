@@ -33,7 +33,10 @@ pub fn error_name(code: u32) -> &'static str {
 }
 
 pub fn encode(kind: u8, seq: u32, payload: &[u8]) -> Vec<u8> {
-    assert!(payload.len() <= MAX_PAYLOAD, "payload longer than the firmware's buffer");
+    assert!(
+        payload.len() <= MAX_PAYLOAD,
+        "payload longer than the firmware's buffer"
+    );
     let mut f = Vec::with_capacity(HEADER + payload.len() + 4);
     f.push(MAGIC);
     f.push(kind);

@@ -46,7 +46,7 @@ fn unsupported<T>(what: &str) -> Result<T, Error> {
     Err(Error(format!("{what} has no C layout here")))
 }
 
-impl<'a> ser::Serializer for &'a mut Writer {
+impl ser::Serializer for &mut Writer {
     type Ok = ();
     type Error = Error;
     type SerializeSeq = Impossible<(), Error>;
@@ -227,12 +227,33 @@ mod tests {
         let b = c_bytes(&p).unwrap();
         assert_eq!(b.len(), size_of::<CrfControllerParams>());
         let i32_at = |at: usize| i32::from_le_bytes(b[at..at + 4].try_into().unwrap());
-        assert_eq!(i32_at(offset_of!(CrfControllerParams, algorithm)), 0x1234_5678);
-        assert_eq!(f64_at(&b, offset_of!(CrfControllerParams, aftc.psi_quadratic)), 1234.5);
-        assert_eq!(f64_at(&b, offset_of!(CrfControllerParams, aftc.limit) + 8), -77.25);
-        assert_eq!(i32_at(offset_of!(CrfControllerParams, pid.anti_windup)), 0x0BAD_CAFE);
-        assert_eq!(i32_at(offset_of!(CrfControllerParams, afftc.barrier)), 0x0DEF_ACED);
-        assert_eq!(f64_at(&b, offset_of!(CrfControllerParams, output_limit.max) + 8), 98.125);
-        assert_eq!(f64_at(&b, offset_of!(CrfControllerParams, reference.phi.omega)), 3.75e-3);
+        assert_eq!(
+            i32_at(offset_of!(CrfControllerParams, algorithm)),
+            0x1234_5678
+        );
+        assert_eq!(
+            f64_at(&b, offset_of!(CrfControllerParams, aftc.psi_quadratic)),
+            1234.5
+        );
+        assert_eq!(
+            f64_at(&b, offset_of!(CrfControllerParams, aftc.limit) + 8),
+            -77.25
+        );
+        assert_eq!(
+            i32_at(offset_of!(CrfControllerParams, pid.anti_windup)),
+            0x0BAD_CAFE
+        );
+        assert_eq!(
+            i32_at(offset_of!(CrfControllerParams, afftc.barrier)),
+            0x0DEF_ACED
+        );
+        assert_eq!(
+            f64_at(&b, offset_of!(CrfControllerParams, output_limit.max) + 8),
+            98.125
+        );
+        assert_eq!(
+            f64_at(&b, offset_of!(CrfControllerParams, reference.phi.omega)),
+            3.75e-3
+        );
     }
 }

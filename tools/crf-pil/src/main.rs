@@ -26,7 +26,10 @@ use frame::{f64_at, u32_at};
 use link::Link;
 
 #[derive(Parser)]
-#[command(version, about = "Processor-in-the-loop run of the controller under qemu-system-arm")]
+#[command(
+    version,
+    about = "Processor-in-the-loop run of the controller under qemu-system-arm"
+)]
 struct Args {
     /// The firmware ELF (examples/embedded/c).
     #[arg(long)]
@@ -177,8 +180,11 @@ struct Outcome {
     samples: usize,
     max_de1: f64,
     ticks: Vec<u32>,
+    /// Stack high-water mark of the samples, bytes: the whole stack; below the main loop.
     stack_total: u32,
     stack_controller: u32,
+    /// Stack high-water mark of `crf_controller_create` (the whole stack), bytes.
+    stack_create: u32,
 }
 
 fn run_case(args: &Args, law: Algorithm, name: &str) -> Result<(Outcome, Hello), String> {
@@ -261,9 +267,12 @@ fn run_case(args: &Args, law: Algorithm, name: &str) -> Result<(Outcome, Hello),
         let want = reference
             .get(k)
             .ok_or_else(|| format!("the host run stopped before sample {k}"))?;
-        let d = (e1 - want).abs().max();
-        // NaN counts as the largest difference.
-        out.max_de1 = if d.is_nan() { f64::NAN } else { out.max_de1.max(d) };
+        // A NaN difference is kept: nothing compares above it.
+        for d in (e1 - want).abs().iter() {
+            if d.is_nan() || *d > out.max_de1 {
+                out.max_de1 = *d;
+            }
+        }
         out.ticks.push(u32_at(p, 32));
         out.samples += 1;
         if let Some(h) = h {
@@ -275,6 +284,7 @@ fn run_case(args: &Args, law: Algorithm, name: &str) -> Result<(Outcome, Hello),
     let done = expect(link.receive("DONE frame")?, frame::DONE, seq, "DONE")?;
     out.stack_total = u32_at(&done.payload, 0);
     out.stack_controller = u32_at(&done.payload, 4);
+    out.stack_create = u32_at(&done.payload, 8);
     let code = link.finish()?;
     if code != 0 {
         return Err(format!("the firmware exited with status {code}"));
@@ -296,20 +306,30 @@ fn law_name(law: Algorithm) -> String {
     law.name().to_ascii_lowercase()
 }
 
-/// text, data, bss of the ELF from `arm-none-eabi-size` (Berkeley format), when it is there.
+/// Flash (.text, .ARM.exidx, .data), static RAM (.data, .bss) and the reserved stack (.stack)
+/// of the ELF, in bytes, from `arm-none-eabi-size -A`, when it is there.
 fn elf_size(path: &std::path::Path) -> Option<[u64; 3]> {
     let out = std::process::Command::new("arm-none-eabi-size")
+        .arg("-A")
         .arg(path)
         .output()
         .ok()?;
-    let text = String::from_utf8_lossy(&out.stdout);
-    let line = text.lines().nth(1)?;
-    let v: Vec<u64> = line
-        .split_whitespace()
-        .take(3)
-        .filter_map(|x| x.parse().ok())
-        .collect();
-    (v.len() == 3).then(|| [v[0], v[1], v[2]])
+    if !out.status.success() {
+        return None;
+    }
+    let mut sizes = std::collections::HashMap::new();
+    for line in String::from_utf8_lossy(&out.stdout).lines() {
+        let mut w = line.split_whitespace();
+        if let (Some(name), Some(size)) = (w.next(), w.next().and_then(|x| x.parse::<u64>().ok())) {
+            sizes.insert(name.to_string(), size);
+        }
+    }
+    let s = |name: &str| sizes.get(name).copied().unwrap_or(0);
+    Some([
+        s(".text") + s(".ARM.exidx") + s(".data"),
+        s(".data") + s(".bss"),
+        s(".stack"),
+    ])
 }
 
 /// Prints the case's line (and writes its figures to --report); false when the case fails.
@@ -345,7 +365,7 @@ fn report(
         ok = false;
     }
     // NaN fails too.
-    if !(out.max_de1 <= args.tolerance) {
+    if out.max_de1.is_nan() || out.max_de1 > args.tolerance {
         eprintln!(
             "crf-pil: {} {name}: |Δe1| above the tolerance {:e} rad",
             law_name(law),
@@ -354,9 +374,9 @@ fn report(
         ok = false;
     }
     if let Some(path) = &args.report {
-        let [text, data, bss] = size.unwrap_or([0; 3]);
+        let [flash, ram, stack_reserved] = size.unwrap_or([0; 3]);
         let line = format!(
-            "{{\"law\": \"{}\", \"scenario\": \"{name}\", \"machine\": \"{}\", \"icount_shift\": {}, \"version\": \"{}\", \"t_end\": {}, \"samples\": {}, \"max_de1\": {:e}, \"ticks_per_insn\": {}, \"overhead_ticks\": {}, \"insn_median\": {}, \"insn_max\": {}, \"max_ticks\": {max_ticks}, \"stack_total\": {}, \"stack_controller\": {}, \"text\": {text}, \"data\": {data}, \"bss\": {bss}, \"wall_s\": {:.3}}}\n",
+            "{{\"law\": \"{}\", \"scenario\": \"{name}\", \"machine\": \"{}\", \"icount_shift\": {}, \"version\": \"{}\", \"t_end\": {}, \"samples\": {}, \"max_de1\": {:e}, \"ticks_per_insn\": {}, \"overhead_ticks\": {}, \"insn_median\": {}, \"insn_max\": {}, \"max_ticks\": {max_ticks}, \"stack_total\": {}, \"stack_controller\": {}, \"stack_create\": {}, \"flash\": {flash}, \"ram\": {ram}, \"stack_reserved\": {stack_reserved}, \"wall_s\": {:.3}}}\n",
             law_name(law),
             args.machine,
             args.icount_shift,
@@ -370,6 +390,7 @@ fn report(
             insn_max,
             out.stack_total,
             out.stack_controller,
+            out.stack_create,
             wall.as_secs_f64()
         );
         let written = std::fs::OpenOptions::new()
