@@ -54,7 +54,7 @@ firmware() {
         echo "target/pil/$cpu-stub/pil.elf"
         return
     fi
-    lib=$(scripts/embedded-lib.sh "$cpu" "target/pil/lib-$cpu")
+    lib=$(scripts/embedded-lib.sh "$cpu")
     make -s -C examples/embedded/c CPU="$cpu" LIB="$(realpath "$lib")" \
         OUT="$PWD/target/pil/$cpu" >&2
     echo "target/pil/$cpu/pil.elf"
