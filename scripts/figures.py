@@ -358,8 +358,8 @@ def pil_cases(f):
 def t_pil_runs(f):
     rows = []
     for _, r in pil_cases(f):
-        cpu = PIL_CPUS[r["machine"]]
-        rows.append([f"{cpu[0]} (`{r['machine']}`)", r["law"].upper(), f"`{r['scenario']}`",
+        cpu = PIL_CPUS[r["board"]]
+        rows.append([f"{cpu[0]} (`{r['board']}`)", r["law"].upper(), f"`{r['scenario']}`",
                      grouped(r["samples"]), f"{rad(r['max_de1'])} rad", seconds(r["wall_s"])])
     lines = table(["target (QEMU machine)", "law", "scenario", "samples",
                    "max \\|Δe₁\\| against `crf::sim::run`", "wall time"], rows)
@@ -369,10 +369,10 @@ def t_pil_runs(f):
 def t_embedded_cost(f):
     by = {}
     for _, r in pil_cases(f):
-        by.setdefault((r["machine"], r["law"]), []).append(r)
+        by.setdefault((r["board"], r["law"]), []).append(r)
     rows = []
-    for (machine_name, law), runs in by.items():
-        cpu, label, cpi, clocks = PIL_CPUS[machine_name]
+    for (board, law), runs in by.items():
+        _, label, cpi, clocks = PIL_CPUS[board]
         paper = [r for r in runs if r["scenario"] == "paper"] or runs
         median = paper[0]["insn_median"]
         worst = max(r["insn_max"] for r in runs)
@@ -382,7 +382,7 @@ def t_embedded_cost(f):
         verdict = "yes" if max(times) < PIL_PERIOD_US else "no"
         rows.append([
             label, law.upper(), grouped(round(median)), grouped(round(worst)),
-            f"{sig(cpi, 2)}", " / ".join(f"{m} MHz" for m in clocks), fits, verdict,
+            f"{cpi:.1f}", " / ".join(f"{m} MHz" for m in clocks), fits, verdict,
             grouped(max(r["stack_controller"] for r in runs)),
             grouped(max(r["stack_total"] for r in runs)),
             grouped(max(r["stack_create"] for r in runs)),
@@ -571,12 +571,14 @@ def parse_pil(text):
     for line in text.splitlines():
         if line.strip():
             r = json.loads(line)
-            keep = {k: r[k] for k in ("law", "scenario", "machine", "icount_shift", "t_end",
+            # `machine` is the recording host's in this file: the QEMU board gets its own key.
+            keep = {"board": r["machine"]}
+            keep.update({k: r[k] for k in ("law", "scenario", "icount_shift", "t_end",
                                       "samples", "max_de1", "ticks_per_insn", "insn_median",
                                       "insn_max", "max_ticks", "stack_total",
                                       "stack_controller", "stack_create", "flash", "ram",
                                       "stack_reserved",
-                                      "wall_s")}
+                                      "wall_s")})
             keep["insn_median"] = round(keep["insn_median"], 1)
             keep["insn_max"] = round(keep["insn_max"], 1)
             out[f"{PIL_CPUS[r['machine']][0]} {r['law']} {r['scenario']}"] = keep
