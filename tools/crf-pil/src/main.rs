@@ -69,6 +69,9 @@ struct Args {
     /// Test the link: discard reply K as if it were lost.
     #[arg(long, value_name = "K")]
     drop_reply: Option<u32>,
+    /// Test the link: append N zero bytes to the START frame's parameters.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    start_extra: usize,
     /// Append one JSON object per case (cost figures) to this file.
     #[arg(long)]
     report: Option<PathBuf>,
@@ -111,6 +114,20 @@ fn parse_hello(f: &frame::Frame) -> Result<Hello, String> {
         overhead_ticks: t1 as f64 - 2.0 * n1 as f64 * ticks_per_insn,
         version,
     })
+}
+
+/// Refuses a firmware whose C structs differ in size from this host's: its START frame would
+/// be misread.
+fn check_sizes(hello: &Hello) -> Result<(), String> {
+    let params = std::mem::size_of::<CrfControllerParams>();
+    let diag = std::mem::size_of::<crf::capi::CrfDiagnostics>();
+    if hello.params_size as usize != params || hello.diag_size as usize != diag {
+        return Err(format!(
+            "struct sizes differ: firmware sizeof(CrfControllerParams) = {}, sizeof(CrfDiagnostics) = {}; host {params} and {diag}",
+            hello.params_size, hello.diag_size
+        ));
+    }
+    Ok(())
 }
 
 /// A firmware ERROR or FAULT frame as a message; anything else is `None`.
@@ -211,17 +228,9 @@ fn run_case(args: &Args, law: Algorithm, name: &str) -> Result<(Outcome, Hello),
             std::mem::size_of::<CrfControllerParams>()
         ));
     }
-    if hello.params_size as usize != bytes.len()
-        || hello.diag_size as usize != std::mem::size_of::<crf::capi::CrfDiagnostics>()
-    {
-        return Err(format!(
-            "struct sizes differ: firmware sizeof(CrfControllerParams) = {}, sizeof(CrfDiagnostics) = {}; host {} and {}",
-            hello.params_size,
-            hello.diag_size,
-            bytes.len(),
-            std::mem::size_of::<crf::capi::CrfDiagnostics>()
-        ));
-    }
+    check_sizes(&hello)?;
+    let mut bytes = bytes;
+    bytes.resize(bytes.len() + args.start_extra, 0);
     link.send(&frame::encode(frame::START, 0, &bytes))?;
     let ready = expect(link.receive("READY frame")?, frame::READY, 0, "READY")?;
     let status = u32_at(&ready.payload, 0) as i32;
@@ -470,5 +479,31 @@ fn main() -> ExitCode {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn hello(params_size: usize, diag_size: usize) -> Hello {
+        Hello {
+            params_size: params_size as u32,
+            diag_size: diag_size as u32,
+            ticks_per_insn: 3.2,
+            overhead_ticks: 3.0,
+            version: String::new(),
+        }
+    }
+
+    #[test]
+    fn a_firmware_with_other_struct_sizes_is_refused() {
+        let p = std::mem::size_of::<CrfControllerParams>();
+        let d = std::mem::size_of::<crf::capi::CrfDiagnostics>();
+        assert_eq!(check_sizes(&hello(p, d)), Ok(()));
+        for (pp, dd) in [(p + 8, d), (p - 4, d), (p, d + 8)] {
+            let e = check_sizes(&hello(pp, dd)).unwrap_err();
+            assert!(e.starts_with("struct sizes differ"), "{e}");
+        }
     }
 }

@@ -1,6 +1,6 @@
 //! The PIL link's failure detection, end to end under qemu-system-arm: a corrupted or skipped
-//! frame is reported by the firmware, a corrupted or lost reply is caught by the host, and in
-//! each case crf-pil says so and exits with status 1. A clean run of the same length passes, so
+//! frame and a START frame of the wrong size are reported by the firmware, a corrupted or lost
+//! reply is caught by the host, and in each case crf-pil says so and exits with status 1. A clean run of the same length passes, so
 //! the failures come from the forced damage and nothing else.
 //!
 //! The firmware is $CRF_PIL_FIRMWARE, or the Cortex-M7 build of `scripts/pil.sh firmware
@@ -117,5 +117,13 @@ fn a_lost_reply_is_caught_by_the_host() {
     assert_reported(
         &crf_pil_waiting("2", &["--drop-reply", "10"]),
         "no reply to sample 10 within 2.0 s: reply missing",
+    );
+}
+
+#[test]
+fn parameters_of_the_wrong_size_are_refused_by_the_firmware() {
+    assert_reported(
+        &crf_pil(&["--start-extra", "8"]),
+        "firmware reports parameter struct size mismatch (code 6)",
     );
 }
