@@ -51,9 +51,9 @@ struct Args {
     /// Run length of every scenario, s.
     #[arg(long, default_value_t = 2.0)]
     t_end: f64,
-    /// Largest |Δe1| accepted, rad.
-    #[arg(long, default_value_t = 1e-12)]
-    tolerance: f64,
+    /// Largest |Δe1| accepted, rad, for every law (default: see `default_tolerance`).
+    #[arg(long)]
+    tolerance: Option<f64>,
     /// Seconds to wait for any reply before calling it missing.
     #[arg(long, default_value_t = 30.0)]
     reply_timeout: f64,
@@ -311,6 +311,17 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+/// AFTC and PID must agree with the host to 1e-12 rad. AFFTC's closed loop amplifies a one-ulp
+/// difference of `exp` (libm on the target, the C library on the host) about tenfold every
+/// 8 ms once it appears (t = 1.87 s in the paper scenario), so it is held to 1e-9 over 2 s
+/// (docs/embedded.md §5).
+fn default_tolerance(law: Algorithm) -> f64 {
+    match law {
+        Algorithm::Afftc => 1e-9,
+        _ => 1e-12,
+    }
+}
+
 fn law_name(law: Algorithm) -> String {
     law.name().to_ascii_lowercase()
 }
@@ -374,11 +385,11 @@ fn report(
         ok = false;
     }
     // NaN fails too.
-    if out.max_de1.is_nan() || out.max_de1 > args.tolerance {
+    let tolerance = args.tolerance.unwrap_or(default_tolerance(law));
+    if out.max_de1.is_nan() || out.max_de1 > tolerance {
         eprintln!(
-            "crf-pil: {} {name}: |Δe1| above the tolerance {:e} rad",
+            "crf-pil: {} {name}: |Δe1| above the tolerance {tolerance:e} rad",
             law_name(law),
-            args.tolerance
         );
         ok = false;
     }
