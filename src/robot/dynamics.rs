@@ -173,8 +173,22 @@ impl Dynamics {
         let disk_area = core::f64::consts::PI * radius * radius;
         let backbone_share = p.backbone_mass() / n as f64;
         let scale = mass_factor / p.r_norm;
-        let mut nodes = [Node::default(); MAX_DISKS];
-        for (j, node) in nodes.iter_mut().take(n).enumerate() {
+        // Filled in place: on a microcontroller's stack, local node arrays copied into the
+        // result would cost their size twice over.
+        let mut d = Self {
+            nodes: [Node::default(); MAX_DISKS],
+            pairs: [NodePair::default(); MAX_DISKS / 2],
+            n,
+            inv_n: 1.0 / n as f64,
+            m11_const: 0.0,
+            k_e: p.bending_stiffness() / p.r_norm,
+            eps: p.epsilon_gen * scale,
+            gravity: p.gravity,
+            table: Table::default(),
+            exact: table::exact(),
+            simd: Simd::best(),
+        };
+        for (j, node) in d.nodes.iter_mut().take(n).enumerate() {
             let end = j + 1 == n;
             let thickness = if end {
                 p.end_disk_thickness
@@ -205,8 +219,8 @@ impl Dynamics {
                 frac,
             };
         }
-        let m11_const = nodes[..n].iter().map(|x| x.i_a * x.frac * x.frac).sum();
-        let mut pairs = [NodePair::default(); MAX_DISKS / 2];
+        d.m11_const = d.nodes[..n].iter().map(|x| x.i_a * x.frac * x.frac).sum();
+        let (nodes, pairs) = (&d.nodes, &mut d.pairs);
         for (k, pair) in pairs.iter_mut().enumerate() {
             // The zero padding node after an odd last disk still gets its j, so β_j is finite.
             let pad = |j: usize| Node {
@@ -217,19 +231,6 @@ impl Dynamics {
             let node = |j: usize| if j < n { nodes[j] } else { pad(j) };
             *pair = NodePair::new(&node(2 * k), &node(2 * k + 1));
         }
-        let mut d = Self {
-            nodes,
-            pairs,
-            n,
-            inv_n: 1.0 / n as f64,
-            m11_const,
-            k_e: p.bending_stiffness() / p.r_norm,
-            eps: p.epsilon_gen * scale,
-            gravity: p.gravity,
-            table: Table::default(),
-            exact: table::exact(),
-            simd: Simd::best(),
-        };
         let fitted = Table::fit(|theta| d.accurate_sums(theta));
         d.table = fitted;
         d
