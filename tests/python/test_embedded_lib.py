@@ -15,8 +15,10 @@ from conftest import ROOT
 HEADER = os.path.join(ROOT, "include", "crf.h")
 NM = shutil.which("arm-none-eabi-nm")
 OBJDUMP = shutil.which("arm-none-eabi-objdump")
-# What docs/embedded.md §2 says stays on the desktop: the plant, the campaign, saved states.
-DESKTOP_ONLY = re.compile(r"^crf_(plant_|campaign_|run_scenario$|.*_state(_size)?$)")
+# What docs/embedded.md §2 says stays on the desktop: the plant, the campaign, whole runs from
+# scenario files, saved states.
+DESKTOP_ONLY = re.compile(
+    r"^crf_(plant_|campaign_|run_scenario$|simulate|scenario_params$|.*_state(_size)?$)")
 
 pytestmark = pytest.mark.skipif(NM is None, reason="arm-none-eabi-nm (binutils-arm-none-eabi) "
                                 "is missing: `make sysdeps` installs it")
