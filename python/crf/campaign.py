@@ -1,6 +1,7 @@
 """The robustness campaign of `crf campaign`, run locally or as Dask tasks (docs/campaign.md §6).
 
     python -m crf.campaign --n N --seed S --out DIR [--scheduler ADDRESS | --workers K]
+        [--tls-ca-file CA --tls-cert CERT --tls-key KEY]
 
 writes the same DIR/campaign.csv, summary.csv, summary.md and failures/ as
 `crf campaign --n N --seed S --out DIR`, byte for byte: every row comes from the library
@@ -201,6 +202,54 @@ def _run_dask(client, args, todo, expected, finished):
         client.cancel(futures)
 
 
+TLS_OPTIONS = ("--tls-ca-file", "--tls-cert", "--tls-key")
+
+
+def tls_security(address, ca_file=None, cert=None, key=None):
+    """The dask.distributed Security of a driver connecting to `address`: mutual TLS with the
+    CA file, certificate and key for a tls:// address, None for any other address.
+
+    A tls:// address without all three is refused: the scheduler would refuse the driver
+    anyway, and Dask's own error names no option. The files with any other address are
+    refused too, since they would be ignored and the tasks sent in the clear. The certificate and key are loaded here, so a wrong file is named
+    before anything connects. Raises ValueError."""
+    # Dask tells a PEM text from a file name by a newline in a str, so a Path goes in as str.
+    ca_file, cert, key = (None if f is None else os.fspath(f) for f in (ca_file, cert, key))
+    files = dict(zip(TLS_OPTIONS, (ca_file, cert, key)))
+    scheme = address.split("://", 1)[0].lower() if "://" in address else "tcp"
+    if scheme != "tls":
+        given = [o for o, f in files.items() if f]
+        if given:
+            raise ValueError(
+                f"{', '.join(given)} with --scheduler {address}: certificates are for a "
+                "tls://HOST:PORT scheduler; over "
+                f"{scheme}:// they would be ignored and the tasks sent unencrypted"
+            )
+        return None
+    missing = [o for o, f in files.items() if not f]
+    if missing:
+        raise ValueError(
+            f"--scheduler {address} needs {', '.join(missing)}: the CA that signed the "
+            "scheduler's certificate, and this driver's certificate and key, signed by that "
+            "CA (docs/campaign.md §6)"
+        )
+    for option, f in files.items():
+        if not Path(f).is_file():
+            raise ValueError(f"{option} {f}: no such file")
+    import ssl
+
+    from distributed import Security
+
+    security = Security(tls_ca_file=ca_file, tls_client_cert=cert, tls_client_key=key,
+                        require_encryption=True)
+    try:
+        security.get_connection_args("client")
+    except (ssl.SSLError, ValueError) as e:
+        raise ValueError(f"--tls-ca-file {ca_file}, --tls-cert {cert}, --tls-key {key}: "
+                         f"not a PEM CA, certificate and its key: {e}") from None
+    return security
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(
         prog="python -m crf.campaign",
@@ -212,7 +261,8 @@ def main(argv=None):
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--scheduler", metavar="ADDRESS",
-                       help="a running Dask scheduler (tcp://HOST:PORT)")
+                       help="a running Dask scheduler (tls://HOST:PORT with the three --tls "
+                       "options; tcp://HOST:PORT runs unauthenticated, for one machine only)")
     where.add_argument("--workers", type=int, metavar="K",
                        help="start a local Dask cluster of K worker processes")
     p.add_argument("--duration", type=float, default=DURATION, metavar="SECONDS",
@@ -221,7 +271,23 @@ def main(argv=None):
                    help="controllers, comma-separated [default: all three]")
     p.add_argument("--chunk", type=int, default=CHUNK,
                    help=f"scenarios per task [default: {CHUNK}]")
+    tls = p.add_argument_group("TLS", "the driver's side of a tls:// scheduler (all three; "
+                               "docs/campaign.md §6)")
+    tls.add_argument("--tls-ca-file", metavar="FILE",
+                     help="the CA certificate (PEM) that signed the scheduler's and this "
+                     "driver's certificates")
+    tls.add_argument("--tls-cert", metavar="FILE", help="this driver's certificate (PEM)")
+    tls.add_argument("--tls-key", metavar="FILE", help="its private key (PEM)")
     a = p.parse_args(argv)
+    tls_files = (a.tls_ca_file, a.tls_cert, a.tls_key)
+    security = None
+    if a.scheduler:
+        try:
+            security = tls_security(a.scheduler, *tls_files)
+        except ValueError as e:
+            p.error(str(e))
+    elif any(tls_files):
+        p.error("--tls-ca-file, --tls-cert and --tls-key are for --scheduler tls://HOST:PORT")
     if a.workers is not None and a.workers < 1:
         p.error(f"--workers {a.workers}: need at least one worker")
     if not (a.duration > 0 and a.duration != float("inf")):
@@ -238,7 +304,14 @@ def main(argv=None):
             from dask.distributed import Client, LocalCluster
 
             if a.scheduler:
-                client = Client(a.scheduler)
+                try:
+                    client = Client(a.scheduler, security=security)
+                except OSError as e:
+                    hint = (" (is --tls-cert signed by the CA the scheduler trusts, and the "
+                            "scheduler's by --tls-ca-file?)" if security else "")
+                    print(f"crf.campaign: no connection to the scheduler at {a.scheduler}: "
+                          f"{e}{hint}", file=sys.stderr)
+                    return 1
             else:
                 cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1,
                                        host="127.0.0.1", dashboard_address="127.0.0.1:0")

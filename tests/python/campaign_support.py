@@ -57,13 +57,25 @@ class Cluster:
     on 127.0.0.1 only, each worker one process with one thread and no nanny (so SIGKILL ends
     it for good). Workers die by themselves if the scheduler goes (--death-timeout)."""
 
-    def __init__(self, tmp, workers=2, worker_env=None, timeout=60):
+    def __init__(self, tmp, workers=2, worker_env=None, timeout=60, tls=None):
         self.tmp = Path(tmp)
         self.file = self.tmp / "scheduler.json"
         self.procs = []
+        # tls: {"ca": CA file, role: (certificate, key)} for the roles scheduler, worker and
+        # client: each process gets the documented --tls-* options, and this object's own
+        # clients the client's pair.
+        self.tls = tls
+        self.security = None
+        if tls:
+            from dask.distributed import Security
+
+            self.security = Security(tls_ca_file=str(tls["ca"]),
+                                     tls_client_cert=str(tls["client"][0]),
+                                     tls_client_key=str(tls["client"][1]),
+                                     require_encryption=True)
         self.scheduler = self._start("distributed.cli.dask_scheduler", "--host", "127.0.0.1",
                                      "--port", "0", "--no-dashboard", "--scheduler-file",
-                                     str(self.file))
+                                     str(self.file), *self._tls_args("scheduler"))
         deadline = time.monotonic() + timeout
         while not self.file.exists():
             assert time.monotonic() < deadline, "the scheduler did not start"
@@ -71,6 +83,13 @@ class Cluster:
         self.address = json.loads(self.file.read_text())["address"]
         self.workers = [self.add_worker(worker_env) for _ in range(workers)]
         self.wait_for(workers, timeout)
+
+    def _tls_args(self, role):
+        if not self.tls:
+            return ()
+        cert, key = self.tls[role]
+        return ("--tls-ca-file", str(self.tls["ca"]), "--tls-cert", str(cert), "--tls-key",
+                str(key))
 
     def _start(self, module, *args, env=None):
         log = open(self.tmp / f"{module.rsplit('.', 1)[-1]}-{len(self.procs)}.log", "w")
@@ -83,12 +102,12 @@ class Cluster:
     def add_worker(self, env=None):
         return self._start("distributed.cli.dask_worker", self.address, "--host", "127.0.0.1",
                            "--nthreads", "1", "--no-nanny", "--no-dashboard",
-                           "--death-timeout", "30", env=env)
+                           "--death-timeout", "30", *self._tls_args("worker"), env=env)
 
     def wait_for(self, count, timeout=60):
         from dask.distributed import Client
 
-        with Client(self.address, timeout=timeout) as c:
+        with Client(self.address, timeout=timeout, security=self.security) as c:
             c.wait_for_workers(count, timeout=timeout)
 
     def close(self):
@@ -98,7 +117,7 @@ class Cluster:
 
         if self.scheduler.poll() is None:
             try:
-                with Client(self.address, timeout=10) as c:
+                with Client(self.address, timeout=10, security=self.security) as c:
                     c.shutdown()
             except OSError:
                 pass
@@ -109,16 +128,21 @@ class Cluster:
                 p.kill()
                 p.wait()
 
+    def scheduler_log(self):
+        return (self.tmp / "dask_scheduler-0.log").read_text()
+
     def log(self):
         return "\n".join((p.read_text()[-2000:]) for p in sorted(self.tmp.glob("*.log")))
 
 
-def campaign_cli(out, n, seed, duration, *extra, timeout=300):
-    """python -m crf.campaign as a user runs it (a separate driver process)."""
+def campaign_cli(out, n, seed, duration, *extra, timeout=300, env=None):
+    """python -m crf.campaign as a user runs it (a separate driver process); env: variables
+    set on top of this process's."""
     return subprocess.Popen(
         [sys.executable, "-m", "crf.campaign", "--n", str(n), "--seed", str(seed),
          "--duration", str(duration), "--out", str(out), *extra],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+        env={**os.environ, **(env or {})})
 
 
 def chunk_files(out):
