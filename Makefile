@@ -128,7 +128,7 @@ rust-test: ## cargo test of the workspace, the panic tests included (the fault-i
 py-test: fmu dist venv interop py-crf cff-venv ## The Python tests (pytest tests/python), after building what they need
 	$(PY) -m pytest -q tests/python
 
-test: lint rust-test py-test ## Every test: lint, rust-test and py-test
+test: lint rust-test py-test pil ## Every test: lint, rust-test, py-test and pil
 
 # What the interoperability tests (tests/python/test_masters_*.py) need beyond the venv: the
 # Debian packages libtbb12 (Ecos's library) and libclang-dev (to build fmi-sim), for
@@ -213,6 +213,18 @@ record-masters: fmu venv interop ## Run the master tests and record their result
 	$(PY) -m pytest -q -s $(addprefix tests/python/,$(MASTER_TESTS)) \
 	    > target/figures-masters.txt; s=$$?; cat target/figures-masters.txt; exit $$s
 	$(FIGURES) record masters target/figures-masters.txt
+
+# Processor-in-the-loop (docs/embedded.md): the controller library built for the Cortex-M7
+# and the Cortex-M4, linked into the firmware of examples/embedded/c, run under
+# qemu-system-arm against the plant on the host; one `PIL <law> <scenario>` line per case.
+.PHONY: pil record-pil
+pil: ## PIL runs of every law on the Cortex-M7 (mps2-an500) and Cortex-M4 (mps2-an386) under qemu
+	scripts/pil.sh
+
+record-pil: ## make pil, and its cost figures (instructions, stack, flash, RAM) into docs/figures.json
+	@mkdir -p target/pil && rm -f target/pil/report.jsonl
+	PIL_REPORT=$(CURDIR)/target/pil/report.jsonl scripts/pil.sh
+	$(FIGURES) record pil target/pil/report.jsonl
 
 # Regenerate the checked-in generated files (model descriptions, terminals, C headers, the
 # generated pages of docs/reference/: variables, C API, scenario keys, CSV columns, CLI, and the
