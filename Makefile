@@ -13,7 +13,7 @@ PY := $(VENV)/bin/python
 FMUS := fmu/ContinuumRobot.fmu fmu/AftcController.fmu
 CLOSED_LOOP_FMU := fmu/ClosedLoop.fmu
 
-.PHONY: help all build fmu dist venv cff-venv test lint rust-test py-test demo figures bench generate clean sysdeps interop wheel wheel-venv py-crf compat
+.PHONY: help all build fmu dist venv cff-venv test lint rust-test py-test embedded demo figures bench generate clean sysdeps interop wheel wheel-venv py-crf compat
 
 all: fmu ## The default target: the same as make fmu
 
@@ -125,7 +125,17 @@ lint: ## cargo fmt --check and cargo clippy -D warnings
 rust-test: ## cargo test of the workspace, the panic tests included (the fault-injection feature)
 	$(CARGO) test --workspace --features crf/fault-injection
 
-py-test: fmu dist venv interop py-crf cff-venv ## The Python tests (pytest tests/python), after building what they need
+# The Cortex-M builds the tests use (docs/embedded.md): libcrf_controller.a for both CPUs and the
+# Rust example firmware as tests/python/test_embedded_rust.py builds it. Side by side, since each
+# ends in a single-threaded LTO step; the tests and `make pil` then find them built.
+embedded: ## Build libcrf_controller.a (Cortex-M7, Cortex-M4F) and the Rust example firmware
+	@scripts/embedded-lib.sh cortex-m7 >/dev/null & m7=$$!; \
+	scripts/embedded-lib.sh cortex-m4 >/dev/null & m4=$$!; \
+	(cd examples/embedded/rust && env -u RUSTFLAGS CRF_FIRMWARE_PRINT_EVERY=1 \
+	    $(CARGO) build --quiet --release --locked) & fw=$$!; \
+	wait $$m7 && wait $$m4 && wait $$fw
+
+py-test: fmu dist venv interop py-crf cff-venv embedded ## The Python tests (pytest tests/python), after building what they need
 	$(PY) -m pytest -q tests/python
 
 test: lint rust-test py-test pil ## Every test: lint, rust-test, py-test and pil
