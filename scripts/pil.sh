@@ -17,30 +17,11 @@ cd "$(dirname "$0")/.."
 CARGO=${CARGO:-cargo}
 say() { echo "pil: $*" >&2; }
 
-# Debian packages, installed when missing and we are root (as `make sysdeps` does).
-apt_have() {
-    local missing=()
-    for p in "$@"; do
-        dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || missing+=("$p")
-    done
-    [ ${#missing[@]} -eq 0 ] && return 0
-    if [ "$(id -u)" != 0 ]; then
-        say "Debian packages ${missing[*]} are missing and we are not root to install them"
-        return 1
-    fi
-    say "installing ${missing[*]}"
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive \
-        apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-}
-
-rust_target() {
-    rustup target list --installed 2>/dev/null | grep -qx "$1" && return 0
-    say "rustup target add $1"
-    rustup target add "$1" >&2
-}
+. scripts/lib/deps.sh
 
 deps() {
-    apt_have gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm
+    apt_have gcc-arm-none-eabi libnewlib-arm-none-eabi binutils-arm-none-eabi qemu-system-arm ||
+        { say "$APT_WHY"; return 1; }
     rust_target thumbv7em-none-eabihf
 }
 

@@ -29,11 +29,7 @@ PLATFORMS=${PLATFORMS//,/ }
 
 say() { echo "wheels: $*" >&2; }
 
-rust_target() {
-    rustup target list --installed 2>/dev/null | grep -qx "$1" && return 0
-    say "rustup target add $1"
-    rustup target add "$1" >&2
-}
+. "$(dirname "$0")/lib/deps.sh"
 
 # The pinned maturin, its zig (ziglang's python-zig) and the venv's Python, which generates the
 # cffi module (cffi is in the same venv).
